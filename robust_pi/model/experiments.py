@@ -26,7 +26,7 @@ class Trajectory:
     """Recorded runs. Per-run arrays are (batch, steps); per-wheel ones (batch, steps, 4).
 
     ``heading_output`` is the yaw-rate correction u (rad/s) added to the yaw-rate command (the
-    heading PI's -value plus any external input); ``psi_measured`` the yaw the firmware used;
+    heading PI's -value plus any external input, through the heading filter F(z) when one is given); ``psi_measured`` the yaw the firmware used;
     ``duty`` the commanded PWM duty round(value)/levels (before a motor-weakness factor);
     ``pwm_saturated`` any wheel's speed PI clipped, ``heading_saturated`` the heading PI clipped;
     ``status`` 0 completed, 1 stopped on a non-finite state (its remaining samples are NaN).
@@ -66,11 +66,11 @@ def _run(packed: Packed, noise: np.ndarray, u_ext: np.ndarray, heading_on: bool,
     if nb == 1:  # no thread pool for a single run
         status[0] = run_one(packed.par[0], packed.lat[0], *args, packed.mup[0], packed.cmd,
                             u_ext[0], packed.weak, packed.unload, noise[0], bool(heading_on),
-                            int(options.substeps), out[0], flags[0])
+                            int(options.substeps), out[0], flags[0], packed.stages, packed.stages_on)
     else:
         run_batch(packed.par, packed.lat, *args, packed.mup, packed.cmd, u_ext, packed.weak,
                   packed.unload, noise, bool(heading_on), int(options.substeps), out, flags,
-                  status)
+                  status, packed.stages, packed.stages_on)
     return Trajectory(
         t=packed.t, X=out[..., L.OX], Y=out[..., L.OY], psi_true=out[..., L.OPSI],
         psi_measured=out[..., L.OPSIM], yaw_rate=out[..., L.OWZ], vx=out[..., L.OVX],

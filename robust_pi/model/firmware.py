@@ -11,6 +11,19 @@ mapped to the wheel targets through J: w_ref = J [v_x, v_y, w_z,cmd + u]  (kinem
 Wheel speed loops, the same incremental PI per wheel on e_k = w_ref - w_meas (rad/s), in PWM
 counts, clamped to +-pwm_clamp; the timer compare register gets round(value) and the motor sees
 V = V_bat * round(value) / levels (times a weakness factor from the manoeuvre).
+
+Optional stages (lti.py), each skipped entirely when absent:
+
+* heading filter F(z): u' = F(z) u on the yaw-rate correction (``lti_step``);
+* state-space heading controller K(z) (``heading_ss``), run in the same incremental form as the PI:
+  with y_k = K(z) e_k (the linear output, its state never clamped),
+
+      value_k = clamp(value_{k-1} + (y_k - y_{k-1}), +-value_max),
+
+  so without clamping value = K(z) e exactly, and for K(z) = Kp + Ki T_c/(1 - z^-1) the increment
+  y_k - y_{k-1} = Kp (e_k - e_{k-1}) + Ki T_c e_k is the study's eq. 8 (same clamp, same sign).
+  As for any velocity-form algorithm, the clamp acts as anti-windup only through integral action:
+  for a K without an integrator the offset a clamped step leaves in value_k stays.
 """
 
 from __future__ import annotations
@@ -47,6 +60,35 @@ def heading_pi(fw, yaw_meas, setpoint, par):
     v, clipped = clamp(v, par[L.HCLAMP])
     fw[L.FVAL] = v
     fw[L.FEPREV] = e
+    return -v, clipped
+
+
+@njit(cache=True)
+def lti_step(s, x, tmp, u):
+    """One step of the stage S = [[A, B], [C, D]] (lti.py) on state x: returns y = C x + D u, x <- A x + B u."""
+    n = s.shape[0] - 1
+    y = s[n, n] * u
+    for j in range(n):
+        y += s[n, j] * x[j]
+    for i in range(n):
+        v = s[i, n] * u
+        for j in range(n):
+            v += s[i, j] * x[j]
+        tmp[i] = v
+    for i in range(n):
+        x[i] = tmp[i]
+    return y
+
+
+@njit(cache=True)
+def heading_ss(fw, yaw_meas, setpoint, par, s, x, tmp):
+    """One update of a state-space heading controller K(z) in the incremental form (module docstring)."""
+    e = yaw_meas - setpoint
+    y = lti_step(s, x, tmp, e)
+    v = fw[L.FVAL] + (y - fw[L.FKPREV])
+    fw[L.FKPREV] = y
+    v, clipped = clamp(v, par[L.HCLAMP])
+    fw[L.FVAL] = v
     return -v, clipped
 
 

@@ -19,6 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from robust_pi.model.lti import LtiStage
+
 Num = float | np.ndarray  #: a scalar or a (batch,) array
 
 
@@ -123,6 +125,10 @@ class FirmwareParams:
     per rad/s, ki_w in counts per rad. Heading PI: COMMON.md (study eq. 8) with Kp ``heading_kp``
     (1/s), Ki ``heading_ki`` (1/s^2), output clamp ``heading_clamp`` (rad/s). ``t_c`` must be
     the same for every run of a batch (one time grid); the other numbers may vary per run.
+    ``heading_filter`` (optional F(z), lti.py): the yaw-rate correction becomes F(z) u;
+    ``heading_controller`` (optional K(z), lti.py): value = K(z) e in the incremental form instead
+    of the PI (heading_kp/heading_ki are then unused). Both are shared by every run of a batch;
+    None (the default) leaves the firmware exactly as without them.
     """
 
     t_c: Num = 0.005
@@ -133,6 +139,8 @@ class FirmwareParams:
     heading_ki: Num = 5.0
     heading_clamp: Num = 2.0
     heading_enabled: bool = True
+    heading_filter: LtiStage | None = None
+    heading_controller: LtiStage | None = None
 
     @classmethod
     def nominal(cls) -> FirmwareParams:

@@ -3,7 +3,9 @@ r"""One control period of the MCU, at t_k = k T_c: sample sensors, run the loops
 Order of operations (as in a timer-interrupt firmware):
 
 1. encoder counts and gyro sample from the plant state at t_k; yaw integrated (sensors.py);
-2. heading PI on the (latency-delayed) yaw, if enabled; plus any external correction u_ext;
+2. heading PI (or the state-space heading controller, if given) on the (latency-delayed) yaw, if
+   enabled; plus any external correction u_ext; then the heading filter u' = F(z) u, if given
+   (firmware.py, lti.py);
 3. wheel targets w_ref = J [v_x, v_y, w_z + u]; per-wheel speed PI -> integer PWM compare values;
 4. hold for [t_k, t_k+1): V_i = V_bat * weak_i * pwm_i / levels, event load factors, and the body
    acceleration for load transfer.
@@ -22,7 +24,7 @@ from numba import njit
 
 from robust_pi.model.engine import layout as L
 from robust_pi.model.engine.physics import floor_mu, normal_loads, rhs
-from robust_pi.model.firmware import heading_pi, speed_pi, wheel_targets
+from robust_pi.model.firmware import heading_pi, heading_ss, lti_step, speed_pi, wheel_targets
 from robust_pi.model.sensors import encoder_count, encoder_speed, gyro_sample
 
 
@@ -36,8 +38,12 @@ def init_firmware(y, par, fw):
 
 @njit(cache=True)
 def control_update(k, y, par, lat, fw, yaw_hist, noise_k, cmd_k, u_ext, weak, unload,
-                   heading_on, hold, normal, geo, mask, mup, vec, mat, tmp, out_row, flag_row):
-    """Run the firmware at step k, write the hold vector and the recorded outputs."""
+                   heading_on, hold, normal, geo, mask, mup, vec, mat, tmp, out_row, flag_row,
+                   stages, stages_on, lx):
+    """Run the firmware at step k, write the hold vector and the recorded outputs.
+
+    ``stages`` = (filter S_F, controller S_K) as lti.packed_stage, ``stages_on`` their two flags,
+    ``lx`` (NLTI, m) their state and scratch rows (layout.LFX ...)."""
     meas, tgt, cnt = tmp[0], tmp[1], tmp[2]
     tc, cpr = par[L.TC], par[L.CPR]
     for i in range(4):
@@ -52,8 +58,13 @@ def control_update(k, y, par, lat, fw, yaw_hist, noise_k, cmd_k, u_ext, weak, un
     yaw_meas = yaw_hist[k - lat] if k >= lat else 0.0
     u, hsat = u_ext, False
     if heading_on:
-        uc, hsat = heading_pi(fw, yaw_meas, cmd_k[3], par)
+        if stages_on[1]:
+            uc, hsat = heading_ss(fw, yaw_meas, cmd_k[3], par, stages[1], lx[L.LKX], lx[L.LKT])
+        else:
+            uc, hsat = heading_pi(fw, yaw_meas, cmd_k[3], par)
         u += uc
+    if stages_on[0]:
+        u = lti_step(stages[0], lx[L.LFX], lx[L.LFT], u)
     wheel_targets(par, cmd_k[0], cmd_k[1], cmd_k[2] + u, tgt)
     psat = speed_pi(fw, tgt, meas, par, cnt)
     for i in range(4):

@@ -26,9 +26,14 @@ HV0, HN0, HAX, HAY = 0, 4, 8, 9
 NHOLD = 10
 
 # firmware state: heading value, heading e_prev, pwm value 0..3, speed e_prev 0..3,
-# encoder counts_prev 0..3, integrated yaw, gyro bias drift (random-walk part)
-FVAL, FEPREV, FPWM0, FWEPREV0, FCNT0, FYAW, FBIAS = 0, 1, 2, 6, 10, 14, 15
-NFW = 16
+# encoder counts_prev 0..3, integrated yaw, gyro bias drift (random-walk part), previous linear
+# output of a state-space heading controller (firmware.heading_ss)
+FVAL, FEPREV, FPWM0, FWEPREV0, FCNT0, FYAW, FBIAS, FKPREV = 0, 1, 2, 6, 10, 14, 15, 16
+NFW = 17
+
+# LTI stage state rows (lti.py): heading filter state / scratch, heading controller state / scratch
+LFX, LFT, LKX, LKT = 0, 1, 2, 3
+NLTI = 4
 
 # noise draws per control step: gyro white noise, bias-walk increment
 NWHITE, NWALK = 0, 1

@@ -12,6 +12,7 @@ import numpy as np
 
 from robust_pi.errors import BadInputError
 from robust_pi.model.engine import layout as L
+from robust_pi.model.lti import packed_stage
 from robust_pi.model.params import (FirmwareParams, FloorMap, ManoeuvreSpec, PlantParams, Profile,
                                     SensorParams)
 
@@ -40,6 +41,8 @@ class Packed:
     weak: np.ndarray
     unload: np.ndarray
     t: np.ndarray
+    stages: tuple[np.ndarray, np.ndarray]   # heading filter, heading controller (lti.packed_stage)
+    stages_on: np.ndarray                   # (2,) bool: which of them runs
 
 
 def _column(obj, name: str, batch: int | None) -> np.ndarray:
@@ -143,6 +146,9 @@ def pack(plant, firmware, sensors, floor, manoeuvre: ManoeuvreSpec, batch: int |
         raise BadInputError("must be a non-negative integer", source=SOURCE,
                             key="SensorParams.yaw_latency_samples")
     geo, mask, mup = floor_arrays(floor, manoeuvre, nb)
+    (sf, on_f), (sk, on_k) = (packed_stage(getattr(firmware, name, None))
+                              for name in ("heading_filter", "heading_controller"))
     return Packed(par=par, lat=lat, geo=geo, mask=mask, mup=mup, cmd=cmd, t=t,
                   weak=event_factors(manoeuvre.weak_motors, t, "ManoeuvreSpec.weak_motors"),
-                  unload=event_factors(manoeuvre.unloads, t, "ManoeuvreSpec.unloads"))
+                  unload=event_factors(manoeuvre.unloads, t, "ManoeuvreSpec.unloads"),
+                  stages=(sf, sk), stages_on=np.array([on_f, on_k], dtype=np.bool_))

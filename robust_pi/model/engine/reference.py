@@ -40,6 +40,7 @@ def run_reference(packed: Packed, j: int, noise: np.ndarray, u_ext: np.ndarray, 
     y, fw, hold = np.zeros(L.NSTATE), np.zeros(L.NFW), np.zeros(L.NHOLD)
     normal, yaw_hist = np.zeros(4), np.zeros(steps)
     vec, mat, tmp = np.zeros((6, L.NSTATE)), np.zeros((2, L.NVEL, L.NVEL)), np.zeros((3, 4))
+    lx = np.zeros((L.NLTI, max(s.shape[0] for s in packed.stages)))
     out, flags = np.empty((steps, L.NOUT)), np.zeros((steps, L.NFLAG), dtype=np.bool_)
     init_firmware(y, par, fw)
     f = _segment_rhs(packed, j, hold, normal)
@@ -47,7 +48,8 @@ def run_reference(packed: Packed, j: int, noise: np.ndarray, u_ext: np.ndarray, 
     for k in range(steps):
         control_update(k, y, par, packed.lat[j], fw, yaw_hist, noise[k], packed.cmd[k], u_ext[k],
                        packed.weak[k], packed.unload[k], heading_on, hold, normal, packed.geo,
-                       packed.mask, packed.mup[j], vec, mat, tmp, out[k], flags[k])
+                       packed.mask, packed.mup[j], vec, mat, tmp, out[k], flags[k], packed.stages,
+                       packed.stages_on, lx)
         sol = solve_ivp(f, (0.0, t_c), y, method=method, rtol=rtol, atol=atol)
         if not sol.success:
             raise NumericalFailure("reference solve_ivp", sol.message, "loosen rtol/atol")
