@@ -6,7 +6,9 @@ full Hermitian block (Packard & Doyle, Automatica 29(1), 1993). For any such F t
 value sigma_max(F_L M F_R^{-1}) is an upper bound of mu (also of mixed mu: real blocks are a
 subset of complex ones), so the optimiser needs no care for soundness: it is re-checked.
 
-Algorithm: Osborne balancing of the block-norm matrix (start), then BFGS on the parameters of F.
+Algorithm: Osborne balancing of the block-norm matrix (start), then BFGS on the parameters of F
+(compiled in numba for structures of 1x1 scalars and full blocks, jit_bound.py, where it
+minimises lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) = sigma^2 over log f_i; scipy otherwise).
 Gradient at a simple top singular value sigma with singular vectors u, v of S = F_L M F_R^{-1}:
 d sigma = sigma * Re tr(F_i^{-1} (u_i u_i^* - v_i v_i^*) dF_i) per block (u_i on M's rows of
 block i, v_i on its columns); for f_i = exp(x_i): d sigma / d x_i = sigma (|u_i|^2 - |v_i|^2).
@@ -20,6 +22,7 @@ import numpy as np
 import scipy.optimize
 
 from robust_pi.mu.blocks import BlockStructure
+from robust_pi.mu.jit_bound import compiled_complex_d, diagonal_layout, osborne_d2
 from robust_pi.mu.scalings import Scalings, certified_upper
 
 _LOG_CLIP = 30.0
@@ -36,10 +39,19 @@ class ComplexBound:
 
 
 def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tuple[np.ndarray, ...] | None = None,
-                        max_iter: int = 200, optimise: bool = True) -> ComplexBound:
+                        max_iter: int = 200, optimise: bool = True, compiled: bool = True) -> ComplexBound:
     """Best D found by Osborne balancing then BFGS (optionally warm-started from ``start``);
-    ``optimise=False`` stops after balancing (still a valid, usually looser, bound)."""
+    ``optimise=False`` stops after balancing (still a valid, usually looser, bound).
+    ``compiled``: structures of 1x1 scalars and full blocks run the BFGS in numba (jit_bound.py);
+    False forces the scipy reference path. Either way ``upper`` is certified_upper on M."""
     layout = _Layout(structure)
+    diagonal = diagonal_layout(structure) if compiled and optimise and layout.size > 1 else None
+    if diagonal is not None:
+        start_d2 = None if start is None else np.array([abs(f[0, 0]) ** 2 for f in start])
+        d = compiled_complex_d(m, diagonal, start_d2, max_iter)
+        factors = tuple(np.sqrt(v) * np.eye(1, dtype=complex) for v in d)
+        scalings = factors_to_scalings(structure, factors)
+        return ComplexBound(upper=certified_upper(m, scalings), scalings=scalings, factors=factors, optimised=True)
     x0 = layout.pack(start) if start is not None else layout.pack(osborne_factors(m, structure))
     if layout.size > 1 and optimise:
         result = scipy.optimize.minimize(_value_and_gradient, x0, args=(m, layout), jac=True, method="BFGS",
@@ -55,17 +67,9 @@ def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tupl
 
 def osborne_factors(m: np.ndarray, structure: BlockStructure, sweeps: int = 20) -> tuple[np.ndarray, ...]:
     """Scalar per-block factors minimising the Frobenius norm of the scaled block-norm matrix
-    (Osborne 1960): d_i^2 = sqrt(sum_j d_j^2 B_ji^2 / sum_j B_ij^2 / d_j^2), j != i."""
-    rows, cols = structure.row_slices(), structure.col_slices()
-    b = np.array([[np.linalg.norm(m[r, c]) for c in cols] for r in rows]) ** 2
-    np.fill_diagonal(b, 0.0)
-    d2 = np.ones(len(rows))
-    for _ in range(sweeps):
-        for i in range(len(rows)):
-            out_weight, in_weight = float(b[i] @ (1.0 / d2)), float(b[:, i] @ d2)
-            if out_weight > 0 and in_weight > 0:
-                d2[i] = np.sqrt(in_weight / out_weight)
-        d2 /= np.exp(np.mean(np.log(d2)))
+    (Osborne 1960): d_i^2 = sqrt(sum_j d_j^2 B_ji^2 / sum_j B_ij^2 / d_j^2), j != i, B_ij = ||M_ij||_F,
+    in Gauss-Seidel sweeps, the geometric mean of d^2 normalised to 1 after each sweep."""
+    d2 = osborne_d2(m, structure, sweeps)  # the iteration above, compiled (jit_kernels.osborne_d2)
     return tuple(np.sqrt(v) * np.eye(1 if not blk.is_scalar else blk.rows, dtype=complex)
                  for v, blk in zip(d2, structure.blocks))
 

@@ -16,6 +16,8 @@ df = sum_k w_k x_k^* (dA - lambda_k dB) x_k, i.e. per block
 Parameters: D_i = exp(2 a_i) for 1x1 and full blocks, D_i = F_i^* F_i (F_i complex k x k, full
 Hermitian D) for k x k repeated scalars; G_i Hermitian k x k (full blocks for repeated reals).
 M is pre-balanced by the complex-bound factors and normalised, as in mixed_bound.py.
+This Python objective is the reference implementation; structures of 1x1 scalars and full blocks
+(diagonal D and G) run the same objective and BFGS compiled (jit_kernels.py, jit_bfgs.py).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import scipy.optimize
 from robust_pi.errors import NumericalFailure
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.complex_bound import ComplexBound
+from robust_pi.mu.jit_bound import MIXED_TEMPERATURES, compiled_dg, diagonal_layout
 from robust_pi.mu.mixed_bound import MixedBound, map_back
 from robust_pi.mu.scalings import Scalings, certified_upper
 
@@ -161,9 +164,19 @@ class FastDG:
 
 
 def fast_dg_scalings(m_tilde: np.ndarray, structure: BlockStructure, *, max_iter: int = 100,
-                     temperatures: tuple[float, ...] = TEMPERATURES) -> Scalings:
+                     temperatures: tuple[float, ...] | None = None, compiled: bool = True) -> Scalings:
     """D, G for the (pre-balanced, normalised) matrix ``m_tilde`` found by BFGS on f_t with
-    decreasing t. Only a candidate: callers certify it with ``certified_upper``."""
+    decreasing t. Only a candidate: callers certify it with ``certified_upper``.
+    ``compiled`` (default): structures of 1x1 scalars and full blocks run in numba (jit_bound.py,
+    temperatures MIXED_TEMPERATURES = (1e-2, 1e-4, 0) unless given; t = 0 is lambda_max itself);
+    otherwise, or with ``compiled=False``, scipy BFGS on the objective below (TEMPERATURES)."""
+    diagonal = diagonal_layout(structure) if compiled else None
+    if diagonal is not None:
+        d, g = compiled_dg(m_tilde, diagonal, MIXED_TEMPERATURES if temperatures is None else temperatures, max_iter)
+        return diagonal.scalings(d, g, structure.matrix_shape)
+    temperatures = TEMPERATURES if temperatures is None else temperatures
+    if min(temperatures) <= 0.0:
+        raise ValueError("the Python reference path needs temperatures > 0")
     layout = FastDG(structure)
     x = layout.start()
     for t in temperatures:

@@ -1,0 +1,130 @@
+"""Compiled (numba) quasi-Newton driver of the diagonal-D bounds (layout: jit_kernels.py).
+
+``diagonal_bound`` runs, for one matrix M, the same steps as the Python path (fast_dg.py,
+complex_bound.py): Osborne balancing F (d0 = F^2), normalisation by s = sigma_max(F_L M F_R^{-1}),
+then BFGS (Nocedal & Wright, Numerical Optimization, 2nd ed., Alg. 6.1 with the inverse-Hessian
+update (6.17) and the initial scaling (6.20); Armijo backtracking, the update skipped when
+s^T y <= 0) on the smoothed objective for a decreasing sequence of temperatures, each stage
+warm-started. Scalings map back as d = d0 d~, g = s d0 g~ (G = s F_R^* G~ F_L, mixed_bound.py).
+
+The result is only a candidate: callers build the scalings and certify them on the original M
+(scalings.certified_upper), so nothing here affects soundness.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from robust_pi.mu.jit_kernels import LOG_CLIP, osborne_d2, pencil_eig, smoothed_objective
+
+ARMIJO = 1e-4
+MAX_BACKTRACKS = 30
+FTOL = 1e-14
+
+
+@njit(cache=True)
+def bfgs(x0, m, row_block, col_block, g_rows, g_cols, nb, t, max_iter, gtol):
+    """Minimise f_t from x0; stops at max|grad| <= gtol, after max_iter steps, when the line
+    search finds no decrease or when a step decreases f by less than FTOL |f| (at t -> 0 the
+    objective is not smooth at the optimum and the gradient test alone may never be met).
+    Returns the last accepted point."""
+    n = x0.shape[0]
+    x = x0.copy()
+    f, g = smoothed_objective(x, m, row_block, col_block, g_rows, g_cols, nb, t)
+    h = np.eye(n)
+    for it in range(max_iter):
+        if np.max(np.abs(g)) <= gtol:
+            break
+        p = -(h @ g)
+        slope = g @ p
+        if slope >= 0.0:  # lost descent (rounding): restart from steepest descent
+            h = np.eye(n)
+            p = -g
+            slope = g @ p
+        alpha, accepted = 1.0, False
+        for _ in range(MAX_BACKTRACKS):
+            x_new = x + alpha * p
+            f_new, g_new = smoothed_objective(x_new, m, row_block, col_block, g_rows, g_cols, nb, t)
+            if np.isfinite(f_new) and f_new <= f + ARMIJO * alpha * slope:
+                accepted = True
+                break
+            alpha *= 0.5
+        if not accepted:
+            break
+        s = x_new - x
+        y = g_new - g
+        sy = s @ y
+        if sy > 1e-14 * np.sqrt((s @ s) * (y @ y)):
+            if it == 0:
+                h = (sy / (y @ y)) * np.eye(n)
+            rho = 1.0 / sy
+            hy = h @ y
+            h = h - rho * (np.outer(s, hy) + np.outer(hy, s)) + (rho * rho * (y @ hy) + rho) * np.outer(s, s)
+        small = f - f_new <= FTOL * abs(f)
+        x, f, g = x_new, f_new, g_new
+        if small:
+            break
+    return x
+
+
+@njit(cache=True)
+def balance(m, row_block, col_block, d0):
+    """(F_L M F_R^{-1} / s, s) for F = sqrt(d0) per block and s = sigma_max(F_L M F_R^{-1})."""
+    nr, nc = m.shape
+    f = np.sqrt(d0)
+    balanced = np.empty((nr, nc), dtype=np.complex128)
+    for r in range(nr):
+        for c in range(nc):
+            balanced[r, c] = m[r, c] * f[row_block[r]] / f[col_block[c]]
+    no_g = np.zeros(0, dtype=np.int64)
+    lam, _, _ = pencil_eig(np.zeros(d0.shape[0]), balanced, row_block, col_block, no_g, no_g, d0.shape[0])
+    scale = np.sqrt(max(lam[-1], 0.0))
+    if scale > 0.0 and np.isfinite(scale):
+        balanced /= scale
+    return balanced, scale
+
+
+@njit(cache=True)
+def optimise(balanced, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
+    """x = (log sqrt(d~), g~) for the balanced, normalised matrix: BFGS from x = 0 (D = I, G = 0)
+    at each temperature in turn (t = 0: lambda_max itself, gradient test 1e-10)."""
+    x = np.zeros(nb + g_rows.shape[0])
+    for t in temperatures:
+        x = bfgs(x, balanced, row_block, col_block, g_rows, g_cols, nb, t, max_iter, 1e-3 * t if t > 0.0 else 1e-10)
+    return x
+
+
+@njit(cache=True)
+def map_back(x, d0, scale, row_block, g_rows, nb):
+    """d = d0 d~, g = s d0 g~ (module docstring)."""
+    d = d0 * np.exp(2.0 * np.minimum(np.maximum(x[:nb], -LOG_CLIP), LOG_CLIP))
+    g = np.empty(g_rows.shape[0])
+    for k in range(g_rows.shape[0]):
+        g[k] = scale * d0[row_block[g_rows[k]]] * x[nb + k]
+    return d, g
+
+
+@njit(cache=True)
+def diagonal_bound(m, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
+    """(d per block, g per real block, s = the Osborne-balanced complex bound) for one matrix."""
+    d0 = osborne_d2(m, row_block, col_block, nb, 20)
+    balanced, scale = balance(m, row_block, col_block, d0)
+    if not (scale > 0.0 and np.isfinite(scale)):
+        return d0, np.zeros(g_rows.shape[0]), scale
+    x = optimise(balanced, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter)
+    d, g = map_back(x, d0, scale, row_block, g_rows, nb)
+    return d, g, scale
+
+
+@njit(cache=True)
+def diagonal_bounds_batch(ms, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
+    """``diagonal_bound`` for each ms[k] (one compiled loop, no Python call per matrix)."""
+    count = ms.shape[0]
+    ds = np.empty((count, nb))
+    gs = np.empty((count, g_rows.shape[0]))
+    scales = np.empty(count)
+    for k in range(count):
+        ds[k], gs[k], scales[k] = diagonal_bound(ms[k], row_block, col_block, g_rows, g_cols, nb, temperatures,
+                                                 max_iter)
+    return ds, gs, scales

@@ -1,0 +1,114 @@
+"""Python side of the compiled diagonal-D bounds (kernels: jit_kernels.py, jit_bfgs.py).
+
+For structures whose blocks are all 1x1 scalars or full complex blocks (``diagonal_layout`` is
+not None), the complex D-scaling bound and the mixed D-G bound are optimised inside numba;
+everything returned is certified here on the original M by ``certified_upper`` (one generalised
+Hermitian eigenvalue solve, scipy), so the compiled optimiser cannot make a bound unsound.
+Repeated scalar blocks (k x k, k > 1: full Hermitian D and G) stay on the Python path
+(complex_bound.py, fast_dg.py), which is also the reference the compiled path is tested against.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+from robust_pi.mu.blocks import BlockStructure
+from robust_pi.mu.jit_bfgs import balance, diagonal_bounds_batch, map_back, optimise
+from robust_pi.mu.jit_kernels import osborne_d2 as osborne_kernel
+from robust_pi.mu.scalings import Scalings
+
+#: temperatures of the compiled mixed D-G path: smoothed stages then lambda_max itself (t = 0);
+#: the last stage brings the bound to within ~1e-9 of ab13md's on random 4x4..16x16 cases
+MIXED_TEMPERATURES = (1e-2, 1e-4, 0.0)
+#: the complex D bound: BFGS on lambda_max directly (its optimum is usually smooth)
+COMPLEX_TEMPERATURES = (0.0,)
+MAX_ITER = 100
+
+
+@dataclass(frozen=True, kw_only=True)
+class DiagonalLayout:
+    """Block index of each row / column of M; row / column of each 1x1 real block (G)."""
+
+    row_block: np.ndarray
+    col_block: np.ndarray
+    g_rows: np.ndarray
+    g_cols: np.ndarray
+    blocks: int
+
+    def without_g(self) -> "DiagonalLayout":
+        empty = np.zeros(0, dtype=np.int64)
+        return DiagonalLayout(row_block=self.row_block, col_block=self.col_block, g_rows=empty, g_cols=empty,
+                              blocks=self.blocks)
+
+    def scalings(self, d: np.ndarray, g: np.ndarray, shape: tuple[int, int]) -> Scalings:
+        """D_L = diag(d_i I), D_R = diag(d_i I), G with g_i at (column, row) of real block i."""
+        n, m = shape
+        gm = np.zeros((m, n), dtype=complex)
+        gm[self.g_cols, self.g_rows] = g
+        return Scalings(d_left=np.diag(d[self.row_block]).astype(complex),
+                        d_right=np.diag(d[self.col_block]).astype(complex), g=gm)
+
+
+def diagonal_layout(structure: BlockStructure) -> DiagonalLayout | None:
+    """The layout if every block is a 1x1 scalar or a full block, else None."""
+    return _cached_layout(tuple(tuple(r) for r in structure.to_blk()))
+
+
+def block_index(structure: BlockStructure) -> tuple[np.ndarray, np.ndarray]:
+    """Block index of each row and of each column of M (any structure)."""
+    rows = [np.full(r.stop - r.start, i, dtype=np.int64) for i, r in enumerate(structure.row_slices())]
+    cols = [np.full(c.stop - c.start, i, dtype=np.int64) for i, c in enumerate(structure.col_slices())]
+    return np.concatenate(rows), np.concatenate(cols)
+
+
+@functools.lru_cache(maxsize=64)
+def _cached_layout(blk: tuple[tuple[int, ...], ...]) -> DiagonalLayout | None:
+    structure = BlockStructure.from_blk([list(r) for r in blk])
+    if any(b.is_scalar and b.rows > 1 for b in structure.blocks):
+        return None
+    row_block, col_block = block_index(structure)
+    real = [b.kind == "real" for b in structure.blocks]
+    g_rows = np.array([r.start for r, k in zip(structure.row_slices(), real) if k], dtype=np.int64)
+    g_cols = np.array([c.start for c, k in zip(structure.col_slices(), real) if k], dtype=np.int64)
+    return DiagonalLayout(row_block=row_block, col_block=col_block, g_rows=g_rows, g_cols=g_cols,
+                          blocks=len(structure.blocks))
+
+
+def osborne_d2(m: np.ndarray, structure: BlockStructure, sweeps: int = 20) -> np.ndarray:
+    """Osborne's per-block d_i^2, compiled (complex_bound.osborne_factors states the iteration)."""
+    row_block, col_block = block_index(structure)
+    return osborne_kernel(np.ascontiguousarray(m, dtype=complex), row_block, col_block, len(structure.blocks), sweeps)
+
+
+def compiled_complex_d(m: np.ndarray, layout: DiagonalLayout, start_d2: np.ndarray | None = None,
+                       max_iter: int = 200) -> np.ndarray:
+    """d per block for the complex D bound: Osborne (or ``start_d2``) then BFGS on lambda_max."""
+    m = np.ascontiguousarray(m, dtype=complex)
+    lay = layout.without_g()
+    if start_d2 is None:
+        start_d2 = osborne_kernel(m, lay.row_block, lay.col_block, lay.blocks, 20)
+    balanced, scale = balance(m, lay.row_block, lay.col_block, np.asarray(start_d2, dtype=float))
+    if not (scale > 0.0 and np.isfinite(scale)):
+        return np.asarray(start_d2, dtype=float)
+    x = optimise(balanced, lay.row_block, lay.col_block, lay.g_rows, lay.g_cols, lay.blocks,
+                 np.array(COMPLEX_TEMPERATURES), max_iter)
+    return map_back(x, np.asarray(start_d2, dtype=float), scale, lay.row_block, lay.g_rows, lay.blocks)[0]
+
+
+def compiled_dg(m_tilde: np.ndarray, layout: DiagonalLayout, temperatures: tuple[float, ...] = MIXED_TEMPERATURES,
+                max_iter: int = MAX_ITER) -> tuple[np.ndarray, np.ndarray]:
+    """(d, g) per block from BFGS at D = I, G = 0 on an already balanced, normalised matrix."""
+    x = optimise(np.ascontiguousarray(m_tilde, dtype=complex), layout.row_block, layout.col_block, layout.g_rows,
+                 layout.g_cols, layout.blocks, np.asarray(temperatures, dtype=float), max_iter)
+    return np.exp(2.0 * np.clip(x[:layout.blocks], -30.0, 30.0)), x[layout.blocks:].copy()
+
+
+def compiled_batch(ms: np.ndarray, layout: DiagonalLayout, temperatures: tuple[float, ...],
+                   max_iter: int = MAX_ITER) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(d per matrix and block, g per matrix and real block, Osborne-balanced complex bound)."""
+    return diagonal_bounds_batch(np.ascontiguousarray(ms, dtype=complex), layout.row_block, layout.col_block,
+                                 layout.g_rows, layout.g_cols, layout.blocks, np.asarray(temperatures, dtype=float),
+                                 max_iter)
