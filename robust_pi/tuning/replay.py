@@ -15,37 +15,45 @@
    nonlinear plant at one excitation size (experiments.py): the realisation is approximate and
    the distance is part of the result, not hidden.
 3. Complex part. Δ_c* multiplies W_d(e^{jω*T}) (the multiplicative cover of delay residue,
-   neglected lag and class misfit). Its gain/phase at ω* are reported; the only physical knob
-   for a phase lag would be the yaw latency, which a scenario gives as a fixed setting, not a
-   range: then Δ_c* is NOT replayed and the summary says so. The replay is therefore weaker than
-   the witness: the real part alone need not destabilise the loop (the linear spectral radius of
-   the replayed (k, τ) is reported to show by how much).
+   neglected lag and class misfit); the slip plant has no knob for it, so the firmware gets one:
+   a stable real-rational Δ_c(z) = ±|δ_c*| (1 − a z)/(z − a) with Δ_c(e^{jω*T}) = δ_c* and
+   ‖Δ_c‖∞ = |δ_c*| (replay_complex.py, the all-pass construction of the small-gain theorem's
+   necessity part), and the stage F(z) = 1 + W_d(z) Δ_c(z) on the yaw-rate correction
+   (robust_pi.model.lti, FirmwareParams.heading_filter), the same factor, sign and place as the
+   loop's v = (1 + W_d Δ_c) u_{k−n} (robust_pi.uncertain.discrete). Check: the LFT loop with
+   (δ_k*, δ_a*) and this F, closed by the PI, has a pole at e^{jω*T} (``model_pole_distance``).
+   WITNESS_REAL replays the real part alone (Δ_c = 0), to show what the complex part adds.
    REAL_BOX instead replays the (k, τ) of the identified box with the largest linear closed-loop
    spectral radius (Δ_c = 0, grid search): not the μ witness, but the worst plant the real
    parameters alone give; the summary says which one was replayed. Along that corner's ray a
    real Δ = t·diag(δ_k, δ_a, δ_a, 0) with a loop pole on the unit circle is found by bisection on
    the spectral radius (``real_destabiliser``) and checked by det(I − M Δ) = 0: a real witness.
-4. Manoeuvre. The same manoeuvre and seed on the nominal parameter set and on the replayed set,
-   metrics from robust_pi.model.metrics (peak, settling, IAE, unstable). The replayed set differs
-   from the nominal one in every LAG_PATHS value, which changes the disturbance and the
-   saturation too (a heavier robot with weaker motors turns slower under the heading clamp), so a
-   worse metric alone does not show a robustness failure: a ``reference`` PI run on the same two
-   sets measures what the parameter change does to any PI.
+4. Manoeuvre. The same manoeuvre and seed on the nominal parameter set (no F) and on the replayed
+   set (with F for WITNESS), metrics from robust_pi.model.metrics (peak, settling, IAE, unstable).
+   The replayed set differs from the nominal one in every LAG_PATHS value, which changes the
+   disturbance and the saturation too (a heavier robot with weaker motors turns slower under the
+   heading clamp), so a worse metric alone does not show a robustness failure: a ``reference``
+   PI run on the same two sets (and the same F) measures what the perturbation does to any PI.
+5. Linear check. The spectral radius of the exact ZOH model at the nominal fit and at the achieved
+   (k, τ) of the replayed set (times F for WITNESS), closed by the PI.
 
 How close it is (mecanum-heading-v1, seed 0, 16 identification runs, 31 + 15 candidates; measured
-2026-12-15): Kp = 28.57, Ki = 1200 has μ ≈ 2.98 at 37 rad/s. The witness's k* = 0.960, τ* = 15.9 ms
-are realised as k = 0.960, τ = 16.1 ms, but its real part is small (|δ| = 0.34; Δ_c does most of
-the work): replayed alone, the linear ρ goes 0.981 → 0.985 and the split-friction launch shows no
-degradation (IAE ×1.06, peak 0.35° vs 0.41°). The box worst (k = 1.046, τ = 86 ms, linear
-ρ = 1.031) is realised only as k = 1.012, τ = 51.7 ms (ρ = 1.025, still unstable in the linear
-model; the real destabiliser on its ray is t = 0.543 at 35.7 rad/s): τ_hi came from an
-identification run with the FL wheel on the low-μ patch (k = 0.80 there),
+2026-12-15 at commit 55c333b's robust_pi/uncertain): Kp = 28.57, Ki = 1200 has μ ≈ 2.98 at
+37.3 rad/s. The witness's k* = 0.960, τ* = 15.9 ms are realised as k = 0.960, τ = 16.1 ms; its
+real part is small (|δ| = 0.34) and Δ_c* = 0.336 e^{−j134°} does most of the work: Δ_c(z) has
+a = 0.9239, F (order 3) is 1.005 at −8.6° at ω*, and the LFT loop has a pole 6e-16 from e^{jω*T}.
+Split-friction launch, full witness: linear ρ 0.981 → 1.0006 (achieved (k, τ) times F); the
+launch's heading never settles in the 2 s run (peak 0.41° → 4.6°, IAE ×14.8) while the reference
+Kp = 10, Ki = 20 (μ ≈ 0.92) on the same sets and F goes ×0.35 (the perturbed set is easier for a
+gentle PI). The real part alone: ρ 0.981 → 0.985, IAE ×1.06, peak 0.35° vs 0.41°. The
+``unstable`` flag stays False: the heading clamp and the slip saturation bound the oscillation
+below its 10° tail floor. The box worst (k = 1.046, τ = 86 ms, linear ρ = 1.031) is realised only
+as k = 1.012, τ = 51.7 ms (ρ = 1.025; the real destabiliser on its ray is t = 0.543 at 35.7
+rad/s): τ_hi came from an identification run with the FL wheel on the low-μ patch (k = 0.80 there),
 which the patch-free search does not reproduce, and the gyro trim is limited to ±3 %. Replayed, the
-launch's IAE grows ×17.8 and its peak 0.41° → 4.0°, against ×1.9 for the reference Kp = 10,
-Ki = 20 (μ ≈ 0.92) on the same sets. The ``unstable`` flag stays False: the heading clamp and the
-slip saturation bound the oscillation below its 10° tail floor. For Kp = 28.57, Ki = 400
-(μ ≈ 1.32) the witness replay's heading-step IAE grows ×1.18, as the reference's (×1.15): the
-heading step (a clamped 90° turn) is a poor probe of loop damping.
+launch's IAE grows ×17.8 and its peak 0.41° → 4.0°, against ×1.9 for the reference on the same
+sets. For Kp = 28.57, Ki = 400 (μ ≈ 1.32) the real-part replay's heading-step IAE grows ×1.18, as
+the reference's (×1.15): the heading step (a clamped 90° turn) is a poor probe of loop damping.
 """
 
 from __future__ import annotations
@@ -53,22 +61,28 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import Enum
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
 
+if TYPE_CHECKING:
+    from robust_pi.model.lti import LtiStage
+    from robust_pi.tuning.replay_complex import AllPassInterpolant
+
 LAG_PATHS = ("robot.mass", "robot.inertia", "robot.wheel_inertia", "motor.resistance", "motor.back_emf",
              "motor.viscous_friction", "motor.efficiency", "motor.coulomb_torque", "motor.battery_voltage", "floor.mu")
 GYRO_SCALE = "sensors.gyro_scale_error"
-LATENCY_PATH = "sensors.yaw_latency"
 WINDOW = 0.3   # s, as identify_heading_ranges
 
 
 class ReplayTarget(str, Enum):
-    """What is replayed: the μ witness's real part, or the real-parameter worst plant of the box."""
+    """What is replayed: the full μ witness (real part + Δ_c through the heading filter F), its real
+    part alone, or the real-parameter worst plant of the box (Δ_c = 0)."""
 
     WITNESS = "witness"
+    WITNESS_REAL = "witness-real"
     REAL_BOX = "real-box"
 
 
@@ -119,8 +133,11 @@ class ReplayResult:
     nominal: ManoeuvreMetrics
     worst: ManoeuvreMetrics
     linear_radius_nominal: float  # spectral radius of the linear loop (no Δ_c) at the nominal fit
-    linear_radius_replayed: float  # ... at the achieved (k, τ) of the replayed set
+    linear_radius_replayed: float  # ... at the achieved (k, τ) of the replayed set, times F if replayed
     complex_replayed: bool
+    interpolant: "AllPassInterpolant | None"   # WITNESS: Δ_c(z), Δ_c(e^{jω*T}) = δ_c*, ‖Δ_c‖∞ = |δ_c*|
+    heading_filter: "LtiStage | None"          # WITNESS: F = 1 + W_d Δ_c, run in the firmware
+    model_pole_distance: float | None          # WITNESS: min |p − e^{jω*T}| of the LFT loop at (δ_k*, δ_a*) and F
     target: ReplayTarget
     reference_gains: tuple[float, float] | None   # a control PI run on the same two parameter sets
     reference_nominal: ManoeuvreMetrics | None
@@ -241,28 +258,38 @@ def _best(scenario, cols: dict, k: float, tau: float, nominal: dict, seed: int) 
     return dict(nominal, **{p: float(cols[p][i]) for p in LAG_PATHS}), scale[i]
 
 
-def simulate_metrics(scenario, values: dict, kp: float, ki: float, manoeuvre: str, *, seed: int) -> ManoeuvreMetrics:
-    """One closed-loop run of ``manoeuvre`` on the parameter set ``values`` (robust_pi.model.metrics)."""
+def simulate_metrics(scenario, values: dict, kp: float, ki: float, manoeuvre: str, *, seed: int,
+                     heading_filter=None) -> ManoeuvreMetrics:
+    """One closed-loop run of ``manoeuvre`` on the parameter set ``values`` (robust_pi.model.metrics),
+    with the firmware's yaw-rate correction through ``heading_filter`` F(z) when given (model.lti)."""
+    import dataclasses
+
     from robust_pi.model.experiments import metrics, simulate
     from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
 
     inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=_with(scenario, 1, {p: [v] for p, v in values.items()}))
+    firmware = dataclasses.replace(inputs.firmware, heading_filter=heading_filter)
     spec = manoeuvre_spec(scenario.manoeuvre(manoeuvre))
-    m = metrics(simulate(inputs.plant, inputs.firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=1),
+    m = metrics(simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=1),
                 spec)[0]
     return ManoeuvreMetrics(peak_heading_deg=m["peak_heading_deg"], settling_time_s=m["settling_time_s"],
                             iae_deg_s=m["iae_deg_s"], unstable=bool(m["unstable"]))
 
 
-def linear_radius(k: float, tau: float, delay_samples: int, period: float, kp: float, ki: float) -> float:
-    """Closed-loop spectral radius of the exact ZOH model k Tc((1−c)z + c−a)/((z−1)(z−a)) z^−n with the PI."""
+def linear_radius(k: float, tau: float, delay_samples: int, period: float, kp: float, ki: float,
+                  heading_filter=None) -> float:
+    """Closed-loop spectral radius of the exact ZOH model k Tc((1−c)z + c−a)/((z−1)(z−a)) z^−n with the PI,
+    the plant input through F(z) = ``heading_filter`` when given."""
     import control
 
+    from robust_pi.tuning.replay_complex import perturbed_loop_poles
     from robust_pi.tuning.stability import StabilityTest
     from robust_pi.uncertain.discrete import discrete_heading_model, zoh_coefficients
 
     a, c = zoh_coefficients(tau, period)
     system = control.ss(discrete_heading_model(k, a, c, period, delay_samples))
+    if heading_filter is not None:
+        return float(np.max(np.abs(perturbed_loop_poles(system, heading_filter, kp, ki, period))))
     return StabilityTest.of((system,), period).spectral_radius(kp, ki)
 
 
@@ -323,13 +350,15 @@ def real_destabiliser(plant, period: float, kp: float, ki: float, delta_k: float
 def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "heading-step", seed: int = 0,
                       target: ReplayTarget = ReplayTarget.WITNESS, reference: tuple[float, float] | None = None,
                       identification_runs: int = 16, candidates: int = 31) -> ReplayResult:
-    """Steps 1-4 of the module docstring on the scenario's identified uncertain plant.
+    """Steps 1-5 of the module docstring on the scenario's identified uncertain plant.
 
-    ``target``: WITNESS replays (k*, τ*) of the μ witness; REAL_BOX the (k, τ) of the identified box
-    that maximises the linear spectral radius with Δ_c = 0 (``real_box_worst``), the strongest
-    case the real parameters alone can give. ``reference``: gains of a control PI simulated on the
-    same two parameter sets, so that what the parameter change does to any PI can be told apart
-    from what the loss of robustness does to this one.
+    ``target``: WITNESS replays the full μ witness, (k*, τ*) as slip-plant parameters and Δ_c* as the
+    firmware stage F = 1 + W_d Δ_c (replay_complex.py); WITNESS_REAL its real part alone; REAL_BOX
+    the (k, τ) of the identified box that maximises the linear spectral radius with Δ_c = 0
+    (``real_box_worst``), the strongest case the real parameters alone can give. ``reference``:
+    gains of a control PI simulated on the same two parameter sets (and the same F), so that what
+    the perturbation does to any PI can be told apart from what the loss of robustness does to
+    this one.
     """
     from robust_pi.uncertain import identified_plant
 
@@ -338,30 +367,48 @@ def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "headi
     plant = identified_plant(scenario, runs=identification_runs, seed=seed)
     witness = worst_case(plant, period, kp, ki)
     real_witness = None
-    if target is ReplayTarget.WITNESS:
-        k, tau = witness.k, witness.tau
-    else:
+    if target is ReplayTarget.REAL_BOX:
         dk, da, _ = real_box_worst(plant, period, kp, ki)
         k, tau = physical_values(plant, period, dk, da)
         real_witness = real_destabiliser(plant, period, kp, ki, dk, da)
+    else:
+        k, tau = witness.k, witness.tau
+    interpolant, filt, distance = (_complex_part(plant, period, witness) if target is ReplayTarget.WITNESS
+                                   else (None, None, None))
     real = realise(scenario, k, tau, seed=seed, candidates=candidates)
     nominal_values = {p: float(q.nominal) for p, q in scenario.parameters().items()}
     n = round(0.5 * (plant.delay_lo + plant.delay_hi) / period)
 
-    def run(values, gains):
-        return simulate_metrics(scenario, values, *gains, manoeuvre, seed=seed)
+    def run(values, gains, f=None):
+        return simulate_metrics(scenario, values, *gains, manoeuvre, seed=seed, heading_filter=f)
 
     result = dict(witness=witness, real_witness=real_witness, realisation=real, manoeuvre=manoeuvre, target=target,
-                  nominal=run(nominal_values, (kp, ki)), worst=run(real.values, (kp, ki)),
+                  nominal=run(nominal_values, (kp, ki)), worst=run(real.values, (kp, ki), filt),
                   linear_radius_nominal=linear_radius(plant.k.nominal, plant.tau.nominal, n, period, kp, ki),
-                  linear_radius_replayed=linear_radius(real.achieved_k, real.achieved_tau, n, period, kp, ki),
-                  complex_replayed=False, reference_gains=reference,
+                  linear_radius_replayed=linear_radius(real.achieved_k, real.achieved_tau, n, period, kp, ki, filt),
+                  complex_replayed=filt is not None, interpolant=interpolant, heading_filter=filt,
+                  model_pole_distance=distance, reference_gains=reference,
                   reference_nominal=None if reference is None else run(nominal_values, reference),
-                  reference_worst=None if reference is None else run(real.values, reference))
-    return ReplayResult(summary=_summary(result, LATENCY_PATH in scenario.parameters()), **result)
+                  reference_worst=None if reference is None else run(real.values, reference, filt))
+    return ReplayResult(summary=_summary(result), **result)
 
 
-def _summary(r: dict, replayable: bool) -> str:
+def _complex_part(plant, period: float, witness: Witness):
+    """(Δ_c interpolant, F = 1 + W_d Δ_c, pole distance): the LFT loop with the witness's real part
+    and the dynamic Δ_c, closed by the PI, must have a pole at e^{jω*T} (checked, returned)."""
+    from robust_pi.tuning.loop import adapt_uncertain_plant, close_upper
+    from robust_pi.tuning.replay_complex import (all_pass_interpolant, perturbed_loop_poles, unit_circle_distance,
+                                                 witness_filter)
+
+    interpolant = all_pass_interpolant(witness.delta_c, witness.frequency, period)
+    filt = witness_filter(plant.discrete(period).weight, interpolant)
+    loop = adapt_uncertain_plant(plant, period)
+    real = close_upper(loop.lft, np.diag([witness.delta_k, witness.delta_pole, witness.delta_pole, 0.0]))
+    poles = perturbed_loop_poles(real, filt, witness.kp, witness.ki, period)
+    return interpolant, filt, unit_circle_distance(poles, witness.frequency, period)
+
+
+def _summary(r: dict) -> str:
     w, p, a, b = r["witness"], r["realisation"], r["nominal"], r["worst"]
     factor = 1.0 + w.weight_gain
     lines = [
@@ -370,18 +417,29 @@ def _summary(r: dict, replayable: bool) -> str:
         f"Witness (det(I - M Delta) = 0, |Delta| = {1 / w.mu_lower:.3g}): delta_k = {w.delta_k:+.3f} -> k = {w.k:.4f}; "
         f"delta_pole = {w.delta_pole:+.3f} -> tau = {1e3 * w.tau:.2f} ms; complex block: factor 1 + W_d delta_c = "
         f"{abs(factor):.3f} at {math.degrees(np.angle(factor)):+.1f} deg.",
-        ("Replayed: the witness's real part (k*, tau*)." if r["target"] is ReplayTarget.WITNESS else
-         "Replayed: NOT the witness but the real-parameter worst plant of the identified box (largest linear "
-         "spectral radius with Delta_c = 0); the witness above only certifies the failure." + _real_line(r)),
+        {ReplayTarget.WITNESS: "Replayed: the full witness, (k*, tau*) as slip-plant parameters and Delta_c through "
+                               "the firmware's heading filter F = 1 + W_d Delta_c.",
+         ReplayTarget.WITNESS_REAL: "Replayed: the witness's real part (k*, tau*) only (Delta_c = 0): weaker than the "
+                                    "witness.",
+         ReplayTarget.REAL_BOX: "Replayed: NOT the witness but the real-parameter worst plant of the identified box "
+                                "(largest linear spectral radius with Delta_c = 0); the witness above only certifies "
+                                "the failure." + _real_line(r)}[r["target"]],
         f"Realisation: slip-plant set with k = {p.achieved_k:.4f} (target {p.target_k:.4f}), tau = "
         f"{1e3 * p.achieved_tau:.2f} ms (target {1e3 * p.target_tau:.2f} ms), fitted delay {1e3 * p.achieved_delay:.2f} ms, "
         f"fit residual {p.residual:.3f}; changed from nominal: {', '.join(p.changed)}.",
-        ("Complex block replayed." if r["complex_replayed"] else
-         "Complex block NOT replayed: " + ("no realisation implemented for it." if replayable else
-                                           "the scenario fixes sensors.yaw_latency (a setting, no range), so only "
-                                           "the real part is replayed; the replay is weaker than the witness.")),
-        f"Linear loop (no Delta_c) spectral radius: nominal {r['linear_radius_nominal']:.4f}, replayed "
-        f"{r['linear_radius_replayed']:.4f}.",
+    ]
+    if r["complex_replayed"]:
+        i = r["interpolant"]
+        form = "constant" if i.pole is None else f"{i.gain:+.4f} (1 - a z)/(z - a), a = {i.pole:.6f}"
+        lines.append(f"Complex block replayed: Delta_c(z) = {form}, |Delta_c|_inf = {i.hinf_norm:.4f}; F = 1 + W_d "
+                     f"Delta_c of order {r['heading_filter'].order} on the yaw-rate correction. Linear model check: "
+                     f"the LFT loop with (delta_k*, delta_pole*) and this F has a pole at distance "
+                     f"{r['model_pole_distance']:.1e} from e^(j w* T).")
+    else:
+        lines.append("Complex block NOT replayed (Delta_c = 0).")
+    lines += [
+        f"Linear loop spectral radius: nominal {r['linear_radius_nominal']:.4f}, replayed "
+        f"{r['linear_radius_replayed']:.4f}" + (" (achieved (k, tau), times F)." if r["complex_replayed"] else "."),
         f"{r['manoeuvre']} (same seed): nominal peak {a.peak_heading_deg:.2f} deg, settling {a.settling_time_s:.3f} s, "
         f"IAE {a.iae_deg_s:.3f} deg s, unstable {a.unstable}; replayed worst case peak {b.peak_heading_deg:.2f} deg, "
         f"settling {b.settling_time_s:.3f} s, IAE {b.iae_deg_s:.3f} deg s, unstable {b.unstable}.",
@@ -389,8 +447,9 @@ def _summary(r: dict, replayable: bool) -> str:
     if r["reference_gains"] is not None:
         c, d = r["reference_nominal"], r["reference_worst"]
         lines.append(f"Reference PI Kp = {r['reference_gains'][0]:g}, Ki = {r['reference_gains'][1]:g} on the same two "
-                     f"sets: IAE {c.iae_deg_s:.3f} -> {d.iae_deg_s:.3f} deg s (x{d.iae_deg_s / c.iae_deg_s:.2f}); PI under "
-                     f"test x{b.iae_deg_s / a.iae_deg_s:.2f}. The reference's ratio is what the parameter change alone does.")
+                     f"sets{' (and F)' if r['complex_replayed'] else ''}: IAE {c.iae_deg_s:.3f} -> {d.iae_deg_s:.3f} "
+                     f"deg s (x{d.iae_deg_s / c.iae_deg_s:.2f}); PI under test x{b.iae_deg_s / a.iae_deg_s:.2f}. The "
+                     f"reference's ratio is what the perturbation alone does.")
     return "\n".join(lines)
 
 

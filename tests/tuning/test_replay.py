@@ -68,28 +68,45 @@ def _check_witness(scenario, w):
 def test_non_robust_pi_worst_case_degrades_the_nonlinear_split_friction_launch():
     scenario = load_scenario(default_scenario_path())
     run = dict(manoeuvre="split-friction-launch", seed=0, reference=REFERENCE)
-    witness = replay_worst_case(scenario, KP, KI, target=ReplayTarget.WITNESS, **run)
+    full = replay_worst_case(scenario, KP, KI, target=ReplayTarget.WITNESS, **run)
+    real_only = replay_worst_case(scenario, KP, KI, target=ReplayTarget.WITNESS_REAL, **run)
     box = replay_worst_case(scenario, KP, KI, target=ReplayTarget.REAL_BOX, **run)
-    w = witness.witness
+    w = full.witness
     assert w.mu_lower > 1.0                    # certified as failing: a destabilising Δ inside the set
     _check_witness(scenario, w)
     with pytest.raises(BadInputError):        # the reference is robust: nothing inside the set to replay
         replay_worst_case(scenario, *REFERENCE, **run)
-    for r in (witness, box):
-        assert not r.complex_replayed and "NOT replayed" in r.summary
+    for r in (full, real_only, box):
         assert not r.nominal.unstable and not r.reference_nominal.unstable
-    # the witness's real part is realised closely (k by the gyro-scale trim, tau by the search) but,
-    # without its complex part, it leaves the linear loop stable: it alone cannot show the failure
-    real = witness.realisation
+    for r in (real_only, box):
+        assert not r.complex_replayed and r.heading_filter is None and "NOT replayed" in r.summary
+    # the full witness: Δ_c(z) interpolates δ_c* with its own norm, and with the witness's real part the
+    # LFT loop closed by the PI has a pole on the unit circle at ω* (to rounding)
+    i = full.interpolant
+    assert full.complex_replayed and "Complex block replayed" in full.summary
+    assert abs(i.response([w.frequency])[0] - w.delta_c) < 1e-12 and i.hinf_norm == pytest.approx(abs(w.delta_c))
+    assert full.model_pole_distance < 1e-9
+    # the real part is realised closely (k by the gyro-scale trim, tau by the search) ...
+    real = full.realisation
     assert abs(real.achieved_k / real.target_k - 1.0) < 0.01
     assert abs(math.log(real.achieved_tau / real.target_tau)) < 0.15
-    assert witness.linear_radius_replayed < 1.0
+    # ... so the replayed linear loop is as marginal as the witness (rho = 1 at the targets), while the
+    # real part alone leaves it stable
+    assert abs(full.linear_radius_replayed - 1.0) < 0.01
+    assert real_only.linear_radius_replayed < 1.0
+    # nonlinear launch: the full witness makes it oscillate beyond the 0.5 deg settling band for the
+    # whole run, far beyond what the same perturbation does to the robust reference PI; the real part
+    # alone does not (measured 2026-12-15: IAE x14.8 vs x0.35, peak 0.41 -> 4.6 deg; real part x1.06)
+    assert full.worst.settling_time_s >= 0.95 * scenario.manoeuvre("split-friction-launch").duration
+    assert full.iae_ratio > 5.0 * full.reference_iae_ratio and full.iae_ratio > 5.0
+    assert full.worst.peak_heading_deg > 3.0 * full.nominal.peak_heading_deg
+    assert real_only.iae_ratio < 2.0
     # the real-parameter worst plant of the box: linearly unstable even as (approximately) realised,
     # and a degradation far beyond what the same parameter change does to the robust reference PI
     assert box.linear_radius_nominal < 1.0 < box.linear_radius_replayed
     assert box.iae_ratio > 5.0 * box.reference_iae_ratio
     assert box.worst.peak_heading_deg > 3.0 * box.nominal.peak_heading_deg
-    assert box.realisation.achieved_tau > 2.0 * witness.realisation.achieved_tau
+    assert box.realisation.achieved_tau > 2.0 * real_only.realisation.achieved_tau
     # ... and on its ray a real Δ inside the set (t < 1, Δ_c = 0) puts a loop pole on the unit circle
     v = box.real_witness
     assert v is not None and 0.0 < v.scale < 1.0
