@@ -1,38 +1,85 @@
-"""The study's baseline: full-order μ-synthesis by D-K iteration (python-control ``hinfsyn``).
+"""The study's baseline: full-order μ-synthesis by classical D-K iteration.
 
-The discrete generalised plant G (robust-performance channels, ``genplant``) is mapped to the
-w-plane by the inverse bilinear transform z = (α + s)/(α − s), α = 2/T (exact: the map is a
-bijection of the unit circle onto the jω axis, so H∞ norms and μ peaks are kept). For the K step
-python-control's ``hinfsyn`` (SLICOT SB10AD) needs no poles on the imaginary axis, but the
-heading plant has an integrator (z = 1 ↦ s = 0): the state matrix is shifted by −ε
-(ε = ``epsilon``, 1e-3 as in math.md; 1e-4 gave an unstable loop there), the controller is
-designed for the shifted plant, mapped back by Tustin, and then **re-verified on the true,
-unshifted discrete plant**: closed-loop stability by eigenvalues, μ by ``dg_step`` on the grid.
-The D step uses constant (0th-order) scalings per block taken at the μ peak — the simplest
-stable minimum-phase fit; higher-order D fits (which would lower the peak further) are not done
-here, so this baseline is conservative and the result says so. Real blocks are treated as
-complex in the D step (classical D-K).
+1. **w-plane.** The discrete generalised plant G (robust-performance channels, ``genplant``) is
+   mapped by z = (α + s)/(α − s), α = 2/T (``w_plane``; exact: the unit circle maps onto the jν
+   axis, ν = α tan(ωT/2), so H∞ norms and μ peaks are kept).
+2. **Integrator, explicitly.** The heading plant integrates (z = 1 ↦ s = 0). SB10FD (Glover–Doyle
+   formulas) needs the rank conditions [A − jνI, B₂; C₁, D₁₂] full column rank and
+   [A − jνI, B₁; C₂, D₂₁] full row rank for all ν, not an A free of imaginary-axis poles: the
+   integrator is controllable from u, driven by the slip d and seen by z_p = W_p y, so both hold at
+   ν = 0 and the plant is used **unshifted** (ε = 0, the default). Only if SB10FD admits no γ is
+   the w-plane state matrix shifted, A − εI, for ε in ``FALLBACK_SHIFTS`` (math.md: 1e-3 worked
+   with SB10AD, 1e-4 did not); the ε used is in the result. Every controller is **re-verified on
+   the true, unshifted discrete plant**; nothing of a shifted design is reported. (With the old
+   ε = 1e-3 the first K step's verified μ was 2.20, unshifted 1.78: the shift costs low-frequency
+   performance, W_p(0) = 1000.)
+3. **K step** (``dk_hinf``): γ-suboptimal H∞ synthesis of the D-scaled shifted plant by our own
+   bounded bisection on γ over SLICOT SB10FD (python-control ``hinfsyn``/SB10AD hung on the scaled
+   plant), mapped back by Tustin (the inverse of step 1).
+4. **Verification**: closed-loop stability by eigenvalues (spectral radius < 1) and the **mixed**
+   μ upper bound (real blocks real, D-G scalings, ``dg_step`` with 3 Dinkelbach passes — the same
+   evaluation ``pipeline.grid_mu`` gives the structured PI) on the same frequency grid.
+5. **D step** (``dk_scale``, ``dk_fit``): per-frequency diagonal complex D of the verified closed
+   loop, fitted per channel by stable minimum-phase F(s) of order 0..2 (log-magnitude fit),
+   absorbed as diag(F) P diag(F)⁻¹. Classical D-K: no G is fitted (the real blocks are complex in
+   the D and K steps; only the verification treats them as real).
+6. Iterate until the verified μ stops decreasing (relative decrease < ``stall``) or ``iterations``;
+   keep the best verified controller; optionally reduce it by balanced truncation (re-verified,
+   kept only if its μ is within 1 % of the full controller's).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import enum
+import sys
+import time
+from dataclasses import dataclass, field
 
 import control
 import numpy as np
 
-from robust_pi.tuning.dg_step import LevelLmi, dg_step
+from robust_pi.errors import NumericalFailure
+from robust_pi.tuning.dg_step import dg_step, level_lmi
+from robust_pi.tuning.dk_hinf import HinfOptions, hinf_bisection
+from robust_pi.tuning.dk_scale import channels_of, d_data, fit_scalings, scaled_plant
 from robust_pi.tuning.freqdata import design_grid
 from robust_pi.tuning.genplant import GeneralisedPlant, lower_lft
 
 
+FALLBACK_SHIFTS = (1e-6, 1e-4, 1e-3)
+
+
+class DkStatus(enum.Enum):
+    STALLED = "mu stopped decreasing"
+    MAX_ITERATIONS = "iteration limit reached"
+    NO_STABLE_CONTROLLER = "no controller stabilised the true discrete plant"
+
+
+@dataclass(frozen=True, kw_only=True)
+class DkOptions:
+    iterations: int = 6
+    epsilon: float = 0.0
+    fit_order: int = 2
+    fit_tolerance: float = 0.05
+    stall: float = 1e-3
+    reduce: bool = True
+    hinf: HinfOptions = field(default_factory=HinfOptions)
+    progress: bool = False
+
+
 @dataclass(frozen=True, kw_only=True)
 class FullOrderResult:
-    mu_peak: float
-    order: int
+    mu_peak: float                       # verified mixed μ upper bound (grid) of the kept controller
+    order: int                           # order of the kept controller
+    full_order: int                      # order of the best D-K controller before reduction
+    reduced: tuple[int, float] | None    # (order, verified μ) of the balanced truncation tried, if any
     iterations: int
     epsilon: float
-    history: tuple[float, ...]
+    history: tuple[float, ...]           # verified μ of each iteration's controller (inf: unstable)
+    gammas: tuple[float, ...]            # H∞ norm of each K step's scaled, shifted closed loop
+    fit_orders: tuple[tuple[int, ...], ...]   # D fit order per channel used by each K step
+    status: DkStatus
+    seconds: float
     note: str
 
 
@@ -45,51 +92,137 @@ def w_plane(sys: control.StateSpace, period: float) -> tuple[np.ndarray, ...]:
     return a * X @ (A - np.eye(A.shape[0])), r * X @ B, r * C @ X, D - C @ X @ B
 
 
-def full_order_dk(gp: GeneralisedPlant, omega: np.ndarray, *, iterations: int = 3, epsilon: float = 1e-3) -> FullOrderResult:
-    """D-K iteration as in the module docstring; returns the best verified μ peak and its order."""
-    structure = gp.blocks(performance=True)
-    complex_structure = LevelLmi(structure).relaxed.structure if structure.has_real else structure
-    lmi = LevelLmi(complex_structure)
-    rows, cols = structure.row_slices(), structure.col_slices()
-    d = np.ones(len(structure.blocks))
-    best, history = None, []
-    for _ in range(iterations):
-        K = _k_step(gp, d, rows, cols, epsilon)
-        mu, scal, peak = _verify(gp, K, omega, lmi)
+def w_frequency(omega: np.ndarray, period: float) -> np.ndarray:
+    """ν = (2/T) tan(ωT/2): the w-plane frequency of the discrete frequency ω (rad/s)."""
+    return (2.0 / period) * np.tan(0.5 * np.asarray(omega, dtype=float) * period)
+
+
+def full_order_dk(gp: GeneralisedPlant, omega: np.ndarray, *, iterations: int | None = None,
+                  epsilon: float | None = None, options: DkOptions = DkOptions()) -> FullOrderResult:
+    """D-K iteration as in the module docstring; the best verified result."""
+    return full_order_dk_controller(gp, omega, iterations=iterations, epsilon=epsilon, options=options)[0]
+
+
+def full_order_controller(problem, *, options: DkOptions = DkOptions()):
+    """(FullOrderResult, A, B, C, D) for a ``pipeline.TuneProblem``: the kept discrete controller
+    (dt = control period) from the heading error e to the PI's ``value`` (yaw-rate correction
+    = −value, as the firmware PI of COMMON.md and ``genplant.pi_controller``)."""
+    result, K = full_order_dk_controller(problem.gp, problem.omega, options=options)
+    if K is None:
+        return result, None, None, None, None
+    return result, np.asarray(K.A), np.asarray(K.B), -np.asarray(K.C), -np.asarray(K.D)
+
+
+def full_order_dk_controller(gp: GeneralisedPlant, omega: np.ndarray, *, iterations: int | None = None,
+                             epsilon: float | None = None, options: DkOptions = DkOptions()):
+    """(FullOrderResult, K): K the kept discrete controller u = K e (u = −value), or None."""
+    began = time.perf_counter()
+    n_it = options.iterations if iterations is None else iterations
+    eps = options.epsilon if epsilon is None else epsilon
+    T = gp.period
+    Aw, Bw, Cw, Dw = w_plane(gp.system, T)
+    shifted = lambda e: control.ss(Aw - e * np.eye(Aw.shape[0]), Bw, Cw, Dw)  # noqa: E731
+    channels = channels_of(gp.blocks(performance=True))
+    mixed = level_lmi(gp.blocks(performance=True))
+    nu = w_frequency(omega, T)
+    fits, best, history, gammas, orders, status = None, None, [], [], [], DkStatus.MAX_ITERATIONS
+    for it in range(n_it):
+        h, eps = _k_step(shifted, fits, channels, eps, options)
+        K = control.c2d(h.controller, T, method="tustin")
+        mu, Ms = verify(gp, K, omega, mixed)
         history.append(mu)
-        if np.isfinite(mu) and (best is None or mu < best[0]):
-            best = (mu, K.nstates)
-        if not np.isfinite(mu):
+        gammas.append(h.gamma)
+        orders.append(tuple(f.order for f in fits) if fits else ())
+        _say(options, f"D-K {it + 1}: gamma {h.gamma:.4g}, order {K.nstates}, verified mu {mu:.4g}")
+        improved = np.isfinite(mu) and (best is None or mu < best[0])
+        if improved:
+            previous = best[0] if best else np.inf
+            best = (mu, K, Ms)
+            if previous < np.inf and mu > previous * (1.0 - options.stall):
+                status = DkStatus.STALLED
+                break
+        elif best is not None:
+            status = DkStatus.STALLED
             break
-        dr = np.real(np.diag(scal.d_right[peak]))
-        d = np.array([dr[c].mean() for c in cols])
-        d = d / d[-1]
-    note = (f"integrator shifted by -{epsilon:g} in the w-plane for hinfsyn; every controller re-verified on the "
-            "unshifted discrete plant; constant D per block (0th-order fit)")
-    return FullOrderResult(mu_peak=float("inf") if best is None else best[0], order=-1 if best is None else best[1],
-                           iterations=len(history), epsilon=epsilon, history=tuple(history), note=note)
+        if best is None:                 # nothing stable yet: scale from this loop only if it is stable
+            status = DkStatus.NO_STABLE_CONTROLLER
+            break
+        data = d_data(best[2], channels)
+        fits = fit_scalings(nu, data, best[2], channels, max_order=options.fit_order, tolerance=options.fit_tolerance)
+    if best is None:
+        return _result(np.inf, -1, -1, None, history, gammas, orders, status, eps, began), None
+    mu, K, reduced = best[0], best[1], None
+    full = K.nstates
+    if options.reduce:
+        Kr, mu_r = _reduce(gp, K, omega, mixed, T)
+        if Kr is not None:
+            reduced = (Kr.nstates, mu_r)
+            _say(options, f"balanced truncation to order {Kr.nstates}: verified mu {mu_r:.4g}")
+            if mu_r <= 1.01 * mu:
+                K, mu = Kr, mu_r
+    return _result(mu, K.nstates, full, reduced, history, gammas, orders, status, eps, began), K
 
 
-def _k_step(gp, d, rows, cols, epsilon) -> control.StateSpace:
-    sys = gp.system
-    n_w, n_z = sys.ninputs - 1, sys.noutputs - 1
-    left = np.concatenate([np.full(r.stop - r.start, np.sqrt(dv)) for r, dv in zip(rows, d)] + [np.ones(1)])
-    right = np.concatenate([np.full(c.stop - c.start, 1.0 / np.sqrt(dv)) for c, dv in zip(cols, d)] + [np.ones(1)])
-    A, B, C, D = w_plane(sys, gp.period)
-    B, C, D = B * right[None, :], left[:, None] * C, left[:, None] * D * right[None, :]
-    P = control.ss(A - epsilon * np.eye(A.shape[0]), B, C, D)
-    K, _, _, _ = control.hinfsyn(P, 1, 1)
-    return control.c2d(K, gp.period, method="tustin")
+def _k_step(shifted, fits, channels, eps, options):
+    """hinf_bisection of the (scaled) plant shifted by ε; larger shifts only if none is admissible."""
+    for e in (eps,) + tuple(f for f in FALLBACK_SHIFTS if f > eps):
+        P = shifted(e)
+        try:
+            return hinf_bisection(P if fits is None else scaled_plant(P, fits, channels), options=options.hinf), e
+        except NumericalFailure:
+            if e == max((eps,) + FALLBACK_SHIFTS):
+                raise
+    raise AssertionError("unreachable")
 
 
-def _verify(gp, K, omega, lmi):
+def verify(gp: GeneralisedPlant, K: control.StateSpace, omega: np.ndarray, lmi=None):
+    """(μ peak, M on the grid) of F_l(G, K) on the true discrete plant; (inf, None) if unstable."""
     cl = lower_lft(gp.system, K, n_meas=1, n_ctrl=1)
     if np.max(np.abs(np.linalg.eigvals(cl.A))) >= 1.0:
-        return float("inf"), None, None
-    z = np.exp(1j * omega * gp.period)
-    Ms = np.stack([cl(zk) for zk in z])
-    scal = dg_step(Ms, lmi)
-    return float(np.max(scal.upper)), scal, int(np.argmax(scal.upper))
+        return float("inf"), None
+    A, B, C, D = (np.asarray(x, dtype=float) for x in (cl.A, cl.B, cl.C, cl.D))
+    z = np.exp(1j * np.asarray(omega) * gp.period)
+    Ms = np.stack([C @ np.linalg.solve(zk * np.eye(A.shape[0]) - A, B) + D for zk in z])
+    lmi = level_lmi(gp.blocks(performance=True)) if lmi is None else lmi
+    return float(np.max(dg_step(Ms, lmi, passes=3).upper)), Ms
+
+
+def _reduce(gp, K, omega, lmi, T):
+    """Balanced truncation of the w-plane controller (Tustin preserves Hankel singular values):
+    the smallest order whose tail bound 2 Σ σ_i is ≤ 1e-3 σ_1, re-verified on the true plant."""
+    Kc = control.ss(*_tustin_inverse(K, T))
+    if np.max(np.linalg.eigvals(Kc.A).real) >= 0.0:
+        return None, None
+    hsv = control.hsvd(Kc)
+    tail = 2.0 * np.cumsum(hsv[::-1])[::-1]
+    r = next((i for i in range(1, hsv.size) if tail[i] <= 1e-3 * hsv[0]), hsv.size)
+    if r >= hsv.size:
+        return None, None
+    Kr = control.c2d(control.balred(Kc, r, method="truncate"), T, method="tustin")
+    mu, _ = verify(gp, Kr, omega, lmi)
+    return Kr, mu
+
+
+def _tustin_inverse(K, T):
+    """The w-plane controller of a discrete K (the map of ``w_plane``)."""
+    return w_plane(K, T)
+
+
+def _result(mu, order, full, reduced, history, gammas, orders, status, eps, began) -> FullOrderResult:
+    how = ("kept exactly in the w-plane (no shift: SB10FD's rank conditions hold at s = 0)" if eps == 0 else
+           f"shifted by -{eps:g} in the w-plane for the K step (SB10FD admitted no gamma with less)")
+    note = (f"full-order classical D-K: plant integrator {how}; K step SB10FD with our own bounded gamma "
+            "bisection; every controller re-verified on the unshifted discrete "
+            "plant (eigenvalues; mixed mu, real blocks real, on the design grid); D step: diagonal complex D per "
+            "channel fitted by stable minimum-phase transfer functions of order <= 2 in the w-plane, no G fitted")
+    return FullOrderResult(mu_peak=float(mu), order=int(order), full_order=int(full), reduced=reduced,
+                           iterations=len(history), epsilon=eps, history=tuple(history), gammas=tuple(gammas),
+                           fit_orders=tuple(orders), status=status, seconds=time.perf_counter() - began, note=note)
+
+
+def _say(options: DkOptions, text: str) -> None:
+    if options.progress:
+        print(text, file=sys.stderr, flush=True)
 
 
 def default_grid(gp: GeneralisedPlant, lo: float, hi: float, points: int) -> np.ndarray:
