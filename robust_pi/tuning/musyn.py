@@ -5,13 +5,13 @@ is β_k(θ) = sqrt λ_max(M_k* D_L M_k + j(G M_k − M_k* G*), D_R) with
 M_k = M(e^{jω_k T}; θ) (Fan, Tits & Doyle 1991; ``dg_step.scaled_bound``). D-K iteration (math.md
 "Structured μ-synthesis"; MATLAB musyn with tunable blocks does the same):
 
-* D/G step: for fixed θ, at each ω_k, the convex LMI of ``dg_step`` (cvxpy + Clarabel) at a
-  per-frequency level refined by Dinkelbach passes, warm-started from the frozen scalings. The
-  first D step (from Osborne scalings) takes 2 passes; later ones ``later_passes`` (default 1):
-  the warm start's level is already near the optimum for the nearby θ, and the next D-K
-  iteration continues the refinement. Measured on the default scenario (2026-12-15): 1 later
-  pass halves the D-K time and gave a lower peak (0.9406 vs 0.9432 with 2) -- a measurement for
-  this plant, not a guarantee; the bound reported is always the verified one;
+* D/G step: for fixed θ, at each ω_k, the D-G scalings minimising the bound, warm-started from
+  the previous iterate's. ``d_step="fast"`` (default): batched BFGS on the smoothed generalised
+  eigenvalue (``fast_dstep``, no conic solver; the first step from Osborne scalings with three
+  temperatures, later ones warm with ``later_temperatures``). ``d_step="lmi"``: the convex LMI
+  of ``dg_step`` (cvxpy + Clarabel) at a per-frequency level refined by Dinkelbach passes (2 in
+  the first step, ``later_passes`` after). Either way the bound reported is the verified one
+  (generalised-eigenvalue check of the returned scalings);
 * K step: for frozen scalings, minimise max_k β_k(θ) over θ = log(Kp, Ki) inside the
   formulation's box, subject to nominal and corner closed-loop stability (``k_step``).
 
@@ -27,12 +27,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import Enum
-from typing import Callable
+from typing import Callable, Literal
 
 import numpy as np
 
 from robust_pi.errors import NumericalFailure
 from robust_pi.tuning.dg_step import GridScalings, dg_step, level_lmi
+from robust_pi.tuning.fast_dstep import TEMPERATURES, fast_dg_step
 from robust_pi.tuning.freqdata import FrequencyData, closed_loop_response, frequency_data
 from robust_pi.tuning.genplant import GeneralisedPlant
 from robust_pi.tuning.k_step import k_step
@@ -49,7 +50,9 @@ class MusynOptions:
     seed: int = 0
     tolerance: float = 1e-3
     dk_iterations: int = 4
-    later_passes: int = 1       # Dinkelbach passes of the D steps after the first (module docstring)
+    d_step: Literal["fast", "lmi"] = "fast"     # D/G step optimiser (module docstring)
+    later_passes: int = 1       # "lmi": Dinkelbach passes of the D steps after the first
+    later_temperatures: tuple[float, ...] = (1e-3, 1e-4)   # "fast": smoothing of the warm D steps
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -69,14 +72,19 @@ def structured_musyn(gp: GeneralisedPlant, omega: np.ndarray, kp_range, ki_range
                      starts: list[tuple[float, float]], stable: Callable[[float, float], bool],
                      options: MusynOptions) -> MusynResult:
     """Minimise the peak robust-performance μ upper bound over (Kp, Ki); module docstring."""
-    lmi = level_lmi(gp.blocks(performance=True))
+    structure = gp.blocks(performance=True)
+    lmi = level_lmi(structure) if options.d_step == "lmi" else None
     fd = frequency_data(gp.system, np.asarray(omega, dtype=float), gp.period)
     points = _starts(starts, kp_range, ki_range, stable, options)
     theta = points[0]
     history, status, warm = [], MusynStatus.ITERATION_LIMIT, None
     best = first = None
     for it in range(options.dk_iterations):
-        scal = dg_step(closed_loop_response(fd, *theta), lmi, warm, passes=2 if it == 0 else options.later_passes)
+        Ms = closed_loop_response(fd, *theta)
+        if lmi is not None:
+            scal = dg_step(Ms, lmi, warm, passes=2 if it == 0 else options.later_passes)
+        else:
+            scal = fast_dg_step(Ms, structure, warm, temperatures=TEMPERATURES if it == 0 else options.later_temperatures)
         first = scal if first is None else first
         peak = float(np.max(scal.upper))
         history.append(peak)

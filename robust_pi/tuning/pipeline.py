@@ -97,20 +97,27 @@ def design(problem: TuneProblem, *, seed: int) -> Design:
 
 
 def grid_mu(problem: TuneProblem, kp: float, ki: float, *, performance: bool = True,
-            after=None) -> np.ndarray:
-    """Upper bounds of μ on the design grid for given gains (a fresh D/G step, 3 Dinkelbach passes).
+            after=None, method: str = "fast") -> np.ndarray:
+    """Upper bounds of μ on the design grid for given gains (a fresh D/G step).
 
-    ``after``: the scalings of an earlier 2-pass ``dg_step`` on the same matrices (e.g. the first
-    D-K step at the baseline, ``MusynResult.first``); then only the third pass is run. Each
-    frequency's passes are independent and deterministic, so the bounds are the same numbers.
+    ``method="fast"`` (default): ``fast_dstep.fast_dg_step`` (batched BFGS, no conic solver) from
+    Osborne scalings, or from ``after`` (the scalings of an earlier D step on nearby matrices, e.g.
+    ``MusynResult.first``), whichever proves the lower bound per frequency. ``method="lmi"``: the
+    cvxpy/Clarabel LMI of ``dg_step`` with 3 Dinkelbach passes (``after``: the scalings of an earlier
+    2-pass ``dg_step`` on the same matrices; then only the third pass is run, same numbers).
+    Either way each bound is the generalised-eigenvalue check of the returned scalings.
     """
     from robust_pi.tuning.dg_step import dg_step, level_lmi
+    from robust_pi.tuning.fast_dstep import fast_dg_step
 
     fd = frequency_data(problem.gp.system, problem.omega, problem.gp.period)
     Ms = closed_loop_response(fd, kp, ki)
     nz, nw = problem.gp.n_zd, problem.gp.n_wd
     Ms = Ms if performance else Ms[:, :nz, :nw]
-    lmi = level_lmi(problem.gp.blocks(performance))
+    structure = problem.gp.blocks(performance)
+    if method == "fast":
+        return fast_dg_step(Ms, structure, after if performance else None).upper
+    lmi = level_lmi(structure)
     return dg_step(Ms, lmi, passes=3).upper if after is None else dg_step(Ms, lmi, after, passes=1).upper
 
 

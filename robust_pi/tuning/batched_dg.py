@@ -1,0 +1,153 @@
+"""The smoothed mixed D-G bound of many matrices at once, with its gradient (no conic solver).
+
+For D ≻ 0 commuting with the structure and Hermitian G on the real blocks, β(D, G)² = λ_max of
+the Hermitian-definite pencil (A, D_R), A = M* D_L M + j(G M − M* G*) (Fan, Tits & Doyle, IEEE TAC
+36(1), 1991): any (D, G) prove μ(M) ≤ β, so whatever an optimiser returns is a valid bound once
+re-checked (``dg_step.scaled_bound``). λ_max is replaced by the log-sum-exp f_t = t log Σ_k
+exp(λ_k/t) ≥ λ_max, f_t − λ_max ≤ t log m (Nesterov, Math. Program. 103, 2005), whose gradient is
+df = Σ_k w_k x_k* (dA − λ_k dD_R) x_k (w = softmax(λ/t), X D_R-orthonormal eigenvectors, Y = M X):
+per block, dD_i ↦ S_i = Y_i W Y_i* − X_i W Λ X_i* (Y_i the block's rows, X_i its columns) and
+dG_i ↦ h_i = j(P_i − P_i*), P_i = Y_i W X_i*. The same formulas as robust_pi.mu.fast_dg (one
+matrix at a time there); here every row of a parameter array is one frequency's problem, so
+one numpy call evaluates the whole design grid.
+
+Parameters per block: D_i = exp(2a_i) for 1×1 scalars and full blocks, D_i = F_i* F_i (F_i complex
+k×k, 2k² reals) for k×k repeated scalars; G_i real for a 1×1 real block, Hermitian k×k (k²
+reals: diagonal, Re and Im of the strict upper triangle) for a k×k one. Gradients: ∂/∂a_i =
+2 d_i tr S_i, ∂/∂F_i = 2 F_i S_i (real and imaginary parts), ∂/∂G_i from h_i.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from robust_pi.mu.blocks import BlockStructure
+
+
+#: Largest condition number of a k×k factor F_i (cond D_i ≤ MAX_CONDITION²) accepted by the objective:
+#: near-singular D_R makes the pencil's computed eigenvalues meaningless (seen: a spurious value below
+#: the μ lower bound), so such rows evaluate to +∞ and the line search backtracks.
+MAX_CONDITION = 1e7
+
+
+class BatchedDG:
+    """Packing of per-frequency (D, G) into rows of a real array, and the batched objective."""
+
+    def __init__(self, structure: BlockStructure):
+        self.structure = structure
+        self.n, self.m = structure.matrix_shape
+        self.parts = []                            # (k, real, rows slice, cols slice, d offset, g offset)
+        pos = 0
+        for b, rs, cs in zip(structure.blocks, structure.row_slices(), structure.col_slices()):
+            k = b.rows if b.is_scalar else 1
+            self.parts.append([k, b.kind == "real", rs, cs, pos, None])
+            pos += 1 if k == 1 else 2 * k * k
+        for part in self.parts:
+            if part[1]:
+                part[5] = pos
+                pos += part[0] ** 2
+        self.size = pos
+
+    def start(self, g_blocks: list[np.ndarray | None]) -> np.ndarray:
+        """Rows with D = I and the given G blocks ((N, k, k) Hermitian, None off real blocks)."""
+        N = next(g.shape[0] for g in g_blocks if g is not None) if any(g is not None for g in g_blocks) else 1
+        X = np.zeros((N, self.size))
+        for (k, real, rs, cs, d_off, g_off), g in zip(self.parts, g_blocks):
+            if k > 1:
+                X[:, d_off:d_off + k * k] = np.eye(k).ravel()
+            if real and g is not None:
+                X[:, g_off:g_off + k * k] = _pack_hermitian(g)
+        return X
+
+    def scalings(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(D_L, D_R, G) of every row."""
+        dl, finv, g, factors, _ = self._assemble(X)
+        dr = np.zeros((X.shape[0], self.m, self.m), dtype=complex)
+        for (k, real, rs, cs, d_off, g_off), f in zip(self.parts, factors):
+            dr[:, cs, cs] = np.conj(np.swapaxes(f, 1, 2)) @ f if k > 1 else (f**2)[:, None, None] * np.eye(cs.stop - cs.start)
+        return dl, dr, g
+
+    def _assemble(self, X: np.ndarray):
+        N = X.shape[0]
+        dl = np.zeros((N, self.n, self.n), dtype=complex)
+        finv = np.zeros((N, self.m, self.m), dtype=complex)
+        g = np.zeros((N, self.m, self.n), dtype=complex)
+        factors, singular = [], np.zeros(N, dtype=bool)
+        for k, real, rs, cs, d_off, g_off in self.parts:
+            if k == 1:
+                f = np.exp(np.clip(X[:, d_off], -30.0, 30.0))
+                dl[:, rs, rs] = (f**2)[:, None, None] * np.eye(rs.stop - rs.start)
+                finv[:, cs, cs] = (1.0 / f)[:, None, None] * np.eye(cs.stop - cs.start)
+            else:
+                f = (X[:, d_off:d_off + k * k] + 1j * X[:, d_off + k * k:d_off + 2 * k * k]).reshape(N, k, k)
+                dl[:, rs, rs] = np.conj(np.swapaxes(f, 1, 2)) @ f
+                sv = np.linalg.svd(f, compute_uv=False)
+                singular |= ~(sv[:, -1] > sv[:, 0] / MAX_CONDITION)
+                finv[:, cs, cs] = np.linalg.inv(np.where(singular[:, None, None], np.eye(k), f))
+            factors.append(f)
+            if real:
+                g[:, cs, rs] = _unpack_hermitian(X[:, g_off:g_off + k * k], k)
+        return dl, finv, g, factors, singular
+
+    def value_and_gradient(self, X: np.ndarray, Ms: np.ndarray, temperature: float) -> tuple[np.ndarray, np.ndarray]:
+        """f_t per row (+∞ where a factor is near-singular, ``MAX_CONDITION``) and its gradient (module docstring)."""
+        with np.errstate(all="ignore"):
+            dl, finv, g, factors, singular = self._assemble(X)
+            MH = np.conj(np.swapaxes(Ms, 1, 2))
+            gm = g @ Ms
+            A = MH @ dl @ Ms + 1j * (gm - np.conj(np.swapaxes(gm, 1, 2)))
+            At = np.conj(np.swapaxes(finv, 1, 2)) @ A @ finv
+            At = 0.5 * (At + np.conj(np.swapaxes(At, 1, 2)))
+            bad = singular | ~np.all(np.isfinite(At.reshape(X.shape[0], -1)), axis=1)
+            At[bad] = np.eye(self.m)
+            lam, U = np.linalg.eigh(At)
+        top = lam[:, -1]
+        w = np.exp((lam - top[:, None]) / temperature)
+        total = w.sum(axis=1)
+        w /= total[:, None]
+        value = top + temperature * np.log(total)
+        vecs = finv @ U
+        Y = Ms @ vecs
+        grad = np.zeros_like(X)
+        for (k, real, rs, cs, d_off, g_off), f in zip(self.parts, factors):
+            yi, xi = Y[:, rs, :], vecs[:, cs, :]
+            if k == 1:
+                trace = np.einsum("kj,kj->k", np.sum(np.abs(yi) ** 2, axis=1), w) \
+                    - np.einsum("kj,kj->k", np.sum(np.abs(xi) ** 2, axis=1), w * lam)
+                grad[:, d_off] = 2.0 * f**2 * trace
+            else:
+                S = (yi * w[:, None, :]) @ np.conj(np.swapaxes(yi, 1, 2)) \
+                    - (xi * (w * lam)[:, None, :]) @ np.conj(np.swapaxes(xi, 1, 2))
+                Z = 2.0 * f @ S
+                grad[:, d_off:d_off + 2 * k * k] = np.concatenate([Z.real.reshape(-1, k * k), Z.imag.reshape(-1, k * k)], 1)
+            if real:
+                P = (yi * w[:, None, :]) @ np.conj(np.swapaxes(xi, 1, 2))
+                grad[:, g_off:g_off + k * k] = _hermitian_gradient(1j * (P - np.conj(np.swapaxes(P, 1, 2))), k)
+        value[bad] = np.inf
+        return value, grad
+
+
+def _pack_hermitian(g: np.ndarray) -> np.ndarray:
+    """(N, k, k) Hermitian → (N, k²): diagonal, Re and Im of the strict upper triangle."""
+    k = g.shape[1]
+    iu = np.triu_indices(k, 1)
+    return np.concatenate([np.real(np.diagonal(g, axis1=1, axis2=2)), g[:, iu[0], iu[1]].real,
+                           g[:, iu[0], iu[1]].imag], axis=1)
+
+
+def _unpack_hermitian(v: np.ndarray, k: int) -> np.ndarray:
+    N = v.shape[0]
+    iu = np.triu_indices(k, 1)
+    half = len(iu[0])
+    g = np.zeros((N, k, k), dtype=complex)
+    g[:, np.arange(k), np.arange(k)] = v[:, :k]
+    g[:, iu[0], iu[1]] = v[:, k:k + half] + 1j * v[:, k + half:]
+    g[:, iu[1], iu[0]] = v[:, k:k + half] - 1j * v[:, k + half:]
+    return g
+
+
+def _hermitian_gradient(h: np.ndarray, k: int) -> np.ndarray:
+    """Gradient in the packed coordinates of a Hermitian G from h with df = Re tr(h dG)."""
+    iu = np.triu_indices(k, 1)
+    return np.concatenate([np.real(np.diagonal(h, axis1=1, axis2=2)), 2.0 * h[:, iu[0], iu[1]].real,
+                           2.0 * h[:, iu[0], iu[1]].imag], axis=1)
