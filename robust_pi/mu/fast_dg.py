@@ -168,7 +168,7 @@ def fast_dg_scalings(m_tilde: np.ndarray, structure: BlockStructure, *, max_iter
     """D, G for the (pre-balanced, normalised) matrix ``m_tilde`` found by BFGS on f_t with
     decreasing t. Only a candidate: callers certify it with ``certified_upper``.
     ``compiled`` (default): structures of 1x1 scalars and full blocks run in numba (jit_bound.py,
-    temperatures MIXED_TEMPERATURES = (1e-2, 1e-4, 0) unless given; t = 0 is lambda_max itself);
+    temperatures MIXED_TEMPERATURES = (1e-2, 1e-4, 1e-6) unless given; t = 0 is lambda_max itself);
     otherwise, or with ``compiled=False``, scipy BFGS on the objective below (TEMPERATURES)."""
     diagonal = diagonal_layout(structure) if compiled else None
     if diagonal is not None:

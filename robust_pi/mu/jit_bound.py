@@ -20,9 +20,11 @@ from robust_pi.mu.jit_bfgs import balance, diagonal_bounds_batch, map_back, opti
 from robust_pi.mu.jit_kernels import osborne_d2 as osborne_kernel
 from robust_pi.mu.scalings import Scalings
 
-#: temperatures of the compiled mixed D-G path: smoothed stages then lambda_max itself (t = 0);
-#: the last stage brings the bound to within ~1e-9 of ab13md's on random 4x4..16x16 cases
-MIXED_TEMPERATURES = (1e-2, 1e-4, 0.0)
+#: temperatures of the compiled mixed D-G path (relative to the normalised level 1): the bound at
+#: the optimum of f_t is ~1.5 t above the D-G optimum on random 4x4..16x16 cases (a cluster of
+#: eigenvalues coalesces there), so the last stage 1e-6 gives ~2e-7; appending t = 0 (lambda_max
+#: itself) gives ~1e-9 for ~1.6x the evaluations
+MIXED_TEMPERATURES = (1e-2, 1e-4, 1e-6)
 #: the complex D bound: BFGS on lambda_max directly (its optimum is usually smooth)
 COMPLEX_TEMPERATURES = (0.0,)
 MAX_ITER = 100

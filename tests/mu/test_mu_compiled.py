@@ -93,7 +93,7 @@ def test_compiled_complex_bound_matches_reference_and_ab13md(blk):
 
 @pytest.mark.parametrize("blk", MIXED)
 def test_compiled_mixed_bound_matches_ab13md_and_beats_the_python_path(blk):
-    """Default (compiled, last stage unsmoothed): within 1e-7 of ab13md; the Python reference path
+    """Default (compiled, last stage t = 1e-6): within 1e-6 of ab13md; the Python reference path
     (two smoothed stages) is at most 1e-4 looser, and never tighter than the compiled result by
     more than rounding."""
     structure = BlockStructure.from_blk(blk)
@@ -104,7 +104,7 @@ def test_compiled_mixed_bound_matches_ab13md_and_beats_the_python_path(blk):
         cb = complex_upper_bound(m, structure, optimise=False)
         assert fast.upper_method == "mixed-DG" and fast.upper == certified_upper(m, fast.scalings)
         assert structure_violation(structure, fast.scalings) <= 1e-9 * np.abs(fast.scalings.d_right).max()
-        assert fast.upper == pytest.approx(_ab13md(m, structure), rel=1e-7)
+        assert fast.upper == pytest.approx(_ab13md(m, structure), rel=1e-6)
         f = structure.block_diag(list(cb.factors), "left")
         m_tilde = f @ m @ np.linalg.inv(f) / cb.upper
         python = fast_dg_scalings(m_tilde, structure, compiled=False)
