@@ -22,11 +22,13 @@ Every candidate is re-verified before it is reported (``verify_witness``).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
+from robust_pi.mu.jit_power import power_iteration
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -75,12 +77,31 @@ def verify_witness(m: np.ndarray, structure: BlockStructure, delta: np.ndarray, 
             return False
     if np.abs(delta[~mask]).max(initial=0.0) > 0.0:
         return False
-    loop = np.eye(m.shape[0]) - m @ delta
-    return bool(np.linalg.svd(loop, compute_uv=False)[-1] <= rtol * max(1.0, np.linalg.norm(loop, 2)))
+    singular = np.linalg.svd(np.eye(m.shape[0]) - m @ delta, compute_uv=False)  # descending
+    return bool(singular[-1] <= rtol * max(1.0, singular[0]))
 
 
 def _power_iteration(m: np.ndarray, structure: BlockStructure, b: np.ndarray,
                      iterations: int) -> tuple[np.ndarray, np.ndarray]:
+    """(Delta, final b): the compiled iteration (jit_power.py), the same as the reference below."""
+    a, w, b_out = power_iteration(np.ascontiguousarray(m, dtype=complex), np.ascontiguousarray(b, dtype=complex),
+                                  *_block_ranges(tuple(tuple(r) for r in structure.to_blk())), iterations)
+    return _delta_from(structure, a, w), b_out
+
+
+@functools.lru_cache(maxsize=64)
+def _block_ranges(blk: tuple[tuple[int, ...], ...]) -> tuple[np.ndarray, ...]:
+    """Row start/stop, column start/stop and repeated-scalar flag of each block (power_iteration)."""
+    structure = BlockStructure.from_blk([list(r) for r in blk])
+    rows, cols = structure.row_slices(), structure.col_slices()
+    return (np.array([r.start for r in rows], dtype=np.int64), np.array([r.stop for r in rows], dtype=np.int64),
+            np.array([c.start for c in cols], dtype=np.int64), np.array([c.stop for c in cols], dtype=np.int64),
+            np.array([b.is_scalar for b in structure.blocks]))
+
+
+def _power_iteration_python(m: np.ndarray, structure: BlockStructure, b: np.ndarray,
+                            iterations: int) -> tuple[np.ndarray, np.ndarray]:
+    """Reference implementation of the iteration in the module docstring (tests compare)."""
     rows, cols = structure.row_slices(), structure.col_slices()
     w = b.copy()
     a = m @ b

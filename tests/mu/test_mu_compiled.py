@@ -13,6 +13,7 @@ from robust_pi.mu.complex_bound import complex_upper_bound, osborne_factors
 from robust_pi.mu.fast_dg import FastDG, fast_dg_scalings
 from robust_pi.mu.jit_bound import diagonal_layout
 from robust_pi.mu.jit_kernels import smoothed_objective
+from robust_pi.mu import lower
 from robust_pi.mu.mixed_lower import mixed_lower_bound
 from robust_pi.mu.scalings import certified_upper, structure_violation
 
@@ -138,3 +139,16 @@ def test_batch_rejects_bad_input():
     bad[1, 0, 0] = np.nan
     with pytest.raises(BadInputError, match="NaN"):
         mixed_bounds_batch(bad, structure)
+
+
+@pytest.mark.parametrize("blk", [[[1, 0]] * 4, [[2, 0], [1, 0], [2, 3], [1, 1]]])
+def test_compiled_power_iteration_equals_the_python_reference(blk):
+    structure = BlockStructure.from_blk(blk)
+    rng = np.random.default_rng(51)
+    m = _matrix(rng, structure)
+    for iterations in (1, 7, 60):
+        b = rng.standard_normal(m.shape[1]) + 1j * rng.standard_normal(m.shape[1])
+        b /= np.linalg.norm(b)
+        delta, b_out = lower._power_iteration(m, structure, b, iterations)
+        delta_ref, b_ref = lower._power_iteration_python(m, structure, b, iterations)
+        assert np.abs(delta - delta_ref).max() <= 1e-12 and np.abs(b_out - b_ref).max() <= 1e-12
