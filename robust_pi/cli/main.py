@@ -26,6 +26,7 @@ VERBS = {
     "mu": "robust_pi.cli.mu_cmd",
     "hinfstruct": "robust_pi.cli.hinfstruct_cmd",
     "simulate": "robust_pi.cli.simulate_cmd",
+    "compare": "robust_pi.cli.compare_cmd",
 }
 VERB_MODULES = tuple(VERBS.values())
 

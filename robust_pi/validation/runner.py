@@ -5,6 +5,9 @@
 with ``numpy.random.default_rng(seed)`` (``robust_pi.scenario.sample``), simulated as one batch
 per manoeuvre; the same draw is used for every manoeuvre. Deterministic for a given seed.
 
+With ``controller`` (a robust_pi.model.lti.LtiStage K(z), value = K(z) e) the firmware runs that
+state-space heading controller in the PI's incremental form instead of the PI (kp, ki unused).
+
 Each manoeuvre is an independent job (``simulate_manoeuvre``, a pure function of picklable
 values that redraws the parameters from the seed); with a ``concurrent.futures.Executor`` the
 jobs run in parallel and give the same numbers as the serial loop.
@@ -13,12 +16,13 @@ jobs run in parallel and give the same numbers as the serial loop.
 from __future__ import annotations
 
 from concurrent.futures import Executor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import numpy as np
 
 from robust_pi.model.experiments import Trajectory, metrics, simulate
+from robust_pi.model.lti import LtiStage
 from robust_pi.scenario import ParameterDraw, Scenario, nominal_draw, sample
 from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
 
@@ -40,6 +44,7 @@ class ValidationRun:
     seed: int
     draw: ParameterDraw
     manoeuvres: tuple[ManoeuvreRun, ...]
+    controller: LtiStage | None = None
 
     @property
     def runs(self) -> int:
@@ -52,21 +57,23 @@ def parameter_draw(scenario: Scenario, runs: int, seed: int) -> ParameterDraw:
 
 
 def simulate_manoeuvre(scenario: Scenario, name: str, *, kp: float, ki: float, runs: int, seed: int,
-                       heading_enabled: bool = True) -> ManoeuvreRun:
+                       heading_enabled: bool = True, controller: LtiStage | None = None) -> ManoeuvreRun:
     """One manoeuvre's batch (the job a worker runs)."""
     draw = parameter_draw(scenario, runs, seed)
     inputs = engine_inputs(scenario, kp=kp, ki=ki, heading_enabled=heading_enabled, draw=draw)
+    firmware = inputs.firmware if controller is None else replace(inputs.firmware, heading_controller=controller)
     spec = manoeuvre_spec(scenario.manoeuvre(name))
-    trajectory = simulate(inputs.plant, inputs.firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=draw.n)
+    trajectory = simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=draw.n)
     return ManoeuvreRun(name=name, trajectory=trajectory, per_run=tuple(metrics(trajectory, spec)))
 
 
 def run_validation(scenario: Scenario, *, kp: float, ki: float, manoeuvres: tuple[str, ...], runs: int, seed: int,
                    heading_enabled: bool = True, progress: Callable[[str], None] | None = None,
-                   executor: Executor | None = None) -> ValidationRun:
-    """Simulate ``manoeuvres`` (names; validated first) with gains (kp, ki), serially or on ``executor``."""
+                   executor: Executor | None = None, controller: LtiStage | None = None) -> ValidationRun:
+    """Simulate ``manoeuvres`` (names; validated first) with gains (kp, ki) or ``controller``, serially
+    or on ``executor``."""
     names = tuple(scenario.manoeuvre(name).name for name in manoeuvres)
-    job = dict(kp=kp, ki=ki, runs=runs, seed=seed, heading_enabled=heading_enabled)
+    job = dict(kp=kp, ki=ki, runs=runs, seed=seed, heading_enabled=heading_enabled, controller=controller)
     report = progress or (lambda name: None)
     done = []
     if executor is None:
@@ -79,4 +86,4 @@ def run_validation(scenario: Scenario, *, kp: float, ki: float, manoeuvres: tupl
             done.append(future.result())
             report(name)
     return ValidationRun(scenario=scenario, kp=kp, ki=ki, seed=seed, draw=parameter_draw(scenario, runs, seed),
-                         manoeuvres=tuple(done))
+                         manoeuvres=tuple(done), controller=controller)

@@ -1,0 +1,112 @@
+"""``robust-pi compare``: heading controllers side by side on the nonlinear slip plant (CONTRACT.md).
+
+A thin adapter over robust_pi.validation.compare. Controllers: ``traditional`` = the scenario's
+baseline PI; ``robust`` = the PI of ``--gains`` (robust-pi/gains@1) or, without it, of a D-K
+design run here with the shipped default formulation (robust_pi.tuning.pipeline; not certified
+here — ``robust-pi tune`` writes the certificate); ``full-order-dk`` = the robust-pi/controller@1
+file of ``--controller``; ``scheduled`` is listed as not available with the reason. Writes
+DIR/metrics.json (robust-pi/comparison@1), DIR/report.md and DIR/plots/heading.png all at the end
+(OutputSet). Exit 1 (after writing) when a run of a compared controller was flagged unstable.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from robust_pi.errors import BadInputError
+from robust_pi.io.atomic import OutputSet, dumps_json
+
+SCHEDULED_REASON = ("no gain schedule can be run: robust-pi tune accepts fixed-gain formulations only in this "
+                    "version and the firmware model runs fixed gains")
+DK_REASON = "no --controller given (a robust-pi/controller@1 file, e.g. the full-order D-K controller)"
+
+
+def register(app: typer.Typer) -> None:
+    app.command("compare")(compare)
+
+
+def compare(
+    scenario: Annotated[Optional[Path], typer.Argument(help="Scenario TOML (default: the shipped mecanum-heading-v1).")] = None,
+    gains: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 of the robust PI (default: a D-K design run now).")] = None,
+    controller: Annotated[Optional[Path], typer.Option(help="robust-pi/controller@1 state-space controller (full-order-dk).")] = None,
+    manoeuvre: Annotated[Optional[str], typer.Option(help="Only this manoeuvre (default: all of the scenario's).")] = None,
+    runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges and reports the worst.")] = 1,
+    seed: Annotated[int, typer.Option(help="Seed of the parameter draw and the gyro noise (and of a D-K design run).")] = 0,
+    workers: Annotated[int, typer.Option(min=1, help="Local worker processes (one job per manoeuvre).")] = 1,
+    scheduler: Annotated[Optional[str], typer.Option(help="Address of a running Dask distributed scheduler.")] = None,
+    out: Annotated[Path, typer.Option(help="Output directory.")] = Path("robust-pi-out"),
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress on standard error.")] = False,
+    json_output: Annotated[bool, typer.Option("--json", help="Print the comparison document on standard output.")] = False,
+) -> None:
+    """Compare the traditional, robust and full-order D-K heading controllers on the scenario's manoeuvres."""
+    from robust_pi.scenario import default_scenario_path, load_scenario
+    from robust_pi.validation.compare import comparison_metrics, run_comparison
+    from robust_pi.validation.executors import job_executor
+
+    say = (lambda text: None) if quiet else (lambda text: typer.echo(text, err=True))
+    loaded = load_scenario(scenario if scenario is not None else default_scenario_path())
+    names = (loaded.manoeuvre(manoeuvre).name,) if manoeuvre else loaded.manoeuvre_names
+    specs, unavailable = _controllers(loaded, gains, controller, seed, say)
+    with job_executor(workers=workers, scheduler=scheduler) as executor:
+        result = run_comparison(loaded, specs, unavailable, manoeuvres=names, runs=runs, seed=seed,
+                                executor=executor, progress=lambda text: say(f"simulated {text}"))
+    document = comparison_metrics(result)
+    _write(out, result, document)
+    if json_output:
+        typer.echo(dumps_json(document), nl=False)
+    else:
+        say(f"wrote {out}/metrics.json, report.md, plots/heading.png")
+    if result.any_unstable():
+        raise typer.Exit(1)
+
+
+def _controllers(loaded, gains, controller, seed: int, say):
+    from robust_pi.validation.compare import pi_controller_spec, state_space_spec
+    from robust_pi.validation.gains_reader import read_gains
+
+    period = float(loaded.firmware.control_period.value)
+    specs = [pi_controller_spec("traditional", loaded.baseline.kp.value, loaded.baseline.ki.value,
+                                f"the scenario's baseline ({loaded.name})")]
+    unavailable, dk = {"scheduled": SCHEDULED_REASON}, None
+    if controller is None:
+        unavailable["full-order-dk"] = DK_REASON
+    else:
+        from robust_pi.export.controller import read_controller
+
+        A, B, C, D, dt = read_controller(controller)
+        dk = state_space_spec("full-order-dk", A, B, C, D, dt=dt, period=period, source=f"controller file {controller}")
+    if gains is not None:
+        fixed = read_gains(gains, control_period=period)
+        specs.append(pi_controller_spec("robust", fixed.kp, fixed.ki, f"gains file {gains}"))
+    else:
+        specs.append(_designed(loaded, seed, say))
+    return tuple(specs) + ((dk,) if dk is not None else ()), unavailable
+
+
+def _designed(loaded, seed: int, say):
+    """The robust PI of a D-K design with the shipped default formulation (no certificate)."""
+    from robust_pi.tuning.formulation import default_formulation_path, load_formulation
+    from robust_pi.tuning.pipeline import build_problem, design
+    from robust_pi.validation.compare import pi_controller_spec
+
+    say("no --gains: designing the robust PI (identification + structured mu-synthesis) ...")
+    form = load_formulation(default_formulation_path())
+    d = design(build_problem(loaded, form, seed=seed), seed=seed)
+    return pi_controller_spec("robust", d.kp, d.ki, f"D-K design with {form.name}, seed {seed}, not certified here")
+
+
+def _write(out: Path, result, document: dict) -> None:
+    from robust_pi.validation.compare_report import heading_png, report_markdown
+
+    files = OutputSet(out)
+    files.add_json("metrics.json", document)
+    files.add_text("report.md", report_markdown(result, document))
+    files.add_bytes("plots/heading.png", heading_png(result))
+    try:
+        files.commit()
+    except OSError as exc:
+        raise BadInputError(f"cannot write the outputs ({exc.strerror}: {exc.filename})", source=str(out),
+                            key="--out") from None
