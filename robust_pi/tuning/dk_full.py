@@ -23,8 +23,11 @@
    loop, fitted per channel by stable minimum-phase F(s) of order 0..2 (log-magnitude fit),
    absorbed as diag(F) P diag(F)⁻¹. Classical D-K: no G is fitted (the real blocks are complex in
    the D and K steps; only the verification treats them as real).
-6. Iterate until the verified μ stops decreasing (relative decrease < ``stall``) or ``iterations``;
-   keep the best verified controller; optionally reduce it by balanced truncation (re-verified,
+6. Iterate until the verified μ has not decreased by more than ``stall`` (relative) for
+   ``patience`` iterations, or ``iterations``; keep the best verified controller. The first K step
+   is unscaled (D = I) unless ``initial_pi`` is given: then the first D step is taken on that PI's
+   closed loop (like musyn's initial controller), so the first H∞ problem already contains a
+   controller as good as the PI in the fitted-D scaled norm; optionally reduce it by balanced truncation (re-verified,
    kept only if its μ is within 1 % of the full controller's).
 """
 
@@ -43,7 +46,7 @@ from robust_pi.tuning.dg_step import dg_step, level_lmi
 from robust_pi.tuning.dk_hinf import HinfOptions, hinf_bisection
 from robust_pi.tuning.dk_scale import channels_of, d_data, fit_scalings, scaled_plant
 from robust_pi.tuning.freqdata import design_grid
-from robust_pi.tuning.genplant import GeneralisedPlant, lower_lft
+from robust_pi.tuning.genplant import GeneralisedPlant, lower_lft, pi_controller
 
 
 FALLBACK_SHIFTS = (1e-6, 1e-4, 1e-3)
@@ -62,6 +65,8 @@ class DkOptions:
     fit_order: int = 2
     fit_tolerance: float = 0.05
     stall: float = 1e-3
+    patience: int = 1                    # stop after this many iterations without a decrease > stall
+    initial_pi: tuple[float, float] | None = None   # (Kp, Ki): first D step from this PI's loop
     reduce: bool = True
     hinf: HinfOptions = field(default_factory=HinfOptions)
     progress: bool = False
@@ -126,6 +131,11 @@ def full_order_dk_controller(gp: GeneralisedPlant, omega: np.ndarray, *, iterati
     mixed = level_lmi(gp.blocks(performance=True))
     nu = w_frequency(omega, T)
     fits, best, history, gammas, orders, status = None, None, [], [], [], DkStatus.MAX_ITERATIONS
+    if options.initial_pi is not None:           # first D step from a given PI's loop (musyn's initial K)
+        _, Ms0 = verify(gp, pi_controller(*options.initial_pi, T), omega, mixed)
+        if Ms0 is not None:
+            fits = _fits(nu, Ms0, channels, options)
+    stale = 0
     for it in range(n_it):
         h, eps = _k_step(shifted, fits, channels, eps, options)
         K = control.c2d(h.controller, T, method="tustin")
@@ -134,21 +144,17 @@ def full_order_dk_controller(gp: GeneralisedPlant, omega: np.ndarray, *, iterati
         gammas.append(h.gamma)
         orders.append(tuple(f.order for f in fits) if fits else ())
         _say(options, f"D-K {it + 1}: gamma {h.gamma:.4g}, order {K.nstates}, verified mu {mu:.4g}")
-        improved = np.isfinite(mu) and (best is None or mu < best[0])
-        if improved:
-            previous = best[0] if best else np.inf
+        previous = best[0] if best else np.inf
+        if np.isfinite(mu) and mu < previous:
             best = (mu, K, Ms)
-            if previous < np.inf and mu > previous * (1.0 - options.stall):
-                status = DkStatus.STALLED
-                break
-        elif best is not None:
-            status = DkStatus.STALLED
-            break
-        if best is None:                 # nothing stable yet: scale from this loop only if it is stable
+        stale = 0 if mu < previous * (1.0 - options.stall) else stale + 1
+        if best is None:
             status = DkStatus.NO_STABLE_CONTROLLER
             break
-        data = d_data(best[2], channels)
-        fits = fit_scalings(nu, data, best[2], channels, max_order=options.fit_order, tolerance=options.fit_tolerance)
+        if stale >= options.patience:
+            status = DkStatus.STALLED
+            break
+        fits = _fits(nu, Ms if Ms is not None else best[2], channels, options)   # D of this K's loop
     if best is None:
         return _result(np.inf, -1, -1, None, history, gammas, orders, status, eps, began), None
     mu, K, reduced = best[0], best[1], None
@@ -161,6 +167,11 @@ def full_order_dk_controller(gp: GeneralisedPlant, omega: np.ndarray, *, iterati
             if mu_r <= 1.01 * mu:
                 K, mu = Kr, mu_r
     return _result(mu, K.nstates, full, reduced, history, gammas, orders, status, eps, began), K
+
+
+def _fits(nu, Ms, channels, options):
+    return fit_scalings(nu, d_data(Ms, channels), Ms, channels, max_order=options.fit_order,
+                        tolerance=options.fit_tolerance)
 
 
 def _k_step(shifted, fits, channels, eps, options):

@@ -1,0 +1,76 @@
+"""Benchmark: structured PI vs the full-order D-K baseline (issue 5 items 3 and 5).
+
+Run: ``python benchmarks/bench_dk.py [--out DIR]``. On the default scenario and formulation (seed 0)
+it runs the tune's design step (structured μ-synthesis of the PI), then the full-order classical
+D-K (robust_pi.tuning.dk_full) twice — from the unscaled problem (D = I) and with its first D step
+taken on the tuned PI's loop — and prints, for each, the verified grid μ peak (mixed μ, real blocks
+real, ``dg_step`` 3 passes on the formulation's design grid: the same evaluation as the PI's),
+controller orders, iterations, times, and the ratio μ(tuned PI)/μ(full order) against the target
+≤ 1.10. With ``--out`` the better full-order controller is written as DIR/controller.json
+(robust-pi/controller@1). Progress of the D-K goes to stderr. Numbers are recorded by hand in
+benchmarks/README.md ("## full-order D-K baseline").
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import sys
+import time
+
+import numpy as np
+
+
+def main(argv: list[str]) -> None:
+    from robust_pi.scenario import default_scenario_path, load_scenario
+    from robust_pi.tuning.dk_full import DkOptions, full_order_controller
+    from robust_pi.tuning.formulation import default_formulation_path, load_formulation
+    from robust_pi.tuning.pipeline import build_problem, design, grid_mu
+
+    scenario_path = default_scenario_path()
+    sha = hashlib.sha256(open(scenario_path, "rb").read()).hexdigest()
+    t0 = time.perf_counter()
+    problem = build_problem(load_scenario(scenario_path), load_formulation(default_formulation_path()), seed=0,
+                            scenario_sha256=sha)
+    t1 = time.perf_counter()
+    _line(f"load average {os.getloadavg()[0]:.2f}; plant ({problem.plant_cache or 'no'} cache) {t1 - t0:.1f} s; "
+          f"generalised plant order {problem.gp.system.nstates}, blocks {problem.gp.blk_robust_performance}, "
+          f"grid {problem.omega.size} points")
+    d = design(problem, seed=0)
+    t2 = time.perf_counter()
+    mu_pi = float(np.max(grid_mu(problem, d.kp, d.ki)))
+    _line(f"structured PI (tune design step)  {t2 - t1:7.1f} s   Kp = {d.kp:.4g}, Ki = {d.ki:.4g}, "
+          f"grid mu {d.value:.4g} (fresh 3-pass D-G step: {mu_pi:.4g})")
+    runs = {}
+    for name, opts in (("from D = I", DkOptions(iterations=8, patience=2, progress=True)),
+                       ("first D from the tuned PI", DkOptions(iterations=8, patience=2, progress=True,
+                                                               initial_pi=(d.kp, d.ki)))):
+        ta = time.perf_counter()
+        r, A, B, C, D = full_order_controller(problem, options=opts)
+        runs[name] = (r, (A, B, C, D))
+        _line(f"full-order D-K, {name:26s} {time.perf_counter() - ta:7.1f} s   mu {r.mu_peak:.4g}, order {r.order} "
+              f"(best D-K iterate order {r.full_order}; balanced truncation {r.reduced}), {r.iterations} iterations "
+              f"{[round(h, 4) for h in r.history]}, gammas {[round(g, 4) for g in r.gammas]}, "
+              f"fit orders {list(r.fit_orders)}, {r.status.value}; ratio PI / full = {mu_pi / r.mu_peak:.3f} "
+              f"(target <= 1.10)")
+    best_name = min(runs, key=lambda k: runs[k][0].mu_peak)
+    _line(f"  note: {runs[best_name][0].note}")
+    if "--out" in argv:
+        from robust_pi.export.controller import controller_document, write_controller
+
+        r, (A, B, C, D) = runs[best_name]
+        out = argv[argv.index("--out") + 1]
+        os.makedirs(out, exist_ok=True)
+        doc = controller_document(A, B, C, D, dt=problem.gp.period, mu_peak=r.mu_peak,
+                                  provenance={"method": f"full-order D-K ({best_name})", "scenario": scenario_path.name
+                                              if hasattr(scenario_path, "name") else str(scenario_path),
+                                              "scenario_sha256": sha, "seed": 0, "note": r.note})
+        _line(f"  wrote {write_controller(os.path.join(out, 'controller.json'), doc)}")
+
+
+def _line(text: str) -> None:
+    print(text, flush=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
