@@ -10,15 +10,15 @@ candidates are ranked by the frequency where |W| reaches 0.5 (higher = less cons
 the best one is then *proven* (cover.py), b1 raised by (1 + margin) until it is.
 
 Discrete: the Tustin map of a continuous shape at Tc, times a Nyquist boost (1 + q)/(1 + q z^-1)
-(weights.nyquist_boost, q in Q_BOOSTS), scaled by gamma to cover both the envelope on [0, pi/Tc]
-(proven by bisection.py) and the exact sampled-data error of the discrete model (sampled.py) on
-a grid over tau, T, tau_x and frequency with 5 % to spare (grid evidence, recorded in the proof
-as ``sampled_data_ratio``); the chosen weight's sampled-data cover is then proven rigorously for
-all parameters and frequencies (sampled_claim.py, sampled_proof.py), or the open frequency
-pieces are reported. The boost is needed because the relative
-sampled-data error is large near Nyquist (the ZOH model's numerator (1 - c) z + (c - a) nearly
-vanishes at z = -1, and a fractional delay moves that zero): about 31 at w = pi/Tc for the A7
-ranges, while it follows the envelope closely below pi/(2 Tc).
+(weights.nyquist_boost, q in Q_BOOSTS, q = 0 included), scaled by gamma to cover both the envelope on
+[0, pi/Tc] (proven by bisection.py) and the exact sampled-data *rate* error of the discrete model
+(rate_error.py, discrete.py: ((1 + c)|G_d - G_a| + c|G_a|)/|G_ref|) on a grid over tau, T, tau_x and
+frequency with 5 % to spare (grid evidence, recorded in the proof as ``sampled_data_ratio``); the chosen
+weight's sampled-data cover is then proven rigorously for all parameters and frequencies
+(sampled_claim.py, sampled_proof.py), or the open frequency pieces are reported. (With the earlier
+input-multiplicative form the relative error reached ~31-145 at pi/Tc, because the ZOH model's
+numerator (1 - c) z + (c - a) nearly vanishes at z = -1 and a fractional delay moves that zero; the
+rate error has no such cancellation.)
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ from robust_pi.uncertain.bisection import discrete_response, prove_on_interval
 from robust_pi.uncertain.cover import (CoverPiece, CoverProof, CoverStatus, Envelope, _proof, grid_margin,
                                       prove_continuous_cover)
 from robust_pi.uncertain.sampled_claim import with_sampled_claim
+from robust_pi.uncertain.rate_error import reference_response
 from robust_pi.uncertain.sampled import sampled_responses
 from robust_pi.uncertain.weights import ContinuousWeight, DiscreteWeight, nyquist_boost
 
@@ -103,7 +104,10 @@ def _continuous_fits(envelope: Envelope, margin: float) -> list[ContinuousWeight
 
 
 def sampled_errors(draft, taus: int = 5, delays: int = 9, lags: int = 3, points: int = 300):
-    """(omega, |E| rows) with E = exact sampled plant/discrete model - 1 over a parameter grid."""
+    """(omega, D rows, N rows): D = |G_d - G_a|/|G_ref|, N = |G_a|/|G_ref| over a parameter grid.
+
+    The weight must exceed ``sampled_need(sampled, c)`` = (1 + c) D + c N (rate_error.py).
+    """
     plant, Tc = draft.continuous, draft.Tc
     key = (plant.tau.lo, plant.tau.hi, plant.delay_lo, plant.delay_hi, plant.neglected_lag, Tc,
            draft.delay_samples, draft.pole, draft.c_coeffs, taus, delays, lags, points)
@@ -115,10 +119,16 @@ def sampled_errors(draft, taus: int = 5, delays: int = 9, lags: int = 3, points:
 _SAMPLED_CACHE: dict = {}
 
 
+def sampled_need(sampled, creep: float) -> np.ndarray:
+    """(1 + c) D + c N of ``sampled_errors`` (rows x frequencies)."""
+    return (1.0 + creep) * sampled[1] + creep * sampled[2]
+
+
 def _sampled_errors(draft, taus: int, delays: int, lags: int, points: int):
     plant, Tc = draft.continuous, draft.Tc
     omega = np.pi / Tc * np.logspace(-4.0, 0.0, points)
     z = np.exp(1j * omega * Tc)
+    reference = np.abs(reference_response(omega, Tc, draft.delay_samples))
     cases, models = [], []
     for tau in np.linspace(plant.tau.lo, plant.tau.hi, taus):
         a, c = draft.curve(draft.delta_for_tau(float(tau)))
@@ -127,8 +137,8 @@ def _sampled_errors(draft, taus: int, delays: int, lags: int, points: int):
             for tau_x in np.linspace(0.0, plant.neglected_lag, lags):
                 cases.append((float(tau), float(tau_x), float(delay)))
                 models.append(model)
-    true = sampled_responses(cases, Tc, omega)
-    return omega, np.abs(true / np.array(models) - 1)
+    true, models = sampled_responses(cases, Tc, omega), np.array(models)
+    return omega, np.abs(true - models) / reference, np.abs(models) / reference
 
 
 def discrete_envelope(draft) -> Envelope:
@@ -146,8 +156,7 @@ def prove_discrete_cover(weight: DiscreteWeight, envelope: Envelope, sampled=Non
     margin, witness = grid_margin(weight.response, envelope, envelope.grid(w_max))
     ratio = None
     if sampled is not None:
-        # the class misfit c multiplies the sampled-data error: |(1 + E)(1 + eps) - 1| <= |E| + (1 + |E|) c
-        need = sampled[1] + (1.0 + sampled[1]) * envelope.creep
+        need = sampled_need(sampled, envelope.creep)   # the class misfit c included (rate_error.py)
         ratio = float(np.max(need / np.abs(weight.response(sampled[0]))))
     return _proof([piece], margin, witness, envelope, method="arb-bisection",
                   domain=f"discrete, w in [0, pi/Tc], Tc = {weight.dt}", sampled=ratio)
@@ -155,7 +164,7 @@ def prove_discrete_cover(weight: DiscreteWeight, envelope: Envelope, sampled=Non
 
 def _discrete_fits(envelope: Envelope, sampled, Tc: float, margin: float) -> list[DiscreteWeight]:
     omega = envelope.grid(math.pi / Tc)
-    need_sd = sampled[1] + (1.0 + sampled[1]) * envelope.creep
+    need_sd = sampled_need(sampled, envelope.creep)
     fits = []
     for continuous, q in itertools.product(_continuous_fits(envelope, margin), Q_BOOSTS):
         shape = continuous.tustin(Tc).times(nyquist_boost(q, Tc))

@@ -18,16 +18,32 @@ cancels. The normalised parameter is the discrete wheel-loop pole a, not tau its
 
 The nominal delay is n = round(T_mid/Tc) samples, exact z^-n (no Pade); the residual delay
 T - n Tc, the neglected lag, the class misfit and the ZOH-vs-model mismatch go into Delta_c with
-weight W_d. What is proven: |W_d| exceeds the continuous-frequency envelope of cover.py on
-[0, pi/Tc] (bisection.py), and (``prove_sampled``, default) that it exceeds the exact
-sampled-data error (ZOH with fractional delay and lag, plus the c interpolation and the class
-misfit) for every tau, T, tau_x in their ranges, at the frequencies of
-``cover.sampled_data_pieces`` marked proven (sampled_proof.py; ``cover.sampled_data_status`` is
-PROVEN when that is all of [0, pi/Tc]). The design itself fits that error on a grid with 5 % to
-spare (design.py).
+weight W_d, entering as an error of the *per-period yaw-rate response* (rate-additive form):
+
+    G_true(z) = k G_ref(z) (R_a(z) + W_d(z) Delta_c),   G_ref = Tc z^-n/(z - 1),
+    R_a(z) = ((1 - c) z + (c - a))/(z - a)  (so G_a = k G_ref R_a is the model).
+
+Not input-multiplicative (G_a (1 + W Delta)): near Nyquist R_a nearly vanishes for slow lags
+(the ZOH sampling zero near z = -1) and a fractional delay moves that zero, so the *relative*
+error there is huge (|W| ~ 145 at pi/Tc for mecanum-heading-v1), and a multiplicative weight sized
+for the slowest lag would be applied to the fastest one too: an absolute error ~5x larger than any
+member has, which capped the loop gain (robust-stability mu ~ 1 at Nyquist for Kp ~ 29). The
+rate-additive error (G_true - G_a)/(k G_ref) has no such cancellation (|1 - a q| >= 1 - a > 0) and
+equals the relative error times R_a, so below ~pi/(2 Tc), where R_a ~ 1, it is the same weight.
+Since c >= a and c <= 1 (exact ZOH: (1 - e^{-x})/x >= e^{-x}), |R_a(e^{jwTc})| <= 1 for every w
+(|(1-c) z + (c-a)|^2 - |z - a|^2 = -2 (a + (1-c)(c-a)) (1 - cos w Tc) <= 0), so a weight that
+exceeds the continuous relative envelope env(w) also covers env(w) |R_a| (bisection.py's proof is
+unchanged; ``check_rate_bound`` verifies c(delta_a) >= a(delta_a) and c <= 1 on [-1, 1] exactly for
+the interpolating quadratic). What is proven: |W_d| exceeds the continuous-frequency envelope of
+cover.py on [0, pi/Tc] (bisection.py), and (``prove_sampled``, default) that it exceeds the exact
+sampled-data rate error ((1 + c)|G_d - G_a| + c|G_a|)/|G_ref| (ZOH with fractional delay and lag, plus
+the c interpolation and the class misfit c) for every tau, T, tau_x in their ranges, at the
+frequencies of ``cover.sampled_data_pieces`` marked proven (sampled_proof.py;
+``cover.sampled_data_status`` is PROVEN when that is all of [0, pi/Tc]). The design itself fits
+that error on a grid with 5 % to spare (design.py).
 States: [x_lag, psi, d_1..d_n (input delay line), x_w (the weight's states)]; inputs
-[w_k, w_a1, w_a2, w_c, u]; outputs [z_k, z_a1, z_a2, z_c, y]; v = u_{k-n} + w_c, z_a1 = e = x_lag - v, z_a2 = w_a1,
-z_c = W_d u_{k-n}; closing w_a = delta_a z_a gives w_a1 = delta_a e, w_a2 = delta_a^2 e.
+[w_k, w_a1, w_a2, w_c, u]; outputs [z_k, z_a1, z_a2, z_c, y]; v = u_{k-n}, z_a1 = e = x_lag - v, z_a2 = w_a1,
+z_c = W_d u_{k-n}, psi+ gets Tc w_c; closing w_a = delta_a z_a gives w_a1 = delta_a e, w_a2 = delta_a^2 e.
 """
 
 from __future__ import annotations
@@ -39,10 +55,11 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from robust_pi.errors import BadInputError
+from robust_pi.errors import BadInputError, NumericalFailure
 from robust_pi.uncertain.heading import DELTA_NAMES, Corner, UncertainHeadingPlant, _keep_states
 from robust_pi.uncertain.lft import Realisation, upper_lft
 from robust_pi.uncertain.parameters import UncertainParameter
+from robust_pi.uncertain.rate_error import rate_bound_holds
 from robust_pi.uncertain.weights import DiscreteWeight
 
 
@@ -82,7 +99,7 @@ class DiscreteUncertainHeadingPlant:
 
     @property
     def W_m(self) -> control.StateSpace:
-        """The multiplicative weight W_d as a system (sample time Tc)."""
+        """The rate-additive weight W_d as a system (sample time Tc; module docstring)."""
         return self.weight.ss()
 
     @property
@@ -110,7 +127,7 @@ class DiscreteUncertainHeadingPlant:
         w = self.weight.ss()
         nw = w.nstates
         nx = 2 + n + nw
-        ev_x, ev_u = np.zeros(nx), 0.0  # v = ev_x x + ev_u u + w_c (delayed input + Delta_c channel)
+        ev_x, ev_u = np.zeros(nx), 0.0  # v = ev_x x + ev_u u (the delayed input u_{k-n})
         if n:
             ev_x[1 + n] = 1.0
         else:
@@ -118,10 +135,10 @@ class DiscreteUncertainHeadingPlant:
         A, B = np.zeros((nx, nx)), np.zeros((nx, 5))
         C, D = np.zeros((5, nx)), np.zeros((5, 5))
         # x_lag+ = (1 - a0) v + a0 x_lag + s_a w_a1
-        A[0], B[0] = (1.0 - a0) * ev_x, [0.0, sa, 0.0, 1.0 - a0, (1.0 - a0) * ev_u]
+        A[0], B[0] = (1.0 - a0) * ev_x, [0.0, sa, 0.0, 0.0, (1.0 - a0) * ev_u]
         A[0, 0] += a0
-        # psi+ = psi + Tc (1 - c0) v + Tc c0 x_lag + Tc (c1 w_a1 + c2 w_a2)
-        A[1], B[1] = Tc * (1.0 - c0) * ev_x, [0.0, Tc * c1, Tc * c2, Tc * (1.0 - c0), Tc * (1.0 - c0) * ev_u]
+        # psi+ = psi + Tc (1 - c0) v + Tc c0 x_lag + Tc (c1 w_a1 + c2 w_a2) + Tc w_c
+        A[1], B[1] = Tc * (1.0 - c0) * ev_x, [0.0, Tc * c1, Tc * c2, Tc, Tc * (1.0 - c0) * ev_u]
         A[1, 0] += Tc * c0
         A[1, 1] += 1.0
         if n:
@@ -134,7 +151,7 @@ class DiscreteUncertainHeadingPlant:
         A[iw, iw] += w.A
         B[iw, 4] = w.B[:, 0] * ev_u
         C[0, 1] = self.k.scale
-        C[1], D[1] = -ev_x, [0.0, 0.0, 0.0, -1.0, -ev_u]
+        C[1], D[1] = -ev_x, [0.0, 0.0, 0.0, 0.0, -ev_u]
         C[1, 0] += 1.0
         D[2, 1] = 1.0
         C[3], D[3, 4] = w.D[0, 0] * ev_x, w.D[0, 0] * ev_u
@@ -185,6 +202,10 @@ def discretise(plant: UncertainHeadingPlant, Tc: float, *, weight: DiscreteWeigh
     a_nom, c_nom = zoh_coefficients(plant.tau.nominal, Tc)
     pole = UncertainParameter(name="pole", nominal=a_nom, lo=a_lo, hi=a_hi, unit="1", repeats=2)
     coeffs = _interpolating_quadratic((-1.0, c_lo), (pole.nominal_delta, c_nom), (1.0, c_hi))
+    if not rate_bound_holds(pole, coeffs):
+        raise NumericalFailure("discrete heading plant", "the interpolated c(delta_a) leaves [a, 1], so |R_a| <= 1 "
+                               "(which the envelope cover relies on) is not guaranteed",
+                               "narrow the tau range or raise the control rate")
     fields = dict(continuous=plant, Tc=Tc, delay_samples=n, pole=pole, c_coeffs=coeffs)
     if weight is not None:
         return DiscreteUncertainHeadingPlant(weight=weight, **fields)

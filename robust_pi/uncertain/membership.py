@@ -2,9 +2,10 @@
 
 For a run's measured response G(e^{jw Tc}) at frequencies w_f, the run is explained by the
 discrete uncertain plant iff there are (delta_k, delta_a) in the box and a Delta_c with
-|Delta_c(e^{jw Tc})| <= 1 such that G = G(k, a)(1 + W_d Delta_c), i.e. iff
+|Delta_c(e^{jw Tc})| <= 1 such that G = k G_ref (R_a + W_d Delta_c) (the rate-additive form of
+discrete.py, G_ref = Tc z^-n/(z - 1), G(k, a) = k G_ref R_a), i.e. iff
 
-    rho = min over (k, a) in the box of max_f |G(w_f)/G(k, a)(w_f) - 1| / |W_d(w_f)|  <=  1.
+    rho = min over (k, a) in the box of max_f |G(w_f) - G(k, a)(w_f)| / (k |G_ref(w_f)| |W_d(w_f)|)  <=  1.
 
 rho is computed over a grid of (k, a); a grid minimum is >= the true minimum, so rho <= 1 on the
 grid is a sound conclusion (for the measured frequencies; up to the measurement's own error).
@@ -13,6 +14,8 @@ grid is a sound conclusion (for the measured frequencies; up to the measurement'
 from __future__ import annotations
 
 import numpy as np
+
+from robust_pi.uncertain.rate_error import reference_response
 
 
 def family_responses(plant, omega: np.ndarray, points: int = 81) -> np.ndarray:
@@ -28,8 +31,9 @@ def family_responses(plant, omega: np.ndarray, points: int = 81) -> np.ndarray:
 
 def membership_ratios(plant, omega: np.ndarray, G: np.ndarray, *, k_points: int = 41) -> np.ndarray:
     """rho for every run (rows of G, columns at omega); rho <= 1: the run is in the family."""
-    weight = np.abs(plant.weight.response(omega))
+    scale = np.abs(plant.weight.response(omega)) * np.abs(reference_response(omega, plant.Tc, plant.delay_samples))
     base = family_responses(plant, omega)
     ks = np.linspace(plant.k.lo, plant.k.hi, k_points)
-    ratio = np.abs(G[:, None, None, :] / (ks[None, None, :, None] * base[None, :, None, :]) - 1.0) / weight
+    model = ks[None, None, :, None] * base[None, :, None, :]
+    ratio = np.abs(G[:, None, None, :] - model) / (ks[None, None, :, None] * scale)
     return ratio.max(axis=3).min(axis=(1, 2))

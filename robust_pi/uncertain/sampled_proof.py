@@ -1,13 +1,12 @@
 """Rigorous proof that W_d covers the exact sampled-data error, by branch and bound in arb.
 
 Claim, for every theta = w Tc in [0, pi], tau in [tau_lo, tau_hi], T in [T_lo, T_hi] and
-tau_x in [0, tau_x_max] (and any class misfit |eps| <= c, cover.py):
-|E| + (1 + |E|) c <= |W_d|, with E the relative error of sampled_terms.py. Written without the
-quotient (N_m is tiny near Nyquist, but not zero: the cross-multiplied form has no 0/0),
+tau_x in [0, tau_x_max] (and any class misfit |eps| <= c, cover.py): the rate-additive need of
+rate_error.py is below |W_d|. Written without a quotient, with the numerators of sampled_terms.py,
 
-    (1 + c) |q^{m-n} N_t - N_m|  <  (|W_d(e^{j theta})| - c) |N_m|.               (*)
+    (1 + c) |q^{m-n} N_t - N_m| + c |N_m|  <  |W_d(e^{j theta})| |N_ref|,   N_ref = Tc (1 - a q).   (*)
 
-On a box X of (theta, tau, g[, tau_x]) the moduli of both numerators and of W_d are bounded in
+On a box X of (theta, tau, g[, tau_x]) the moduli of the three numerators and of W_d are bounded in
 centred form (dual.modulus_bounds). If upper(lhs) < lower(rhs), (*) holds on all of X; if at the
 box centre the point enclosures give lower(lhs) > upper(rhs), (*) fails there (a rigorous
 witness); otherwise X is halved along the variable with the largest gradient x radius
@@ -24,8 +23,8 @@ from fractions import Fraction
 from flint import acb, arb
 
 from robust_pi.uncertain.dual import Dual, modulus_bounds
-from robust_pi.uncertain.sampled_terms import (ModelConstants, lag_part_bound, model_numerator, shifted,
-                                               true_numerator, unit_q)
+from robust_pi.uncertain.sampled_terms import (ModelConstants, lag_part_bound, model_numerator, reference_numerator,
+                                               shifted, true_numerator, unit_q)
 
 THETA_MAX = math.nextafter(math.pi, 4.0)  # a float just above pi
 
@@ -65,12 +64,12 @@ def delay_pieces(lo: float, hi: float, Tc: float) -> list[tuple[int, float, floa
 
 
 def _evaluate(m: int, k: ModelConstants, variables):
-    """(q^{m-n} N_t - N_m, N_m) at plain balls or Duals; variables (theta, tau, g[, tau_x])."""
+    """(q^{m-n} N_t - N_m, N_m, N_ref) at plain balls or Duals; variables (theta, tau, g[, tau_x])."""
     theta, tau, g = variables[:3]
     tau_x = variables[3] if len(variables) > 3 else None
     q = unit_q(theta)
     nm = model_numerator(q, tau, k)
-    return shifted(true_numerator(q, tau, g, tau_x, k), q, m - k.n) - nm, nm
+    return shifted(true_numerator(q, tau, g, tau_x, k), q, m - k.n) - nm, nm, reference_numerator(q, tau, k)
 
 
 def _weight_value(weight, q):
@@ -91,15 +90,15 @@ def check_box(box, m: int, k: ModelConstants, weight, creep: float):
 
     box = ((theta), (tau), (g)[, (tau_x)]); a tau_x range starting at 0 is not a variable of the
     centred form: its part is bounded by ``lag_part_bound`` (the tau_x -> 0 limit is removable).
-    |diff|, |N_m| and |W_d| are bounded over the box by dual.modulus_bounds (centred form, the
+    |diff|, |N_m|, |N_ref| and |W_d| are bounded over the box by dual.modulus_bounds (centred form, the
     gradient split into the parts along and across f(x0)).
     """
     lag_from_zero = box[3][1] if len(box) > 3 and box[3][0] == 0.0 else None
     parts = [_centre_radius(lo, hi) for lo, hi in (box[:3] if lag_from_zero is not None else box)]
     mids, radii = [arb(x0) for x0, _ in parts], [r for _, r in parts]
     duals = [Dual.variable(arb(x0, r), i, len(parts)) for i, (x0, r) in enumerate(parts)]
-    d_box, n_box = _evaluate(m, k, duals)
-    d_mid, n_mid = _evaluate(m, k, mids)
+    d_box, n_box, r_box = _evaluate(m, k, duals)
+    d_mid, n_mid, r_mid = _evaluate(m, k, mids)
     w_box = _weight_value(weight, unit_q(duals[0]))
     if not isinstance(w_box, Dual):  # a constant weight
         w_box = Dual(w_box, tuple(arb(0) for _ in parts))
@@ -109,14 +108,15 @@ def check_box(box, m: int, k: ModelConstants, weight, creep: float):
         extra = lag_part_bound(unit_q(arb(*parts[0])), arb(*parts[1]), arb(*parts[2]), lag_from_zero, k)
     c = arb(creep)
     _, d_hi, d_share = modulus_bounds(d_mid, d_box, radii)
-    n_lo, _, n_share = modulus_bounds(n_mid, n_box, radii)
-    w_lo = modulus_bounds(w_mid, w_box, radii[:1])[0] - c
-    if w_lo > 0 and (w_lo * n_lo - (1 + c) * (d_hi + extra)) > 0:
+    _, n_hi, n_share = modulus_bounds(n_mid, n_box, radii)
+    r_lo, _, r_share = modulus_bounds(r_mid, r_box, radii)
+    w_lo = modulus_bounds(w_mid, w_box, radii[:1])[0]
+    if (w_lo * r_lo - (1 + c) * (d_hi + extra) - c * n_hi) > 0:
         return "proven"
-    if ((1 + c) * abs(d_mid) - (abs(w_mid) - c) * abs(n_mid)) > 0:
+    if ((1 + c) * abs(d_mid) + c * abs(n_mid) - abs(w_mid) * abs(r_mid)) > 0:
         return "refuted"
-    scale = float(abs(w_mid).upper()) + creep
-    wide = [(1 + creep) * sd + scale * sn for sd, sn in zip(d_share, n_share)]
+    scale = float(abs(w_mid).upper())
+    wide = [(1 + creep) * sd + creep * sn + scale * sr for sd, sn, sr in zip(d_share, n_share, r_share)]
     if extra > 0:
         wide.append(float(extra.upper()))
     return max(range(len(wide)), key=wide.__getitem__)

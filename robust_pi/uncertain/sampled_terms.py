@@ -18,10 +18,13 @@ common factor (1 - q)(1 - a q) cancels analytically and the relative error is
 
     E = G_d/G_m - 1 = (q^{m-n} N_t - N_m)/N_m.
 
-Near Nyquist N_m and N_t are small differences of O(tau) terms (N_m(q = -1) = Tc(1 + a - 2c),
-about Tc^3/(6 tau^2)); their enclosures are therefore taken in centred (mean-value) form
-(dual.py), never as a quotient. tau_x -> 0 is a removable limit of the closed form; for boxes
-with tau_x in [0, t] the tau_x-part is bounded separately (``lag_part_bound``).
+The discrete plant's uncertainty is rate-additive (discrete.py, rate_error.py): the weight must
+exceed ((1 + c)|q^{m-n} N_t - N_m| + c|N_m|)/|N_ref| with the reference numerator
+N_ref = Tc (1 - a q) (G_ref = q^{n+1} Tc/(1 - q) = q^{n+1} N_ref/((1 - q)(1 - a q))), which never
+vanishes (|N_ref| >= Tc (1 - a)). Near Nyquist N_m and N_t are small differences of O(tau) terms
+(N_m(q = -1) = Tc(1 + a - 2c), about Tc^3/(6 tau^2)); their enclosures are therefore taken in
+centred (mean-value) form (dual.py), never as a quotient. tau_x -> 0 is a removable limit of the
+closed form; for boxes with tau_x in [0, t] the tau_x-part is bounded separately (``lag_part_bound``).
 """
 
 from __future__ import annotations
@@ -54,6 +57,12 @@ def model_numerator(q, tau, k: ModelConstants):
     d = (a - arb(k.a0)) / arb(k.s)
     c = arb(k.c[0]) + d * (arb(k.c[1]) + d * arb(k.c[2]))
     return Tc * ((1 - c) + (c - a) * q)
+
+
+def reference_numerator(q, tau, k: ModelConstants):
+    """N_ref = Tc (1 - a q), a = e^{-Tc/tau} (module docstring)."""
+    Tc = arb(k.Tc)
+    return Tc * (1 - (-Tc / tau).exp() * q)
 
 
 def true_numerator(q, tau, g, tau_x, k: ModelConstants):

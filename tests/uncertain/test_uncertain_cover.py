@@ -96,7 +96,8 @@ def test_creep_weight_proven_and_smaller_one_rejected():
 
 
 def test_discrete_weight_covers_sampled_error_off_the_design_grid(plant):
-    """Random (tau, T, tau_x, w), independent of the design grid: |E| < |W_d| (evidence, not proof)."""
+    """Random (tau, T, tau_x, w), independent of the design grid: the rate error |G_d - G_a|/|G_ref|
+    (discrete.py's rate-additive form, G_ref = Tc z^-n/(z - 1)) is below |W_d| (evidence, not proof)."""
     from robust_pi.uncertain.sampled import sampled_responses
 
     d = plant.discrete(0.005, prove_sampled=False)
@@ -109,4 +110,5 @@ def test_discrete_weight_covers_sampled_error_off_the_design_grid(plant):
     for (tau, _, _), response in zip(cases, true):
         a, c = d.curve(d.delta_for_tau(tau))
         model = 0.005 * ((1 - c) * z + (c - a)) / ((z - 1) * (z - a)) * z ** (-d.delay_samples)
-        assert np.all(np.abs(response / model - 1) < weight)
+        reference = 0.005 * z ** (-d.delay_samples) / (z - 1)
+        assert np.all(np.abs(response - model) / np.abs(reference) < weight)

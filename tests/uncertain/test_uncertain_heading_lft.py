@@ -54,7 +54,9 @@ def test_discrete_lft_equals_direct_model(plant, n, dk, da, dc):
     omega = np.linspace(0.05, np.pi / Tc, 80)
     a, c = d.curve(da)
     direct = discrete_heading_model(d.k.value(dk), a, c, Tc, n)(np.exp(1j * omega * Tc))
-    direct = direct * (1.0 + dc * d.weight.response(omega))
+    z = np.exp(1j * omega * Tc)
+    # rate-additive Delta_c (discrete.py): k G_ref W_d Delta_c with G_ref = Tc z^-n/(z - 1)
+    direct = direct + dc * d.k.value(dk) * Tc * z ** (-n) / (z - 1.0) * d.weight.response(omega)
     assert _rel_err(d.closed(dk, da, dc).response(omega)[0, 0], direct) < 1e-10
 
 

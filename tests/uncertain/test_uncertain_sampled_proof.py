@@ -47,8 +47,10 @@ def _need_and_weight(d, weight, w, tau, tau_x, T):
     a, c = d.curve(d.delta_for_tau(tau))
     z = np.exp(1j * w * TC)
     model = TC * ((1 - c) * z + (c - a)) / ((z - 1) * (z - a)) * z ** (-d.delay_samples)
-    error = abs(true / model - 1)
-    return error + (1 + error) * d.continuous.creep, abs(weight.response(np.array([w]))[0])
+    reference = TC * z ** (-d.delay_samples) / (z - 1)   # rate-additive form (rate_error.py), written out here
+    creep = d.continuous.creep
+    need = ((1 + creep) * abs(true - model) + creep * abs(model)) / abs(reference)
+    return need, abs(weight.response(np.array([w]))[0])
 
 
 def test_box_verdicts_agree_with_independent_numerics(plant):
@@ -58,7 +60,7 @@ def test_box_verdicts_agree_with_independent_numerics(plant):
     k, rng = constants_of(d), np.random.default_rng(11)
     verdicts = set()
     for i in range(60):
-        weight = d.weight.scaled(rng.choice([0.5, 1.0]))
+        weight = d.weight.scaled(rng.choice([0.02, 0.1, 1.0]))  # the rate form leaves wide slack near Nyquist
         theta, tau, g = rng.uniform(0.05, 3.1), rng.uniform(0.011, 0.049), rng.uniform(0.0002, 0.0048)
         m = int(rng.integers(1, 3))
         box = [(theta, theta + 1e-3), (tau, tau + 1e-4), (g, g + 1e-5)]
