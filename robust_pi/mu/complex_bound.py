@@ -52,6 +52,12 @@ def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tupl
         factors = tuple(np.sqrt(v) * np.eye(1, dtype=complex) for v in d)
         scalings = factors_to_scalings(structure, factors)
         return ComplexBound(upper=certified_upper(m, scalings), scalings=scalings, factors=factors, optimised=True)
+    if start is None and not optimise and compiled and (diagonal := diagonal_layout(structure)) is not None:
+        d2 = osborne_d2(m, structure)  # Osborne only: its scalings directly (same values as below)
+        scalings = diagonal.scalings(d2, np.zeros(len(diagonal.g_rows)), structure.matrix_shape)
+        factors = tuple(np.sqrt(v) * np.eye(1, dtype=complex) for v in d2)
+        return ComplexBound(upper=certified_upper(m, scalings), scalings=scalings, factors=factors,
+                            optimised=layout.size <= 1)
     x0 = layout.pack(start) if start is not None else layout.pack(osborne_factors(m, structure))
     if layout.size > 1 and optimise:
         result = scipy.optimize.minimize(_value_and_gradient, x0, args=(m, layout), jac=True, method="BFGS",

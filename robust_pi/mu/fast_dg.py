@@ -29,7 +29,8 @@ import scipy.optimize
 from robust_pi.errors import NumericalFailure
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.complex_bound import ComplexBound
-from robust_pi.mu.jit_bound import MIXED_TEMPERATURES, compiled_dg, diagonal_layout
+from robust_pi.mu.jit_bound import (MIXED_TEMPERATURES, balanced_normalised, compiled_dg, diagonal_layout,
+                                   mapped_back)
 from robust_pi.mu.mixed_bound import MixedBound, map_back
 from robust_pi.mu.scalings import Scalings, certified_upper
 
@@ -195,10 +196,16 @@ def fast_mixed_bound(m: np.ndarray, structure: BlockStructure, complex_bound: Co
     best = MixedBound(upper=scale, scalings=complex_bound.scalings, bracket_low=0.0, solves=0)
     if scale <= 0.0:
         return best
-    f_left = structure.block_diag(list(complex_bound.factors), "left")
-    f_right = structure.block_diag(list(complex_bound.factors), "right")
-    m_tilde = f_left @ np.linalg.solve(f_right.T, m.T).T / scale
-    scalings = map_back(fast_dg_scalings(m_tilde, structure), f_left, f_right, scale)
+    diagonal = diagonal_layout(structure)
+    if diagonal is not None:  # diagonal F: balance and map back elementwise
+        d0 = np.array([abs(f[0, 0]) ** 2 for f in complex_bound.factors])
+        d, g = compiled_dg(balanced_normalised(m, diagonal, d0, scale), diagonal)
+        scalings = mapped_back(diagonal, d, g, d0, scale, structure.matrix_shape)
+    else:
+        f_left = structure.block_diag(list(complex_bound.factors), "left")
+        f_right = structure.block_diag(list(complex_bound.factors), "right")
+        m_tilde = f_left @ np.linalg.solve(f_right.T, m.T).T / scale
+        scalings = map_back(fast_dg_scalings(m_tilde, structure), f_left, f_right, scale)
     try:
         value = certified_upper(m, scalings)
     except NumericalFailure:  # D_R numerically singular: these scalings prove nothing, keep the complex bound

@@ -61,6 +61,12 @@ def diagonal_layout(structure: BlockStructure) -> DiagonalLayout | None:
 
 def block_index(structure: BlockStructure) -> tuple[np.ndarray, np.ndarray]:
     """Block index of each row and of each column of M (any structure)."""
+    return _cached_index(tuple(tuple(r) for r in structure.to_blk()))
+
+
+@functools.lru_cache(maxsize=64)
+def _cached_index(blk: tuple[tuple[int, ...], ...]) -> tuple[np.ndarray, np.ndarray]:
+    structure = BlockStructure.from_blk([list(r) for r in blk])
     rows = [np.full(r.stop - r.start, i, dtype=np.int64) for i, r in enumerate(structure.row_slices())]
     cols = [np.full(c.stop - c.start, i, dtype=np.int64) for i, c in enumerate(structure.col_slices())]
     return np.concatenate(rows), np.concatenate(cols)
@@ -114,3 +120,15 @@ def compiled_batch(ms: np.ndarray, layout: DiagonalLayout, temperatures: tuple[f
     return diagonal_bounds_batch(np.ascontiguousarray(ms, dtype=complex), layout.row_block, layout.col_block,
                                  layout.g_rows, layout.g_cols, layout.blocks, np.asarray(temperatures, dtype=float),
                                  max_iter)
+
+
+def balanced_normalised(m: np.ndarray, layout: DiagonalLayout, d0: np.ndarray, scale: float) -> np.ndarray:
+    """M~ = F_L M F_R^{-1} / s for F = sqrt(d0) per block (elementwise: diagonal F)."""
+    f = np.sqrt(d0)
+    return m * (f[layout.row_block][:, None] / f[layout.col_block][None, :]) / scale
+
+
+def mapped_back(layout: DiagonalLayout, d: np.ndarray, g: np.ndarray, d0: np.ndarray, scale: float,
+                shape: tuple[int, int]) -> Scalings:
+    """Scalings for M from those of M~ (d~, g~): d = d0 d~, g = s d0 g~ (mixed_bound.map_back)."""
+    return layout.scalings(d0 * d, scale * d0[layout.row_block[layout.g_rows]] * g, shape)

@@ -42,23 +42,26 @@ class LowerBound:
 
 
 def complex_power_lower(m: np.ndarray, structure: BlockStructure, *, restarts: int = 4, iterations: int = 200,
-                        rng: np.random.Generator | None = None) -> LowerBound:
+                        rng: np.random.Generator | None = None, compiled: bool = False) -> LowerBound:
     """Power iteration with restarts on a structure whose real blocks are treated as complex
-    (valid as a mu lower bound only if the structure has no real blocks)."""
+    (valid as a mu lower bound only if the structure has no real blocks). ``compiled``: the numba
+    iteration (jit_power.py; same updates, equal to rounding, used by the cheap sweep bound);
+    the default Python iteration keeps the full lower-bound search reproducible bit for bit."""
     rng = rng or np.random.default_rng(0)
     structure = structure.complexified()
     starts = [np.linalg.svd(m)[2][0].conj()] + [_random_unit(rng, m.shape[1]) for _ in range(restarts)]
     best = LowerBound(lower=0.0, perturbation=None, residual=0.0)
     for b in starts:
-        candidate = _witness(m, _power_iteration(m, structure, b, iterations)[0])
+        candidate = _witness(m, _power_iteration(m, structure, b, iterations, compiled)[0])
         if candidate.lower > best.lower:
             best = candidate
     return best
 
 
-def power_lower_from(m: np.ndarray, structure: BlockStructure, b: np.ndarray, iterations: int) -> tuple[LowerBound, np.ndarray]:
+def power_lower_from(m: np.ndarray, structure: BlockStructure, b: np.ndarray, iterations: int,
+                     compiled: bool = False) -> tuple[LowerBound, np.ndarray]:
     """One warm-started power iteration (complex structures): the bound and the final b."""
-    delta, b_out = _power_iteration(m, structure.complexified(), b, iterations)
+    delta, b_out = _power_iteration(m, structure.complexified(), b, iterations, compiled)
     return _witness(m, delta), b_out
 
 
@@ -82,8 +85,10 @@ def verify_witness(m: np.ndarray, structure: BlockStructure, delta: np.ndarray, 
 
 
 def _power_iteration(m: np.ndarray, structure: BlockStructure, b: np.ndarray,
-                     iterations: int) -> tuple[np.ndarray, np.ndarray]:
-    """(Delta, final b): the compiled iteration (jit_power.py), the same as the reference below."""
+                     iterations: int, compiled: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """(Delta, final b): the compiled iteration (jit_power.py) or the Python one below."""
+    if not compiled:
+        return _power_iteration_python(m, structure, b, iterations)
     a, w, b_out = power_iteration(np.ascontiguousarray(m, dtype=complex), np.ascontiguousarray(b, dtype=complex),
                                   *_block_ranges(tuple(tuple(r) for r in structure.to_blk())), iterations)
     return _delta_from(structure, a, w), b_out

@@ -55,6 +55,7 @@ class _Split:
         self.real = real
         self._warm: np.ndarray | None = None
         self.iterations = 25
+        self.compiled = False  # numba power iteration (cheap_lower_bound); Python in the full search
         if not structure.all_real:
             self.sub = BlockStructure(blocks=tuple(b for b, r in zip(structure.blocks, real) if not r))
 
@@ -77,7 +78,7 @@ class _Split:
             return np.inf, None
         if self._warm is None or self._warm.shape[0] != n.shape[1]:
             self._warm = np.linalg.svd(n)[2][0].conj()
-        sub, b = power_lower_from(n, self.sub, self._warm, self.iterations)
+        sub, b = power_lower_from(n, self.sub, self._warm, self.iterations, self.compiled)
         if np.all(np.isfinite(b)) and np.linalg.norm(b) > 0:
             self._warm = b / np.linalg.norm(b)
         if sub.lower <= 0:
@@ -181,14 +182,15 @@ def cheap_lower_bound(m: np.ndarray, structure: BlockStructure, warm: dict | Non
         start = warm.get("b")
         if start is None or start.shape[0] != m.shape[1] or not np.all(np.isfinite(start)):
             start = np.linalg.svd(m)[2][0].conj()
-        candidate, b = power_lower_from(m, structure, start, 40)
+        candidate, b = power_lower_from(m, structure, start, 40, compiled=True)
         warm["b"] = b / max(np.linalg.norm(b), 1e-300)
         if candidate.lower > 0 and verify_witness(m, structure, candidate.perturbation, rtol=1e-7):
             return candidate
-        candidate = complex_power_lower(m, structure, restarts=0, iterations=60)
+        candidate = complex_power_lower(m, structure, restarts=0, iterations=60, compiled=True)
         ok = candidate.perturbation is not None and verify_witness(m, structure, candidate.perturbation, rtol=1e-7)
         return candidate if ok else LowerBound(lower=0.0, perturbation=None, residual=0.0)
     split = _Split(m, structure)
+    split.compiled = True
     split._warm = warm.get("b_sub")
     if structure.all_real:
         candidate = split.all_real_vertices()
