@@ -29,6 +29,10 @@ from robust_pi.certificate.pointwise import frequency_response, pointwise_slack
 from robust_pi.errors import NegativeVerdict, NumericalFailure
 
 
+#: Fraction of the Nyquist frequency below which discrete-time pieces are refined in log frequency.
+LOW_BAND = 0.05
+
+
 @dataclass(frozen=True, kw_only=True)
 class CoverOptions:
     """Initial pieces per decade (continuous) or in total (discrete), and the refinement limits."""
@@ -98,19 +102,34 @@ def initial_cover(A: np.ndarray, dt: float | None, cover: CoverOptions) -> list[
 
 def split(interval, dt: float | None) -> list[tuple[float, float | None]]:
     """Two halves: geometric midpoint for continuous [lo > 0, hi], arithmetic otherwise; an
-    unbounded continuous [lo, inf) splits at 10 lo; [lo, Nyquist] at the middle of [lo, pi/dt]."""
+    unbounded continuous [lo, inf) splits at 10 lo; [lo, Nyquist] at the middle of [lo, pi/dt].
+    Discrete time at low frequency (where the loop's integral action makes the scalings vary with
+    log frequency): [lo > 0, hi] with hi > 4 lo splits at the geometric midpoint, and [0, hi] with
+    hi <= LOW_BAND * pi/dt at hi / 8 (so the piece containing 0 shrinks geometrically)."""
     lo, hi = interval
     if hi is None:
         top = 10.0 * lo if dt is None else np.pi / dt
         mid = top if dt is None else 0.5 * (lo + top)
         return [(lo, float(mid)), (float(mid), None)]
-    mid = np.sqrt(lo * hi) if (dt is None and lo > 0) else 0.5 * (lo + hi)
+    if dt is not None and lo == 0 and hi <= LOW_BAND * np.pi / dt:
+        mid = hi / 8.0
+    elif lo > 0 and (dt is None or hi > 4.0 * lo):
+        mid = np.sqrt(lo * hi)
+    else:
+        mid = 0.5 * (lo + hi)
     return [(lo, float(mid)), (float(mid), hi)]
 
 
 def _too_narrow(interval, dt: float | None, min_width: float) -> bool:
+    """Continuous: width <= min_width * hi. Discrete: width <= min_width * pi/dt, except in the low
+    band (hi <= LOW_BAND * pi/dt) where it is relative to the frequency itself, width <= min_width * hi,
+    and the piece containing 0 stops at hi <= min_width * 1e-3 * pi/dt."""
     lo, hi = interval
     if hi is None:
         return False
-    scale = hi if dt is None else np.pi / dt
-    return (hi - lo) <= min_width * scale
+    if dt is None:
+        return (hi - lo) <= min_width * hi
+    nyquist = np.pi / dt
+    if lo == 0:
+        return hi <= min_width * 1e-3 * nyquist
+    return (hi - lo) <= min_width * (hi if hi <= LOW_BAND * nyquist else nyquist)

@@ -107,7 +107,8 @@ class PieceSolver:
 
 def sample_frequencies(interval, A: np.ndarray, dt: float | None) -> list[float]:
     """A few frequencies of a piece: its ends and middle (Nyquist for an open discrete end; for an
-    open continuous end ten times lo); for "all", a log grid over the modes' range."""
+    open continuous end ten times lo; for [0, hi] a quarter, half and all of hi); for "all", a log
+    grid over the modes' range."""
     if interval == ALL:
         mags = np.abs(np.log(np.abs(np.linalg.eigvals(A))) / dt) if dt is not None else np.abs(np.linalg.eigvals(A))
         mags = mags[np.isfinite(mags) & (mags > 0)]
@@ -116,6 +117,8 @@ def sample_frequencies(interval, A: np.ndarray, dt: float | None) -> list[float]
         return [float(w) for w in np.geomspace(min(low, top / 10), top, 7)]
     lo, hi = interval
     hi = (np.pi / dt if dt is not None else 10.0 * max(lo, 1.0)) if hi is None else hi
+    if lo == 0:   # not 0 itself: with integral action blocks of M(1) vanish and Osborne's factors diverge
+        return [0.25 * hi, 0.5 * hi, float(hi)]
     return [float(lo), 0.5 * (lo + hi), float(hi)]
 
 
