@@ -1,12 +1,13 @@
 """Benchmark: structured PI vs the full-order D-K baseline (issue 5 items 3 and 5).
 
-Run: ``python benchmarks/bench_dk.py [--out DIR]``. On the default scenario and formulation (seed 0)
+Run: ``python benchmarks/bench_dk.py [--out DIR] [--dense N]``. On the default scenario and formulation (seed 0)
 it runs the tune's design step (structured μ-synthesis of the PI), then the full-order classical
 D-K (robust_pi.tuning.dk_full) twice — from the unscaled problem (D = I) and with its first D step
 taken on the tuned PI's loop — and prints, for each, the verified grid μ peak (mixed μ, real blocks
 real, ``dg_step`` 3 passes on the formulation's design grid: the same evaluation as the PI's),
 controller orders, iterations, times, and the ratio μ(tuned PI)/μ(full order) against the target
-≤ 1.10. With ``--out`` the better full-order controller is written as DIR/controller.json
+≤ 1.10, then the same verification of all three controllers on a denser N-point grid (default
+120; 0 skips) to show whether either exploits the design grid. With ``--out`` the better full-order controller is written as DIR/controller.json
 (robust-pi/controller@1). Progress of the D-K goes to stderr. Numbers are recorded by hand in
 benchmarks/README.md ("## full-order D-K baseline").
 """
@@ -55,6 +56,9 @@ def main(argv: list[str]) -> None:
               f"(target <= 1.10)")
     best_name = min(runs, key=lambda k: runs[k][0].mu_peak)
     _line(f"  note: {runs[best_name][0].note}")
+    dense = int(argv[argv.index("--dense") + 1]) if "--dense" in argv else 120
+    if dense:
+        _dense_check(problem, d, runs, dense)
     if "--out" in argv:
         from robust_pi.export.controller import controller_document, write_controller
 
@@ -66,6 +70,25 @@ def main(argv: list[str]) -> None:
                                               if hasattr(scenario_path, "name") else str(scenario_path),
                                               "scenario_sha256": sha, "seed": 0, "note": r.note})
         _line(f"  wrote {write_controller(os.path.join(out, 'controller.json'), doc)}")
+
+
+def _dense_check(problem, d, runs, points: int) -> None:
+    """The same verification on a denser log grid over the formulation's range (between-grid peaks)."""
+    import control
+
+    from robust_pi.tuning.dk_full import verify
+    from robust_pi.tuning.freqdata import design_grid
+    from robust_pi.tuning.genplant import pi_controller
+
+    f, T = problem.formulation.frequency, problem.gp.period
+    omega = design_grid(f.lo, f.hi, points, T)
+    ta = time.perf_counter()
+    mu_pi = verify(problem.gp, pi_controller(d.kp, d.ki, T), omega)[0]
+    parts = [f"PI {mu_pi:.4g}"]
+    for name, (r, (A, B, C, D)) in runs.items():
+        mu = verify(problem.gp, control.ss(A, B, -C, -D, T), omega)[0]
+        parts.append(f"full ({name}) {mu:.4g}, ratio {mu_pi / mu:.3f}")
+    _line(f"dense grid ({points} points, {time.perf_counter() - ta:.1f} s): " + "; ".join(parts))
 
 
 def _line(text: str) -> None:

@@ -36,6 +36,7 @@ from __future__ import annotations
 import enum
 import sys
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import control
@@ -204,7 +205,11 @@ def _reduce(gp, K, omega, lmi, T):
     Kc = control.ss(*_tustin_inverse(K, T))
     if np.max(np.linalg.eigvals(Kc.A).real) >= 0.0:
         return None, None
-    hsv = control.hsvd(Kc)
+    with warnings.catch_warnings():          # a near-integrator pole makes the Gramians ill-conditioned:
+        warnings.simplefilter("ignore", RuntimeWarning)   # sqrt of a negative round-off -> NaN, checked below
+        hsv = control.hsvd(Kc)
+    if not np.all(np.isfinite(hsv)):
+        return None, None
     tail = 2.0 * np.cumsum(hsv[::-1])[::-1]
     r = next((i for i in range(1, hsv.size) if tail[i] <= 1e-3 * hsv[0]), hsv.size)
     if r >= hsv.size:

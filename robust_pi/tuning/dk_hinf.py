@@ -15,9 +15,11 @@ fixed γ takes under a millisecond, so the iteration here is ours and bounded:
   **and** its H∞ norm (slycot AB13DD via python-control ``linfnorm``) is ≤ γ (1 + 1e-6): the
   controller is re-checked, SLICOT's verdict alone is not trusted.
 
-The controller returned is the one at ``backoff`` · γ_min (default 1.02): central controllers
+The controller returned is the one at ``backoff`` · γ_min (default 1.005): central controllers
 at γ → γ_opt have nearly singular descriptor terms and very fast poles (Zhou, Doyle & Glover
-1996, §16.9); a 2 % back-off is the usual remedy (MATLAB ``hinfsyn`` reports 1 % tolerance).
+1996, §16.9), so some back-off is the usual remedy. Measured on the default scenario (first D
+step from the tuned PI): back-off 1.005 gave verified μ 0.914, 1.02 gave 0.922, 1.05 gave 0.940;
+every controller is re-verified on the discrete plant, so conditioning cannot hide there.
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ from robust_pi.tuning.genplant import lower_lft
 class HinfOptions:
     start: float = 1.0
     rel_tol: float = 1e-3
-    backoff: float = 1.02
+    backoff: float = 1.005
     max_doublings: int = 60
     max_bisections: int = 40
 

@@ -17,7 +17,7 @@ from robust_pi.io.atomic import dumps_json
 from robust_pi.mu import mu_bounds
 from robust_pi.tuning.dev_heading import dev_loop
 from robust_pi.tuning.dk_full import DkOptions, full_order_controller, w_frequency, w_plane
-from robust_pi.tuning.dk_hinf import hinf_bisection
+from robust_pi.tuning.dk_hinf import HinfOptions, hinf_bisection
 from robust_pi.tuning.freqdata import design_grid
 from robust_pi.tuning.genplant import build_generalised_plant, lower_lft, pi_controller
 from robust_pi.tuning.weights import TransferWeight
@@ -55,7 +55,7 @@ def test_gamma_bisection_is_verified_and_tight():
     cl = lower_lft(P, h.controller, n_meas=1, n_ctrl=1)
     assert np.max(np.linalg.eigvals(cl.A).real) < 0
     assert control.linfnorm(cl)[0] == pytest.approx(h.gamma, rel=1e-6)
-    assert h.gamma <= 1.02 * h.gamma_min * (1 + 1e-6)
+    assert h.gamma <= HinfOptions().backoff * h.gamma_min * (1 + 1e-6)
     A, B, C, D = (np.asarray(x) for x in (P.A, P.B, P.C, P.D))
     below = h.gamma_min / 1.01                      # the bracket is 0.1 %: 1 % below must be rejected
     with pytest.raises(slycot.exceptions.SlycotError):
