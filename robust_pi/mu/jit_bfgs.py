@@ -5,7 +5,8 @@ complex_bound.py): Osborne balancing F (d0 = F^2), normalisation by s = sigma_ma
 then BFGS (Nocedal & Wright, Numerical Optimization, 2nd ed., Alg. 6.1 with the inverse-Hessian
 update (6.17) and the initial scaling (6.20); Armijo backtracking, the update skipped when
 s^T y <= 0) on the smoothed objective for a decreasing sequence of temperatures, each stage
-warm-started. Scalings map back as d = d0 d~, g = s d0 g~ (G = s F_R^* G~ F_L, mixed_bound.py).
+warm-started from the previous one's point and inverse Hessian. Scalings map back as
+d = d0 d~, g = s d0 g~ (G = s F_R^* G~ F_L, mixed_bound.py).
 
 The result is only a candidate: callers build the scalings and certify them on the original M
 (scalings.certified_upper), so nothing here affects soundness.
@@ -24,15 +25,16 @@ FTOL = 1e-14
 
 
 @njit(cache=True)
-def bfgs(x0, m, row_block, col_block, g_rows, g_cols, nb, t, max_iter, gtol):
+def bfgs(x0, h0, m, row_block, col_block, g_rows, g_cols, nb, t, max_iter, gtol, rescale):
     """Minimise f_t from x0; stops at max|grad| <= gtol, after max_iter steps, when the line
     search finds no decrease or when a step decreases f by less than FTOL |f| (at t -> 0 the
     objective is not smooth at the optimum and the gradient test alone may never be met).
-    Returns the last accepted point."""
+    ``h0``: initial inverse Hessian, scaled by (6.20) after the first step if ``rescale``.
+    Returns the last accepted point and the inverse-Hessian approximation there."""
     n = x0.shape[0]
     x = x0.copy()
     f, g = smoothed_objective(x, m, row_block, col_block, g_rows, g_cols, nb, t)
-    h = np.eye(n)
+    h = h0.copy()
     for it in range(max_iter):
         if np.max(np.abs(g)) <= gtol:
             break
@@ -56,7 +58,7 @@ def bfgs(x0, m, row_block, col_block, g_rows, g_cols, nb, t, max_iter, gtol):
         y = g_new - g
         sy = s @ y
         if sy > 1e-14 * np.sqrt((s @ s) * (y @ y)):
-            if it == 0:
+            if it == 0 and rescale:
                 h = (sy / (y @ y)) * np.eye(n)
             rho = 1.0 / sy
             hy = h @ y
@@ -65,7 +67,7 @@ def bfgs(x0, m, row_block, col_block, g_rows, g_cols, nb, t, max_iter, gtol):
         x, f, g = x_new, f_new, g_new
         if small:
             break
-    return x
+    return x, h
 
 
 @njit(cache=True)
@@ -88,10 +90,14 @@ def balance(m, row_block, col_block, d0):
 @njit(cache=True)
 def optimise(balanced, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
     """x = (log sqrt(d~), g~) for the balanced, normalised matrix: BFGS from x = 0 (D = I, G = 0)
-    at each temperature in turn (t = 0: lambda_max itself, gradient test 1e-10)."""
-    x = np.zeros(nb + g_rows.shape[0])
-    for t in temperatures:
-        x = bfgs(x, balanced, row_block, col_block, g_rows, g_cols, nb, t, max_iter, 1e-3 * t if t > 0.0 else 1e-10)
+    at each temperature in turn (t = 0: lambda_max itself, gradient test 1e-10). Each stage starts
+    from the previous stage's point and inverse Hessian (half to a third of the evaluations of
+    restarting from the identity on random 8x8 and 16x16 cases, same bound)."""
+    n = nb + g_rows.shape[0]
+    x, h = np.zeros(n), np.eye(n)
+    for i, t in enumerate(temperatures):
+        x, h = bfgs(x, h, balanced, row_block, col_block, g_rows, g_cols, nb, t, max_iter,
+                    1e-3 * t if t > 0.0 else 1e-10, i == 0)
     return x
 
 
