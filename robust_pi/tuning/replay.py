@@ -18,9 +18,10 @@
    neglected lag and class misfit); the slip plant has no knob for it, so the firmware gets one:
    a stable real-rational Δ_c(z) = ±|δ_c*| (1 − a z)/(z − a) with Δ_c(e^{jω*T}) = δ_c* and
    ‖Δ_c‖∞ = |δ_c*| (replay_complex.py, the all-pass construction of the small-gain theorem's
-   necessity part), and the stage F(z) = 1 + W_d(z) Δ_c(z) on the yaw-rate correction
-   (robust_pi.model.lti, FirmwareParams.heading_filter), the same factor, sign and place as the
-   loop's v = (1 + W_d Δ_c) u_{k−n} (robust_pi.uncertain.discrete). Check: the LFT loop with
+   necessity part), and the stage F(z) = 1 + W_d(z) Δ_c(z)/R_a(z) on the yaw-rate correction
+   (robust_pi.model.lti, FirmwareParams.heading_filter): the loop's rate-additive block
+   G = k G_ref (R_a + W_d Δ_c) = G_a F (robust_pi.uncertain.discrete), with R_a at the witness's
+   real part; same factor, sign and place (SISO LTI: F commutes with the delay). Check: the LFT loop with
    (δ_k*, δ_a*) and this F, closed by the PI, has a pole at e^{jω*T} (``model_pole_distance``).
    WITNESS_REAL replays the real part alone (Δ_c = 0), to show what the complex part adds.
    REAL_BOX instead replays the (k, τ) of the identified box with the largest linear closed-loop
@@ -38,21 +39,23 @@
    (k, τ) of the replayed set (times F for WITNESS), closed by the PI.
 
 How close it is (mecanum-heading-v1, seed 0, 16 identification runs, 31 + 15 candidates; measured
-2026-12-15 at commit 55c333b's robust_pi/uncertain): Kp = 28.57, Ki = 1200 has μ ≈ 2.98 at
-37.3 rad/s. The witness's k* = 0.960, τ* = 15.9 ms are realised as k = 0.960, τ = 16.1 ms; its
-real part is small (|δ| = 0.34) and Δ_c* = 0.336 e^{−j134°} does most of the work: Δ_c(z) has
-a = 0.9239, F (order 3) is 1.005 at −8.6° at ω*, and the LFT loop has a pole 6e-16 from e^{jω*T}.
-Split-friction launch, full witness: linear ρ 0.981 → 1.0006 (achieved (k, τ) times F); the
-launch's heading never settles in the 2 s run (peak 0.41° → 4.6°, IAE ×14.8) while the reference
-Kp = 10, Ki = 20 (μ ≈ 0.92) on the same sets and F goes ×0.35 (the perturbed set is easier for a
-gentle PI). The real part alone: ρ 0.981 → 0.985, IAE ×1.06, peak 0.35° vs 0.41°. The
-``unstable`` flag stays False: the heading clamp and the slip saturation bound the oscillation
-below its 10° tail floor. The box worst (k = 1.046, τ = 86 ms, linear ρ = 1.031) is realised only
-as k = 1.012, τ = 51.7 ms (ρ = 1.025; the real destabiliser on its ray is t = 0.543 at 35.7
-rad/s): τ_hi came from an identification run with the FL wheel on the low-μ patch (k = 0.80 there),
-which the patch-free search does not reproduce, and the gyro trim is limited to ±3 %. Replayed, the
-launch's IAE grows ×17.8 and its peak 0.41° → 4.0°, against ×1.9 for the reference on the same
-sets. For Kp = 28.57, Ki = 400 (μ ≈ 1.32) the real-part replay's heading-step IAE grows ×1.18, as
+2026-12-15 at commit eea41ed, i.e. with the rate-additive Δ_c of robust_pi.uncertain at 61c5950):
+Kp = 28.57, Ki = 1200 has μ ≈ 3.01 at 37.3 rad/s. The witness's k* = 0.960, τ* = 15.8 ms are
+realised as k = 0.960, τ = 15.6 ms; its real part is small (|δ| = 0.33) and Δ_c* does most of the
+work: Δ_c(z) = 0.332 (1 − a z)/(z − a), a = 0.9624; F (order 3) is 1.004 at −8.7° at ω*, and the
+LFT loop has a pole 4e-16 from e^{jω*T}. Split-friction launch, full witness: linear ρ 0.981 →
+0.9995 (achieved (k, τ) times F); the heading never settles in the 2 s run (peak 0.41° → 4.3°,
+IAE ×14.6, second-half RMS 0.019° → 2.5° at 26 rad/s: the witness's mode, lowered by the slip and
+PWM limits at that amplitude) while the reference Kp = 10, Ki = 20 (μ ≈ 0.92) on the same set and F
+goes ×0.36 (RMS 0.023°; the perturbed set is easier for a gentle PI). The real part alone: ρ 0.981
+→ 0.984, IAE ×1.02, RMS 0.025°. The ``unstable`` flag stays False: the oscillation stays bounded
+below the metrics' 10° tail floor. The box worst (k = 1.046, τ = 86 ms, linear ρ = 1.031) is
+realised only as k = 1.012, τ = 51.7 ms (ρ = 1.025; the real destabiliser on its ray is t = 0.543
+at 35.7 rad/s): τ_hi came from an identification run with the FL wheel on the low-μ patch (k = 0.80
+there), which the patch-free search does not reproduce, and the gyro trim is limited to ±3 %.
+Replayed, the launch's IAE grows ×17.9 and its peak 0.41° → 4.0°, against ×1.9 for the reference
+on the same sets. (Before 61c5950, with the input-multiplicative Δ_c, the full witness gave IAE
+×14.8.) For Kp = 28.57, Ki = 400 (μ ≈ 1.32) the real-part replay's heading-step IAE grew ×1.18, as
 the reference's (×1.15): the heading step (a clamped 90° turn) is a poor probe of loop damping.
 """
 
@@ -101,7 +104,7 @@ class Witness:
     delta_c: complex
     k: float
     tau: float
-    weight_gain: complex          # W_d(e^{jω*T}) δ_c: the multiplicative factor is 1 + this
+    weight_gain: complex          # W_d δ_c / R_a at e^{jω*T}: the plant's factor is 1 + this (replay_complex.py)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -122,6 +125,8 @@ class ManoeuvreMetrics:
     settling_time_s: float
     iae_deg_s: float
     unstable: bool
+    tail_rms_deg: float           # heading error over the second half of the run (replay_complex.tail_oscillation)
+    tail_frequency: float         # its dominant frequency, rad/s
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -136,7 +141,7 @@ class ReplayResult:
     linear_radius_replayed: float  # ... at the achieved (k, τ) of the replayed set, times F if replayed
     complex_replayed: bool
     interpolant: "AllPassInterpolant | None"   # WITNESS: Δ_c(z), Δ_c(e^{jω*T}) = δ_c*, ‖Δ_c‖∞ = |δ_c*|
-    heading_filter: "LtiStage | None"          # WITNESS: F = 1 + W_d Δ_c, run in the firmware
+    heading_filter: "LtiStage | None"          # WITNESS: F = 1 + W_d Δ_c / R_a, run in the firmware
     model_pole_distance: float | None          # WITNESS: min |p − e^{jω*T}| of the LFT loop at (δ_k*, δ_a*) and F
     target: ReplayTarget
     reference_gains: tuple[float, float] | None   # a control PI run on the same two parameter sets
@@ -177,7 +182,10 @@ def worst_case(plant, period: float, kp: float, ki: float, omega: np.ndarray | N
                             f"mu in [{peak.lower:.4g}, {peak.upper:.4g}] at {peak.frequency:.4g} rad/s", key="gains")
     d = np.diag(peak.perturbation)
     k, tau = physical_values(plant, period, float(d[0].real), float(d[1].real))
-    w = plant.discrete(period).weight.response(np.array([peak.frequency]))[0]
+    disc = plant.discrete(period)
+    a, c = disc.curve(float(d[1].real))
+    z = np.exp(1j * peak.frequency * period)
+    w = disc.weight.response(np.array([peak.frequency]))[0] * (z - a) / ((1.0 - c) * z + (c - a))
     return Witness(kp=kp, ki=ki, frequency=float(peak.frequency), mu_upper=float(peak.upper),
                    mu_lower=float(peak.lower), perturbation=peak.perturbation, delta_k=float(d[0].real),
                    delta_pole=float(d[1].real), delta_c=complex(d[3]), k=k, tau=tau, weight_gain=complex(w * d[3]))
@@ -266,14 +274,18 @@ def simulate_metrics(scenario, values: dict, kp: float, ki: float, manoeuvre: st
 
     from robust_pi.model.experiments import metrics, simulate
     from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
+    from robust_pi.tuning.replay_complex import tail_oscillation
 
     inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=_with(scenario, 1, {p: [v] for p, v in values.items()}))
     firmware = dataclasses.replace(inputs.firmware, heading_filter=heading_filter)
     spec = manoeuvre_spec(scenario.manoeuvre(manoeuvre))
-    m = metrics(simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=1),
-                spec)[0]
+    trajectory = simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=1)
+    m = metrics(trajectory, spec)[0]
+    rms, frequency = tail_oscillation(trajectory.t, np.degrees(trajectory.psi_true[0] - trajectory.heading_setpoint),
+                                      float(firmware.t_c), 0.5 * spec.duration)
     return ManoeuvreMetrics(peak_heading_deg=m["peak_heading_deg"], settling_time_s=m["settling_time_s"],
-                            iae_deg_s=m["iae_deg_s"], unstable=bool(m["unstable"]))
+                            iae_deg_s=m["iae_deg_s"], unstable=bool(m["unstable"]), tail_rms_deg=rms,
+                            tail_frequency=frequency)
 
 
 def linear_radius(k: float, tau: float, delay_samples: int, period: float, kp: float, ki: float,
@@ -353,7 +365,7 @@ def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "headi
     """Steps 1-5 of the module docstring on the scenario's identified uncertain plant.
 
     ``target``: WITNESS replays the full μ witness, (k*, τ*) as slip-plant parameters and Δ_c* as the
-    firmware stage F = 1 + W_d Δ_c (replay_complex.py); WITNESS_REAL its real part alone; REAL_BOX
+    firmware stage F = 1 + W_d Δ_c / R_a (replay_complex.py); WITNESS_REAL its real part alone; REAL_BOX
     the (k, τ) of the identified box that maximises the linear spectral radius with Δ_c = 0
     (``real_box_worst``), the strongest case the real parameters alone can give. ``reference``:
     gains of a control PI simulated on the same two parameter sets (and the same F), so that what
@@ -394,14 +406,15 @@ def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "headi
 
 
 def _complex_part(plant, period: float, witness: Witness):
-    """(Δ_c interpolant, F = 1 + W_d Δ_c, pole distance): the LFT loop with the witness's real part
+    """(Δ_c interpolant, F = 1 + W_d Δ_c / R_a, pole distance): the LFT loop with the witness's real part
     and the dynamic Δ_c, closed by the PI, must have a pole at e^{jω*T} (checked, returned)."""
     from robust_pi.tuning.loop import adapt_uncertain_plant, close_upper
     from robust_pi.tuning.replay_complex import (all_pass_interpolant, perturbed_loop_poles, unit_circle_distance,
                                                  witness_filter)
 
     interpolant = all_pass_interpolant(witness.delta_c, witness.frequency, period)
-    filt = witness_filter(plant.discrete(period).weight, interpolant)
+    disc = plant.discrete(period)
+    filt = witness_filter(disc.weight, interpolant, disc.curve(witness.delta_pole))
     loop = adapt_uncertain_plant(plant, period)
     real = close_upper(loop.lft, np.diag([witness.delta_k, witness.delta_pole, witness.delta_pole, 0.0]))
     poles = perturbed_loop_poles(real, filt, witness.kp, witness.ki, period)
@@ -415,10 +428,10 @@ def _summary(r: dict) -> str:
         f"PI Kp = {w.kp:g} 1/s, Ki = {w.ki:g} 1/s^2: robust-stability mu peak in [{w.mu_lower:.4g}, {w.mu_upper:.4g}] "
         f"at {w.frequency:.4g} rad/s" + (" (> 1: not robust on the identified set)." if w.mu_lower > 1 else "."),
         f"Witness (det(I - M Delta) = 0, |Delta| = {1 / w.mu_lower:.3g}): delta_k = {w.delta_k:+.3f} -> k = {w.k:.4f}; "
-        f"delta_pole = {w.delta_pole:+.3f} -> tau = {1e3 * w.tau:.2f} ms; complex block: factor 1 + W_d delta_c = "
+        f"delta_pole = {w.delta_pole:+.3f} -> tau = {1e3 * w.tau:.2f} ms; complex block: factor 1 + W_d delta_c / R_a = "
         f"{abs(factor):.3f} at {math.degrees(np.angle(factor)):+.1f} deg.",
         {ReplayTarget.WITNESS: "Replayed: the full witness, (k*, tau*) as slip-plant parameters and Delta_c through "
-                               "the firmware's heading filter F = 1 + W_d Delta_c.",
+                               "the firmware's heading filter F = 1 + W_d Delta_c / R_a.",
          ReplayTarget.WITNESS_REAL: "Replayed: the witness's real part (k*, tau*) only (Delta_c = 0): weaker than the "
                                     "witness.",
          ReplayTarget.REAL_BOX: "Replayed: NOT the witness but the real-parameter worst plant of the identified box "
@@ -432,7 +445,7 @@ def _summary(r: dict) -> str:
         i = r["interpolant"]
         form = "constant" if i.pole is None else f"{i.gain:+.4f} (1 - a z)/(z - a), a = {i.pole:.6f}"
         lines.append(f"Complex block replayed: Delta_c(z) = {form}, |Delta_c|_inf = {i.hinf_norm:.4f}; F = 1 + W_d "
-                     f"Delta_c of order {r['heading_filter'].order} on the yaw-rate correction. Linear model check: "
+                     f"Delta_c / R_a of order {r['heading_filter'].order} on the yaw-rate correction. Linear model check: "
                      f"the LFT loop with (delta_k*, delta_pole*) and this F has a pole at distance "
                      f"{r['model_pole_distance']:.1e} from e^(j w* T).")
     else:
@@ -443,6 +456,8 @@ def _summary(r: dict) -> str:
         f"{r['manoeuvre']} (same seed): nominal peak {a.peak_heading_deg:.2f} deg, settling {a.settling_time_s:.3f} s, "
         f"IAE {a.iae_deg_s:.3f} deg s, unstable {a.unstable}; replayed worst case peak {b.peak_heading_deg:.2f} deg, "
         f"settling {b.settling_time_s:.3f} s, IAE {b.iae_deg_s:.3f} deg s, unstable {b.unstable}.",
+        f"Second half of the run: heading error RMS {a.tail_rms_deg:.3f} deg (nominal) vs {b.tail_rms_deg:.3f} deg "
+        f"(replayed), dominant frequency of the replayed one {b.tail_frequency:.3g} rad/s (witness {w.frequency:.4g}).",
     ]
     if r["reference_gains"] is not None:
         c, d = r["reference_nominal"], r["reference_worst"]

@@ -13,10 +13,15 @@ from −1 to 1. So σ = +1 for arg δ* ∈ (−π, 0), σ = −1 otherwise (targ
 solves B_a(e^{jθ}) = e^{jψ} in closed form: a = (e^{jψ} z − 1)/(e^{jψ} − z) at z = e^{jθ}. A real δ*
 is a constant Δ_c = δ*.
 
-Stage. In the loop of robust_pi.tuning.loop / robust_pi.uncertain.discrete the plant input is
-v = u_{k−n} + w_c with z_c = W_d u_{k−n} and w_c = Δ_c z_c, i.e. v = (1 + W_d Δ_c) u_{k−n}. All of it
-is SISO LTI, so the factor commutes with the delay: F(z) = 1 + W_d(z) Δ_c(z) applied to the
-yaw-rate correction u (robust_pi.model.lti, FirmwareParams.heading_filter) replays the complex block.
+Stage. In the loop of robust_pi.tuning.loop / robust_pi.uncertain.discrete (rate-additive form,
+commit 61c5950) the plant is G = k G_ref (R_a + W_d Δ_c) with G_ref = T z⁻ⁿ/(z − 1) and
+R_a(z) = ((1 − c) z + (c − a))/(z − a) at the real part's (a, c) (``curve(δ_a)``): the model
+G_a = k G_ref R_a times F(z) = 1 + W_d(z) Δ_c(z) / R_a(z). All of it is SISO LTI, so F may act on
+the yaw-rate correction u before the plant (robust_pi.model.lti, FirmwareParams.heading_filter).
+1/R_a = (1/(1 − c)) (z − a)/(z − p), p = (a − c)/(1 − c), is stable: c ≥ a and 2c < 1 + a for the
+exact ZOH ((1 − e^{−x})/(1 + e^{−x}) = tanh(x/2) < x/2), checked numerically for the interpolated c.
+The replay verifies the whole chain: the LFT loop with (δ_k*, δ_a*) and this F, closed by the PI,
+has a pole at e^{jω*T} (a structure mismatch shows as a distance far from rounding).
 """
 
 from __future__ import annotations
@@ -82,12 +87,25 @@ def all_pass_interpolant(delta: complex, omega: float, period: float) -> AllPass
     return AllPassInterpolant(gain=sigma * r, pole=float(a.real), frequency=omega, period=period, target=delta)
 
 
-def witness_filter(weight, interpolant: AllPassInterpolant) -> LtiStage:
-    """F(z) = 1 + W_d(z) Δ_c(z) (weight: a robust_pi.uncertain.weights.DiscreteWeight at the same period)."""
+def inverse_rate_shape(a: float, c: float, period: float) -> control.StateSpace:
+    """1/R_a(z) = (z − a)/((1 − c) z + (c − a)) as a one-state system (module docstring)."""
+    if not (a <= c < 1.0):
+        raise NumericalFailure("replay filter", f"need a <= c < 1 for R_a, got a = {a}, c = {c}",
+                               "the pole curve of the discrete plant is outside the exact-ZOH region")
+    p = (a - c) / (1.0 - c)
+    if not abs(p) < 1.0:
+        raise NumericalFailure("replay filter", f"1/R_a has its pole at {p}, not inside the unit circle",
+                               "the sampling zero of R_a is on or outside the unit circle")
+    return control.ss([[p]], [[1.0]], [[(p - a) / (1.0 - c)]], [[1.0 / (1.0 - c)]], period)
+
+
+def witness_filter(weight, interpolant: AllPassInterpolant, rate: tuple[float, float]) -> LtiStage:
+    """F(z) = 1 + W_d(z) Δ_c(z) / R_a(z) (module docstring); ``weight`` a DiscreteWeight at the same
+    period, ``rate`` = (a, c) of the witness's real part."""
     d = interpolant.stage().packed()
     n = d.shape[0] - 1
     dc = control.ss(d[:n, :n], d[:n, n:], d[n:, :n], d[n:, n:], interpolant.period)
-    f = 1.0 + weight.ss() * dc
+    f = 1.0 + weight.ss() * dc * inverse_rate_shape(*rate, interpolant.period)
     return LtiStage.from_statespace(f)
 
 
@@ -105,3 +123,15 @@ def perturbed_loop_poles(real_plant, filt: LtiStage, kp: float, ki: float, perio
 def unit_circle_distance(poles: np.ndarray, omega: float, period: float) -> float:
     """min |p − e^{jωT}| over the poles: 0 when the loop has a pole on the unit circle at ω."""
     return float(np.min(np.abs(poles - np.exp(1j * omega * period))))
+
+
+def tail_oscillation(t: np.ndarray, error_deg: np.ndarray, period: float, start: float) -> tuple[float, float]:
+    """(RMS in deg, dominant frequency in rad/s) of the heading error for t ≥ ``start``, mean removed:
+    the peak of the Hann-windowed periodogram (zero-padded to 8192 points; DC bin excluded). A
+    sustained oscillation at the witness frequency ω* shows as a large RMS with its peak near ω*."""
+    tail = np.asarray(error_deg, float)[np.asarray(t) >= start]
+    tail = tail - tail.mean()
+    n = max(8192, tail.size)
+    spectrum = np.abs(np.fft.rfft(tail * np.hanning(tail.size), n))
+    omega = 2.0 * math.pi * np.fft.rfftfreq(n, period)
+    return float(tail.std()), float(omega[1 + int(np.argmax(spectrum[1:]))])

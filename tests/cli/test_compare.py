@@ -82,3 +82,23 @@ def test_bad_gains_file_is_named(tmp_path, capsys):
     assert run(["compare", "--gains", str(bad), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert str(bad) in err and "kp" in err and not (tmp_path / "o").exists()
+
+
+def test_monte_carlo_runs_use_the_same_draws_for_every_controller(tmp_path):
+    out = tmp_path / "out"
+    assert run(["compare", "--manoeuvre", "strafe-step", "--runs", "3", "--seed", "5", "--gains", str(_gains(tmp_path)),
+                "--controller", str(_pi_controller(tmp_path)), "--out", str(out), "--quiet"]) == 0
+    doc = json.loads((out / "metrics.json").read_text())
+    assert doc["runs"] == 3 and doc["seed"] == 5
+    robust, ss = (doc["controllers"][c]["manoeuvres"]["strafe-step"] for c in ("robust", "full-order-dk"))
+    assert robust["runs"] == ss["runs"] == 3
+    assert ss["iae_deg_s"] == pytest.approx(robust["iae_deg_s"], rel=1e-6)   # same draws: same worst case
+    assert "3 parameter draws" in (out / "report.md").read_text()
+
+
+@pytest.mark.slow
+def test_without_gains_the_robust_pi_is_designed_here(tmp_path):
+    out = tmp_path / "out"
+    assert run(["compare", "--manoeuvre", "weak-motor", "--out", str(out), "--quiet"]) == 0
+    robust = json.loads((out / "metrics.json").read_text())["controllers"]["robust"]["controller"]
+    assert robust["kind"] == "pi" and robust["kp"] > 0 and "D-K design" in robust["source"]

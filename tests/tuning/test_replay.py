@@ -96,11 +96,16 @@ def test_non_robust_pi_worst_case_degrades_the_nonlinear_split_friction_launch()
     assert real_only.linear_radius_replayed < 1.0
     # nonlinear launch: the full witness makes it oscillate beyond the 0.5 deg settling band for the
     # whole run, far beyond what the same perturbation does to the robust reference PI; the real part
-    # alone does not (measured 2026-12-15: IAE x14.8 vs x0.35, peak 0.41 -> 4.6 deg; real part x1.06)
+    # alone does not (measured 2026-12-15 at eea41ed: IAE x14.6 vs x0.36, peak 0.41 -> 4.3 deg, tail RMS
+    # 0.019 -> 2.5 deg at 26 rad/s against 0.023 deg for the reference; real part alone IAE x1.02)
     assert full.worst.settling_time_s >= 0.95 * scenario.manoeuvre("split-friction-launch").duration
     assert full.iae_ratio > 5.0 * full.reference_iae_ratio and full.iae_ratio > 5.0
     assert full.worst.peak_heading_deg > 3.0 * full.nominal.peak_heading_deg
-    assert real_only.iae_ratio < 2.0
+    assert full.worst.tail_rms_deg > 10.0 * max(full.nominal.tail_rms_deg, full.reference_worst.tail_rms_deg)
+    # the sustained oscillation is the witness's mode (its frequency lowered by the slip and PWM limits at
+    # this amplitude), not the slow mode of the reference PI (~5 rad/s)
+    assert 0.5 < full.worst.tail_frequency / w.frequency < 1.5
+    assert real_only.iae_ratio < 2.0 and real_only.worst.tail_rms_deg < 3.0 * real_only.nominal.tail_rms_deg
     # the real-parameter worst plant of the box: linearly unstable even as (approximately) realised,
     # and a degradation far beyond what the same parameter change does to the robust reference PI
     assert box.linear_radius_nominal < 1.0 < box.linear_radius_replayed

@@ -9,10 +9,10 @@ import control
 import numpy as np
 import pytest
 
-from robust_pi.errors import BadInputError
+from robust_pi.errors import BadInputError, NumericalFailure
 from robust_pi.tuning.genplant import pi_controller
-from robust_pi.tuning.replay_complex import (all_pass_interpolant, perturbed_loop_poles, unit_circle_distance,
-                                             witness_filter)
+from robust_pi.tuning.replay_complex import (all_pass_interpolant, perturbed_loop_poles, tail_oscillation,
+                                             unit_circle_distance, witness_filter)
 from robust_pi.uncertain.discrete import discrete_heading_model, zoh_coefficients
 from robust_pi.uncertain.weights import DiscreteWeight
 
@@ -44,24 +44,49 @@ def test_real_witness_is_a_constant_and_nyquist_is_refused():
         all_pass_interpolant(0.3j, 2.0 * math.pi / T, T)
 
 
-def test_filter_is_one_plus_weight_times_delta_everywhere():
+A, C = zoh_coefficients(0.016, T)
+
+
+def _rate(omega):
+    """R_a(e^{jωT}) = ((1 − c) z + (c − a))/(z − a), computed here from its definition."""
+    z = np.exp(1j * np.asarray(omega) * T)
+    return ((1.0 - C) * z + (C - A)) / (z - A)
+
+
+def test_filter_is_one_plus_weight_times_delta_over_the_rate_shape_everywhere():
     i = all_pass_interpolant(0.3 * cmath.exp(-2.0j), 37.3, T)
-    f = witness_filter(W_D, i)
-    assert f.order == W_D.order + 1 and f.spectral_radius() < 1.0
-    np.testing.assert_allclose(f.response(GRID, T), 1.0 + W_D.response(GRID) * i.response(GRID), rtol=0, atol=1e-12)
+    f = witness_filter(W_D, i, (A, C))
+    assert f.order == W_D.order + 2 and f.spectral_radius() < 1.0
+    expected = 1.0 + W_D.response(GRID) * i.response(GRID) / _rate(GRID)
+    np.testing.assert_allclose(f.response(GRID, T), expected, rtol=1e-10, atol=1e-12)
 
 
 def test_interpolated_perturbation_puts_a_loop_pole_on_the_unit_circle():
-    """Independent of μ: for the loop 1 + P(z) F(z) C(z) = 0 with F = 1 + W_d δ at one frequency, δ* =
-    (−1/(P C) − 1)/W_d there; the rational Δ_c through δ* must give a closed-loop pole at e^{jωT}."""
-    kp, ki, omega = 28.57, 1200.0, 37.3
-    a, c = zoh_coefficients(0.016, T)
-    plant = control.ss(discrete_heading_model(0.96, a, c, T, 1))
+    """Independent of μ: with G = k G_ref (R_a + W_d δ), G_ref = T z⁻¹/(z − 1), the loop 1 + C(z) G(z) = 0
+    at one frequency gives δ* = (−1/(C k G_ref) − R_a)/W_d; the rational Δ_c through δ*, as the stage F on the
+    model G_a = k G_ref R_a, must give a closed-loop pole at e^{jωT}."""
+    kp, ki, omega, k = 28.57, 1200.0, 37.3, 0.96
+    plant = control.ss(discrete_heading_model(k, A, C, T, 1))
     z = np.exp(1j * omega * T)
-    loop = complex(control.evalfr(plant, z)) * -complex(control.evalfr(pi_controller(kp, ki, T), z))
-    delta = (-1.0 / loop - 1.0) / W_D.response([omega])[0]
+    controller = -complex(control.evalfr(pi_controller(kp, ki, T), z))        # C(z) = Kp + Ki T z/(z − 1)
+    g_ref = T / z / (z - 1.0)
+    delta = (-1.0 / (controller * k * g_ref) - _rate(omega)) / W_D.response([omega])[0]
     i = all_pass_interpolant(delta, omega, T)
-    poles = perturbed_loop_poles(plant, witness_filter(W_D, i), kp, ki, T)
+    poles = perturbed_loop_poles(plant, witness_filter(W_D, i, (A, C)), kp, ki, T)
     assert unit_circle_distance(poles, omega, T) < 1e-9
-    nominal = perturbed_loop_poles(plant, witness_filter(W_D, all_pass_interpolant(0.0, omega, T)), kp, ki, T)
+    nominal = perturbed_loop_poles(plant, witness_filter(W_D, all_pass_interpolant(0.0, omega, T), (A, C)), kp, ki, T)
     assert unit_circle_distance(nominal, omega, T) > 1e-3                   # without Δ_c no pole there
+
+
+def test_rate_shape_outside_the_zoh_region_is_refused():
+    i = all_pass_interpolant(0.3j, 37.3, T)
+    with pytest.raises(NumericalFailure, match="a <= c < 1"):
+        witness_filter(W_D, i, (0.5, 0.4))
+
+
+def test_tail_oscillation_finds_the_rms_and_frequency_of_a_sustained_sinusoid():
+    t = np.arange(400) * T
+    e = 0.4 + np.where(t >= 0.5, 0.6 * np.sin(37.3 * t + 0.3), 3.0 * np.exp(-t))   # transient, then a tone
+    rms, omega = tail_oscillation(t, e, T, 1.0)
+    assert rms == pytest.approx(0.6 / math.sqrt(2.0), rel=0.02)   # 1 s = 5.9 periods: not a whole number
+    assert omega == pytest.approx(37.3, rel=0.01)
