@@ -51,12 +51,13 @@ def test_stage_response_matches_the_run_on_a_sinusoid():
 
 
 def test_pi_written_as_state_space_reproduces_the_pi_run():
-    """K(z) = Kp + Ki T z/(z − 1): x+ = x + e, y = Ki T x + (Kp + Ki T) e, run in the incremental form."""
+    """K(z) = Kp + Ki T z/(z − 1): x+ = x + e, y = Ki T x + (Kp + Ki T) e, run in the incremental form:
+    the same run up to rounding (no PWM count differs: one count would change a duty sample by 1/7200)."""
     kp, ki = FW.heading_kp, FW.heading_ki
     pi = LtiStage.from_matrices([[1.0]], [1.0], [ki * T], kp + ki * T)
     plain, ss = golden_runs(FW), golden_runs(dataclasses.replace(FW, heading_controller=pi))
     for name in plain:
-        np.testing.assert_allclose(ss[name], plain[name], rtol=1e-9, atol=1e-9, err_msg=name)
+        np.testing.assert_allclose(ss[name], plain[name], rtol=0, atol=1e-12, err_msg=name)   # measured 1e-15
 
 
 def test_state_space_controller_keeps_the_clamp_and_the_sign():
