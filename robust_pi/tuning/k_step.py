@@ -4,26 +4,47 @@ f(θ) = max_k β_k(θ; D_k, G_k), θ = (log Kp, log Ki), with β_k from ``dg_ste
 the closed loop M(e^{jω_k T}; Kp, Ki) of ``freqdata`` (batched over the grid). Stability is a
 hard constraint: f = +∞ outside the gain box and wherever the nominal or a corner closed loop has
 a pole on or outside the unit circle (a frequency-domain bound alone says nothing about an
-unstable loop). Two parameters and a nonsmooth max: Nelder–Mead (Lagarias et al., SIAM J. Optim.
-9(1), 1998) from the given start.
+unstable loop).
+
+Default (``KStepMethod.CASADI_BFGS``): the gradient of the active term from CasADi's Jacobian of
+the loop and the eigenvector formula (``k_gradient``), minimised by the nonsmooth BFGS with weak
+Wolfe line search of robust_pi.synthesis.bfgs (Lewis & Overton, Math. Program. 141, 2013; +∞
+trial points are rejected by the line search, so every iterate is stabilising and in the box).
+Fallback (reported as ``NELDER_MEAD_FALLBACK``): if BFGS does not lower f below its start (or
+the start is not stabilising, f = +∞, where BFGS cannot begin),
+Nelder–Mead (Lagarias et al., SIAM J. Optim. 9(1), 1998) from the same start, the better of the
+two kept. ``KStepMethod.NELDER_MEAD`` runs Nelder–Mead only (the earlier implementation).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import Enum
 from typing import Callable
 
 import numpy as np
 import scipy.optimize
 
+from robust_pi.synthesis.bfgs import BfgsOptions, minimise
 from robust_pi.tuning.dg_step import GridScalings, scaled_bound
 from robust_pi.tuning.freqdata import FrequencyData, closed_loop_response
+from robust_pi.tuning.k_gradient import LoopGradient
+
+
+class KStepMethod(str, Enum):
+    CASADI_BFGS = "casadi-bfgs"
+    NELDER_MEAD_FALLBACK = "nelder-mead-fallback"   # BFGS made no progress; Nelder–Mead was run
+    NELDER_MEAD = "nelder-mead"
 
 
 @dataclass(frozen=True, kw_only=True)
 class KStep:
     theta: tuple[float, float]   # (Kp, Ki)
     value: float                 # max_k β_k at theta with the frozen scalings
+    method: KStepMethod = KStepMethod.CASADI_BFGS
+
+
+BFGS = BfgsOptions(max_iter=200, rtol=1e-7, window=8, gtol=1e-9)
 
 
 def peak_scaled_bound(fd: FrequencyData, scal: GridScalings, kp: float, ki: float) -> float:
@@ -32,19 +53,38 @@ def peak_scaled_bound(fd: FrequencyData, scal: GridScalings, kp: float, ki: floa
 
 
 def k_step(fd: FrequencyData, scal: GridScalings, start: tuple[float, float],
-           kp_range, ki_range, stable: Callable[[float, float], bool]) -> KStep:
+           kp_range, ki_range, stable: Callable[[float, float], bool], *,
+           method: KStepMethod = KStepMethod.CASADI_BFGS, gradient: LoopGradient | None = None) -> KStep:
     """Minimise ``peak_scaled_bound`` over log gains from ``start``; see the module docstring."""
     lo, hi = np.log([kp_range[0], ki_range[0]]), np.log([kp_range[1], ki_range[1]])
 
+    def feasible(x) -> bool:
+        return bool(np.all(x >= lo) and np.all(x <= hi) and stable(*np.exp(x)))
+
     def f(x):
-        if np.any(x < lo) or np.any(x > hi):
-            return np.inf
-        kp, ki = np.exp(x)
-        return peak_scaled_bound(fd, scal, kp, ki) if stable(kp, ki) else np.inf
+        return peak_scaled_bound(fd, scal, *np.exp(x)) if feasible(x) else np.inf
 
     x0 = np.log(start)
+    f0 = f(x0)
+    if method == KStepMethod.CASADI_BFGS:
+        if np.isfinite(f0):
+            grad = gradient or LoopGradient(fd)
+
+            def fg(x):
+                if not feasible(x):
+                    return np.inf, np.full(2, np.nan)
+                value, g, _ = grad.peak(scal, x)
+                return value, g
+
+            result = minimise(fg, x0, BFGS)
+            if result.f < f0 * (1.0 - 1e-9):
+                x = result.x
+                return KStep(theta=(float(np.exp(x[0])), float(np.exp(x[1]))), value=float(f(x)), method=method)
+        method = KStepMethod.NELDER_MEAD_FALLBACK
+    if not np.isfinite(f0):          # not stabilising or outside the box: nothing to descend from
+        return KStep(theta=(float(start[0]), float(start[1])), value=float(f0), method=method)
     res = scipy.optimize.minimize(f, x0, method="Nelder-Mead",
                                   options={"xatol": 1e-6, "fatol": 1e-9, "maxfev": 600,
                                            "initial_simplex": [x0, x0 + [0.3, 0.0], x0 + [0.0, 0.3]]})
-    x = res.x if res.fun <= f(x0) else x0
-    return KStep(theta=(float(np.exp(x[0])), float(np.exp(x[1]))), value=float(f(x)))
+    x = res.x if res.fun <= f0 else x0
+    return KStep(theta=(float(np.exp(x[0])), float(np.exp(x[1]))), value=float(f(x)), method=method)

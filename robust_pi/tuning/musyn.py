@@ -13,7 +13,8 @@ M_k = M(e^{jω_k T}; θ) (Fan, Tits & Doyle 1991; ``dg_step.scaled_bound``). D-K
   the first step, ``later_passes`` after). Either way the bound reported is the verified one
   (generalised-eigenvalue check of the returned scalings);
 * K step: for frozen scalings, minimise max_k β_k(θ) over θ = log(Kp, Ki) inside the
-  formulation's box, subject to nominal and corner closed-loop stability (``k_step``).
+  formulation's box, subject to nominal and corner closed-loop stability (``k_step``: CasADi
+  gradient + nonsmooth BFGS by default, Nelder–Mead as a fallback that ``k_steps`` reports).
 
 The D step at a new level is not guaranteed to lower the verified peak, so the best iterate
 (gains with their verified peak) is kept; the iteration stops when the verified peak no longer
@@ -36,7 +37,8 @@ from robust_pi.tuning.dg_step import GridScalings, dg_step, level_lmi
 from robust_pi.tuning.fast_dstep import TEMPERATURES, fast_dg_step
 from robust_pi.tuning.freqdata import FrequencyData, closed_loop_response, frequency_data
 from robust_pi.tuning.genplant import GeneralisedPlant
-from robust_pi.tuning.k_step import k_step
+from robust_pi.tuning.k_gradient import LoopGradient
+from robust_pi.tuning.k_step import KStepMethod, k_step
 
 
 class MusynStatus(str, Enum):
@@ -53,6 +55,7 @@ class MusynOptions:
     d_step: Literal["fast", "lmi"] = "fast"     # D/G step optimiser (module docstring)
     later_passes: int = 1       # "lmi": Dinkelbach passes of the D steps after the first
     later_temperatures: tuple[float, ...] = (1e-3, 1e-4)   # "fast": smoothing of the warm D steps
+    k_method: KStepMethod = KStepMethod.CASADI_BFGS
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -66,18 +69,26 @@ class MusynResult:
     status: MusynStatus
     starts: tuple[tuple[float, float], ...]
     first: GridScalings         # the first D/G step's scalings, at starts[0] (reusable, e.g. for the baseline)
+    k_steps: tuple[KStepMethod, ...] = ()   # method that produced each K step's accepted point
 
 
 def structured_musyn(gp: GeneralisedPlant, omega: np.ndarray, kp_range, ki_range, *,
                      starts: list[tuple[float, float]], stable: Callable[[float, float], bool],
                      options: MusynOptions) -> MusynResult:
     """Minimise the peak robust-performance μ upper bound over (Kp, Ki); module docstring."""
-    structure = gp.blocks(performance=True)
-    lmi = level_lmi(structure) if options.d_step == "lmi" else None
     fd = frequency_data(gp.system, np.asarray(omega, dtype=float), gp.period)
+    return musyn_on_grid(fd, gp.blocks(performance=True), kp_range, ki_range, starts=starts, stable=stable,
+                         options=options)
+
+
+def musyn_on_grid(fd: FrequencyData, structure, kp_range, ki_range, *, starts: list[tuple[float, float]],
+                  stable: Callable[[float, float], bool], options: MusynOptions) -> MusynResult:
+    """``structured_musyn`` on given frequency data and block structure (M = G11 + P q on the grid)."""
+    lmi = level_lmi(structure) if options.d_step == "lmi" else None
     points = _starts(starts, kp_range, ki_range, stable, options)
     theta = points[0]
-    history, status, warm = [], MusynStatus.ITERATION_LIMIT, None
+    history, status, warm, methods = [], MusynStatus.ITERATION_LIMIT, None, []
+    gradient = LoopGradient(fd) if options.k_method == KStepMethod.CASADI_BFGS else None
     best = first = None
     for it in range(options.dk_iterations):
         Ms = closed_loop_response(fd, *theta)
@@ -95,11 +106,14 @@ def structured_musyn(gp: GeneralisedPlant, omega: np.ndarray, kp_range, ki_range
         if it == options.dk_iterations - 1:
             break                                  # a K step now would never be evaluated
         candidates = points if it == 0 else [theta]
-        step = min((k_step(fd, scal, c, kp_range, ki_range, stable) for c in candidates), key=lambda r: r.value)
+        step = min((k_step(fd, scal, c, kp_range, ki_range, stable, method=options.k_method, gradient=gradient)
+                    for c in candidates), key=lambda r: r.value)
         theta, warm = step.theta, scal
+        methods.append(step.method)
     theta, peak, scal = best
     return MusynResult(kp=theta[0], ki=theta[1], mu_grid=peak, omega=fd.omega, upper=scal.upper,
-                       history=tuple(history), status=status, starts=tuple(points), first=first)
+                       history=tuple(history), status=status, starts=tuple(points), first=first,
+                       k_steps=tuple(methods))
 
 
 def _starts(given, kp_range, ki_range, stable, options: MusynOptions) -> list[tuple[float, float]]:

@@ -60,6 +60,8 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
                              beta=outcome.beta, goal=goal, tried=outcome.tried,
                              history=d.musyn.history if d.musyn else (d.value,))
     report += f"\nIdentified uncertain plant: {CACHE_WORDS[problem.plant_cache]}\n"
+    if d.musyn is not None:
+        report += f"\n{_k_step_sentence(d.musyn.k_steps)}\n"
     report += f"\n{cover_sentence(problem.loop.cover)}\n"
     files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
              "report.md": report.encode()}
@@ -71,3 +73,13 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
                "goal_met": goal_met, "mu_baseline": float(np.max(mu_base)), "verdict": verdict,
                "certificate": CERTIFICATE_NAME if outcome.certificate is not None else None}
     return TuneRun(files=files, summary=summary, goal_met=goal_met)
+
+
+def _k_step_sentence(methods) -> str:
+    """How the D-K K steps were solved (CasADi gradient + nonsmooth BFGS, or the Nelder–Mead fallback)."""
+    counts = {m.value: sum(1 for x in methods if x == m) for m in dict.fromkeys(methods)}
+    if not counts:
+        return "D-K: no K step was run."
+    return "D-K K steps: " + ", ".join(f"{n} × {name}" for name, n in counts.items()) + \
+        " (casadi-bfgs: CasADi gradient + nonsmooth BFGS; nelder-mead-fallback: BFGS made no progress)."
+
