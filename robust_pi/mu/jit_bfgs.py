@@ -25,15 +25,15 @@ FTOL = 1e-14
 
 
 @njit(cache=True)
-def bfgs(x0, h0, m, row_block, col_block, g_rows, g_cols, nb, t, max_iter, gtol, rescale):
-    """Minimise f_t from x0; stops at max|grad| <= gtol, after max_iter steps, when the line
+def bfgs(objective, x0, h0, m, lay, t, max_iter, gtol, rescale):
+    """Minimise f_t = objective(x, m, lay, t) (value, gradient) from x0; stops at max|grad| <= gtol, after max_iter steps, when the line
     search finds no decrease or when a step decreases f by less than FTOL |f| (at t -> 0 the
     objective is not smooth at the optimum and the gradient test alone may never be met).
     ``h0``: initial inverse Hessian, scaled by (6.20) after the first step if ``rescale``.
     Returns the last accepted point and the inverse-Hessian approximation there."""
     n = x0.shape[0]
     x = x0.copy()
-    f, g = smoothed_objective(x, m, row_block, col_block, g_rows, g_cols, nb, t)
+    f, g = objective(x, m, lay, t)
     h = h0.copy()
     for it in range(max_iter):
         if np.max(np.abs(g)) <= gtol:
@@ -47,7 +47,7 @@ def bfgs(x0, h0, m, row_block, col_block, g_rows, g_cols, nb, t, max_iter, gtol,
         alpha, accepted = 1.0, False
         for _ in range(MAX_BACKTRACKS):
             x_new = x + alpha * p
-            f_new, g_new = smoothed_objective(x_new, m, row_block, col_block, g_rows, g_cols, nb, t)
+            f_new, g_new = objective(x_new, m, lay, t)
             if np.isfinite(f_new) and f_new <= f + ARMIJO * alpha * slope:
                 accepted = True
                 break
@@ -88,17 +88,21 @@ def balance(m, row_block, col_block, d0):
 
 
 @njit(cache=True)
-def optimise(balanced, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
-    """x = (log sqrt(d~), g~) for the balanced, normalised matrix: BFGS from x = 0 (D = I, G = 0)
-    at each temperature in turn (t = 0: lambda_max itself, gradient test 1e-10). Each stage starts
+def optimise(objective, balanced, lay, x0, temperatures, max_iter):
+    """Parameters for the balanced, normalised matrix: BFGS from x0 (D = I, G = 0; for the
+    diagonal objective x = (log sqrt(d~), g~) and x0 = 0) at each temperature in turn (t = 0: lambda_max itself, gradient test 1e-10). Each stage starts
     from the previous stage's point and inverse Hessian (half to a third of the evaluations of
     restarting from the identity on random 8x8 and 16x16 cases, same bound)."""
-    n = nb + g_rows.shape[0]
-    x, h = np.zeros(n), np.eye(n)
+    x, h = x0.copy(), np.eye(x0.shape[0])
     for i, t in enumerate(temperatures):
-        x, h = bfgs(x, h, balanced, row_block, col_block, g_rows, g_cols, nb, t, max_iter,
-                    1e-3 * t if t > 0.0 else 1e-10, i == 0)
+        x, h = bfgs(objective, x, h, balanced, lay, t, max_iter, 1e-3 * t if t > 0.0 else 1e-10, i == 0)
     return x
+
+
+@njit(cache=True)
+def diagonal_objective(x, m, lay, t):
+    """jit_kernels.smoothed_objective with the layout tuple (row_block, col_block, g_rows, g_cols, nb)."""
+    return smoothed_objective(x, m, lay[0], lay[1], lay[2], lay[3], lay[4], t)
 
 
 @njit(cache=True)
@@ -112,25 +116,28 @@ def map_back(x, d0, scale, row_block, g_rows, nb):
 
 
 @njit(cache=True)
-def diagonal_bound(m, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
-    """(d per block, g per real block, s = the Osborne-balanced complex bound) for one matrix."""
+def diagonal_bound(objective, m, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
+    """(d per block, g per real block, s = the Osborne-balanced complex bound) for one matrix;
+    ``objective`` is ``diagonal_objective``, passed in (a compiled function referenced as a global
+    value would make numba's on-disk cache unusable)."""
     d0 = osborne_d2(m, row_block, col_block, nb, 20)
     balanced, scale = balance(m, row_block, col_block, d0)
     if not (scale > 0.0 and np.isfinite(scale)):
         return d0, np.zeros(g_rows.shape[0]), scale
-    x = optimise(balanced, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter)
+    x = optimise(objective, balanced, (row_block, col_block, g_rows, g_cols, nb),
+                 np.zeros(nb + g_rows.shape[0]), temperatures, max_iter)
     d, g = map_back(x, d0, scale, row_block, g_rows, nb)
     return d, g, scale
 
 
 @njit(cache=True)
-def diagonal_bounds_batch(ms, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
+def diagonal_bounds_batch(objective, ms, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
     """``diagonal_bound`` for each ms[k] (one compiled loop, no Python call per matrix)."""
     count = ms.shape[0]
     ds = np.empty((count, nb))
     gs = np.empty((count, g_rows.shape[0]))
     scales = np.empty(count)
     for k in range(count):
-        ds[k], gs[k], scales[k] = diagonal_bound(ms[k], row_block, col_block, g_rows, g_cols, nb, temperatures,
-                                                 max_iter)
+        ds[k], gs[k], scales[k] = diagonal_bound(objective, ms[k], row_block, col_block, g_rows, g_cols, nb,
+                                                 temperatures, max_iter)
     return ds, gs, scales

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.mu.jit_bfgs import balance, diagonal_bounds_batch, map_back, optimise
+from robust_pi.mu.jit_bfgs import balance, diagonal_bounds_batch, diagonal_objective, map_back, optimise
 from robust_pi.mu.jit_kernels import osborne_d2 as osborne_kernel
 from robust_pi.mu.scalings import Scalings
 
@@ -39,6 +39,10 @@ class DiagonalLayout:
     g_rows: np.ndarray
     g_cols: np.ndarray
     blocks: int
+
+    def kernel_args(self) -> tuple:
+        """The layout tuple of jit_bfgs.diagonal_objective."""
+        return (self.row_block, self.col_block, self.g_rows, self.g_cols, self.blocks)
 
     def without_g(self) -> "DiagonalLayout":
         empty = np.zeros(0, dtype=np.int64)
@@ -101,23 +105,23 @@ def compiled_complex_d(m: np.ndarray, layout: DiagonalLayout, start_d2: np.ndarr
     balanced, scale = balance(m, lay.row_block, lay.col_block, np.asarray(start_d2, dtype=float))
     if not (scale > 0.0 and np.isfinite(scale)):
         return np.asarray(start_d2, dtype=float)
-    x = optimise(balanced, lay.row_block, lay.col_block, lay.g_rows, lay.g_cols, lay.blocks,
-                 np.array(COMPLEX_TEMPERATURES), max_iter)
+    x = optimise(diagonal_objective, balanced, lay.kernel_args(), np.zeros(lay.blocks), np.array(COMPLEX_TEMPERATURES),
+                 max_iter)
     return map_back(x, np.asarray(start_d2, dtype=float), scale, lay.row_block, lay.g_rows, lay.blocks)[0]
 
 
 def compiled_dg(m_tilde: np.ndarray, layout: DiagonalLayout, temperatures: tuple[float, ...] = MIXED_TEMPERATURES,
                 max_iter: int = MAX_ITER) -> tuple[np.ndarray, np.ndarray]:
     """(d, g) per block from BFGS at D = I, G = 0 on an already balanced, normalised matrix."""
-    x = optimise(np.ascontiguousarray(m_tilde, dtype=complex), layout.row_block, layout.col_block, layout.g_rows,
-                 layout.g_cols, layout.blocks, np.asarray(temperatures, dtype=float), max_iter)
+    x = optimise(diagonal_objective, np.ascontiguousarray(m_tilde, dtype=complex), layout.kernel_args(),
+                 np.zeros(layout.blocks + len(layout.g_rows)), np.asarray(temperatures, dtype=float), max_iter)
     return np.exp(2.0 * np.clip(x[:layout.blocks], -30.0, 30.0)), x[layout.blocks:].copy()
 
 
 def compiled_batch(ms: np.ndarray, layout: DiagonalLayout, temperatures: tuple[float, ...],
                    max_iter: int = MAX_ITER) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(d per matrix and block, g per matrix and real block, Osborne-balanced complex bound)."""
-    return diagonal_bounds_batch(np.ascontiguousarray(ms, dtype=complex), layout.row_block, layout.col_block,
+    return diagonal_bounds_batch(diagonal_objective, np.ascontiguousarray(ms, dtype=complex), layout.row_block, layout.col_block,
                                  layout.g_rows, layout.g_cols, layout.blocks, np.asarray(temperatures, dtype=float),
                                  max_iter)
 
