@@ -129,8 +129,10 @@ def run_sine_experiments(scenario, *, runs: int, seed: int, options: SineOptions
 
     u_k = A sin(w k Tc) from t_start; after ``settle`` seconds, over a window holding an integer
     number of periods, G(e^{jwTc}) = DFT(Delta y)/DFT(u)/(1 - e^{-jwTc}), Delta y the first
-    difference of (measured yaw - reference run's measured yaw) (the difference removes the
-    integrator's offset; the DFT over whole periods has no leakage).
+    difference dy_k = y_k - y_{k-1} of y = measured yaw - reference run's measured yaw (the difference
+    removes the integrator's offset; the DFT over whole periods has no leakage). Before 2026-12-15 dy_k
+    was y_{k+1} - y_k, which is z (1 - z^-1) Y: every measured response carried a spurious one-sample
+    phase lead e^{jwTc} (+58 deg at 201 rad/s), which the class-misfit weight had to absorb.
     """
     base, low_mu, patch_mu = _draws(scenario, runs, seed)
     nf = len(options.harmonics)
@@ -151,7 +153,8 @@ def run_sine_experiments(scenario, *, runs: int, seed: int, options: SineOptions
                                         cruise_vx=options.cruise_vx, u_sequence=sequence, duration=duration,
                                         seed=seed, batch=draw.n).psi_measured
 
-    dy = np.diff(measured(u) - measured(np.zeros_like(u)), axis=1)[:, k1:k1 + n_win]
+    # dy_k = y_k - y_{k-1} (the (1 - z^-1) difference, aligned with u_k; np.diff's entry k - 1)
+    dy = np.diff(measured(u) - measured(np.zeros_like(u)), axis=1)[:, k1 - 1:k1 - 1 + n_win]
     uw = u[:, k1:k1 + n_win]
     w_rep = np.tile(omega, base.n)[:, None]
     kernel = np.exp(-1j * w_rep * np.arange(k1, k1 + n_win) * Tc)

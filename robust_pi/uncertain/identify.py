@@ -15,7 +15,17 @@ not describe them (seen: a heavy robot with its front-left wheel on the low-mu p
 wheel saturates at its mu N traction limit and the yaw-rate response depends on amplitude). They
 are listed (``outliers``), excluded from the ranges and the calibration, and ``class_fits`` is
 False; per slip-plant.md A7 the mu N limit is a validation item for the nonlinear simulation,
-not linear uncertainty. The ranges are the envelope (min, max) of the other runs' fits.
+not linear uncertainty.
+
+The ranges are the envelope (min, max) of the other runs' *frequency-domain* fits (``fit_frequency``):
+starting from the step fit, (k, tau, T) minimise the relative complex error
+sum_f |k G_model(w_f) - G_f|^2/|G_f|^2 over the run's measured response (the step's two low
+frequencies and the sinusoidal experiments, 1.5 to 201 rad/s), G_model the exact sampled response
+(sampled.py). Why: on slow wheel loops the 0.3 s step window is dominated by the speed PI's creep,
+and the step fit puts tau at 66-86 ms while the same runs' sinusoidal responses from 6 to 201 rad/s
+are 1.3-2.3x larger than that model (measured on mecanum-heading-v1, 2026-12-15): the step fit
+overstated the lag where the heading loop crosses over. Whatever the fit, the calibration below
+checks every inlier run's measured response against the final uncertain plant.
 
 The weight's content (neglected lag tau_x and class misfit c, cover.py) is *calibrated* on the
 same runs' frequency responses (sinusoidal experiments from 6.3 to 201 rad/s plus the step's
@@ -42,6 +52,7 @@ from robust_pi.uncertain.experiments import (FrequencyData, SineOptions, StepDat
 from robust_pi.uncertain.heading import UncertainHeadingPlant
 from robust_pi.uncertain.membership import membership_ratios
 from robust_pi.uncertain.parameters import UncertainParameter
+from robust_pi.uncertain.sampled import sampled_response
 
 STARTS = ((0.01, 0.005), (0.03, 0.0), (0.06, 0.01))
 LOW_FREQUENCIES = (1.5, 3.0)  # rad/s, taken from the step responses
@@ -65,8 +76,9 @@ class IdentifiedRanges:
     tau: tuple[float, float]
     delay: tuple[float, float]
     nominal: RunFit
-    fits: tuple[RunFit, ...]
-    residual_max: float
+    fits: tuple[RunFit, ...]          # frequency-domain fits (the ranges are their envelope)
+    step_fits: tuple[RunFit, ...]     # step fits (their residual decides the outliers)
+    residual_max: float               # of the step fits
     class_fits: bool
     outliers: tuple[int, ...]
     window: float
@@ -102,6 +114,37 @@ def fit_run(y: np.ndarray, Tc: float, window: float) -> RunFit:
                   residual=float(np.sqrt(np.mean(best.fun**2) / np.mean(rate**2))))
 
 
+def fit_frequency(G: np.ndarray, omega: np.ndarray, Tc: float, start: RunFit) -> RunFit:
+    """(k, tau, T) minimising the relative complex error of the module docstring; k by projection.
+
+    With g = G_model/|G| and h = G/|G| (complex vectors), the best real k is Re(g^H h)/(g^H g).
+    ``residual`` = RMS over f of |k G_model - G|/|G|.
+    """
+    scale = 1.0 / np.abs(G)
+    h = G * scale
+
+    def model(x):
+        return sampled_response(x[0], 0.0, x[1], Tc, omega) * scale
+
+    def gain(g):
+        return float(np.real(np.vdot(g, h)) / np.real(np.vdot(g, g)))
+
+    def residual(x):
+        g = model(x)
+        e = gain(g) * g - h
+        return np.concatenate([e.real, e.imag])
+
+    starts = [(min(max(start.tau, 2e-4), 0.49), min(max(start.delay, 0.0), 0.049))] + list(STARTS)
+    solutions = [least_squares(residual, x0, bounds=([1e-4, 0.0], [0.5, 0.05])) for x0 in starts]
+    best = min(solutions, key=lambda s: s.cost)
+    if not best.success:
+        raise NumericalFailure("heading identification (frequency fit)", best.message, "check the sine experiments")
+    g = model(best.x)
+    k = gain(g)
+    return RunFit(k=k, tau=float(best.x[0]), delay=float(best.x[1]),
+                  residual=float(np.sqrt(np.mean(np.abs(k * g - h) ** 2))))
+
+
 def measure_frequency_response(scenario, data: StepData, *, runs: int, seed: int,
                                options: SineOptions = SineOptions()) -> FrequencyData:
     """Sinusoidal-experiment responses, with the step's low-frequency points prepended."""
@@ -127,21 +170,21 @@ def _identify(scenario, runs: int, seed: int, window: float, residual_limit: flo
     for array in (data.y, data.low_mu):
         array.setflags(write=False)
     frequency = measure_frequency_response(scenario, data, runs=runs, seed=seed)
-    fits = tuple(fit_run(y, data.Tc, window) for y in data.y)
-
-    outliers = tuple(i for i, f in enumerate(fits) if f.residual > residual_limit)
-    inliers = [f for i, f in enumerate(fits) if i not in outliers]
+    steps = tuple(fit_run(y, data.Tc, window) for y in data.y)
+    outliers = tuple(i for i, f in enumerate(steps) if f.residual > residual_limit)
     if 0 in outliers:
-        raise NumericalFailure("heading identification", f"the nominal run's residual {fits[0].residual:.3f} exceeds "
+        raise NumericalFailure("heading identification", f"the nominal run's residual {steps[0].residual:.3f} exceeds "
                                f"{residual_limit}", "the first-order class does not fit this scenario")
+    fits = tuple(fit_frequency(frequency.G[i], frequency.omega, data.Tc, f) for i, f in enumerate(steps))
+    inliers = [f for i, f in enumerate(fits) if i not in outliers]
 
     def span(name):
         values = [getattr(f, name) for f in inliers]
         return float(min(values)), float(max(values))
 
     return IdentifiedRanges(k=span("k"), tau=span("tau"), delay=span("delay"), nominal=fits[0], fits=fits,
-                            residual_max=max(f.residual for f in fits), class_fits=not outliers, outliers=outliers,
-                            window=window, data=data, frequency=frequency)
+                            step_fits=steps, residual_max=max(f.residual for f in steps), class_fits=not outliers,
+                            outliers=outliers, window=window, data=data, frequency=frequency)
 
 
 def inlier_rows(ranges: IdentifiedRanges) -> np.ndarray:

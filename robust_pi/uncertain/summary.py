@@ -56,13 +56,14 @@ def discrete_summary(plant) -> dict:
 def identification_document(ranges, calibration) -> dict:
     """``robust-pi/uncertain-plant@1``: identified ranges, per-run fits, calibration, both plants."""
     fits = [{"k": f.k, "tau": f.tau, "delay": f.delay, "residual": f.residual} for f in ranges.fits]
+    steps = [{"k": f.k, "tau": f.tau, "delay": f.delay, "residual": f.residual} for f in ranges.step_fits]
     return {
         "schema": "robust-pi/uncertain-plant@1",
         "identification": {
             "k": list(ranges.k), "tau": list(ranges.tau), "delay": list(ranges.delay),
             "nominal": fits[0], "residual_max": ranges.residual_max, "class_fits": ranges.class_fits,
             "outliers": list(ranges.outliers),
-            "window_s": ranges.window, "runs": fits, "low_mu_patch": ranges.data.patch_mu,
+            "window_s": ranges.window, "runs": fits, "step_runs": steps, "low_mu_patch": ranges.data.patch_mu,
             "experiment": asdict(ranges.data.options),
             "conditions": [dict(c) for c in ranges.data.conditions],
         },

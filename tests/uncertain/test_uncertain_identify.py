@@ -59,8 +59,9 @@ def _check_outliers(ranges):
     assert len(ranges.outliers) <= len(ranges.fits) // 4
     assert all(ranges.data.low_mu[i] for i in ranges.outliers)
     assert ranges.class_fits == (not ranges.outliers)
-    inliers = [f for i, f in enumerate(ranges.fits) if i not in ranges.outliers]
+    inliers = [f for i, f in enumerate(ranges.step_fits) if i not in ranges.outliers]
     assert max(f.residual for f in inliers) <= 0.1
+    assert len(ranges.step_fits) == len(ranges.fits)
 
 
 def test_calibrated_plant_holds_the_identification_runs(calibration):
