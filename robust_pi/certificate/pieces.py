@@ -24,7 +24,12 @@ from robust_pi.certificate.model import ALL, Piece, System
 from robust_pi.certificate.pointwise import frequency_response
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.certificate.regions import continuous_psi, discrete_arc, discrete_psi
-from robust_pi.errors import NegativeVerdict
+from robust_pi.errors import NegativeVerdict, NumericalFailure
+
+
+#: A built problem is reused for a piece whose Osborne exponents differ by at most this per block
+#: (a factor 4 in the block's channel scaling; the scaling only conditions the solve).
+NEARBY_EXPONENT = 2
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -50,7 +55,9 @@ class PieceSolver:
 
     def problems_for(self, interval) -> ScaledProblems:
         """Built problems for the scaling of this piece (cached per exponent tuple)."""
-        scaling = self.scaling_for(interval)
+        return self.problems_for_scaling(self.scaling_for(interval))
+
+    def problems_for_scaling(self, scaling: IoScaling) -> ScaledProblems:
         if scaling.exponents not in self.cache:
             s = self.system
             B, C, D = scaling.system(s.B, s.C, s.D, self.structure)
@@ -62,6 +69,13 @@ class PieceSolver:
                                                            scaling=scaling)
         return self.cache[scaling.exponents]
 
+    def nearby(self, scaling: IoScaling) -> ScaledProblems | None:
+        """A built problem whose exponents differ from ``scaling``'s by at most NEARBY_EXPONENT each
+        (the closest), or None. Building (cvxpy's DPP compile) costs ~10x a re-solve."""
+        close = [(max(abs(a - b) for a, b in zip(key, scaling.exponents)), key) for key in self.cache]
+        close = [c for c in close if c[0] <= NEARBY_EXPONENT]
+        return self.cache[min(close)[1]] if close else None
+
     def scaling_for(self, interval) -> IoScaling:
         """Osborne exponents averaged over frequencies of the piece (io_scaling.py)."""
         if not self.scale_io:
@@ -70,8 +84,20 @@ class PieceSolver:
                                 for w in sample_frequencies(interval, self.system.A, self.dt)], self.structure)
 
     def solve(self, interval, beta: float) -> Piece:
-        """The rounded piece for ``interval`` ("all" or (lo, hi)); NegativeVerdict if t > -eps."""
-        built = self.problems_for(interval)
+        """The rounded piece for ``interval`` ("all" or (lo, hi)); NegativeVerdict if t > -eps.
+
+        A problem already built for a nearby block scaling (``nearby``) is tried first; if it does not
+        certify (or the solver fails), the piece's own scaling is built and solved as before."""
+        scaling = self.scaling_for(interval)
+        near = None if scaling.exponents in self.cache else self.nearby(scaling)
+        if near is not None:
+            try:
+                scalings, arc = self._scalings(near, interval, beta)
+                if scalings.slack <= -self.eps:
+                    return self._rounded(near, scalings, interval, arc)
+            except NumericalFailure:
+                pass
+        built = self.problems_for_scaling(scaling)
         scalings, arc = self._scalings(built, interval, beta)
         if scalings.slack > -self.eps:
             where = "every frequency" if interval == ALL else f"interval {list(interval)} rad/s"

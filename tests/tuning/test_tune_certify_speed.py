@@ -52,3 +52,23 @@ def test_level_below_the_grid_bound_is_refused():
     with pytest.raises(NegativeVerdict):
         certify_cover(DATA["A"], DATA["B"], DATA["C"], DATA["D"], blocks, 0.9 * float(np.max(DATA["grid_mu"])), dt=DT,
                       kind="robust-performance", names=["k", "tau", "unmodelled", "performance"])
+
+
+def test_a_nearby_built_problem_is_reused():
+    """Adjacent pieces whose block-scaling exponents differ by <= NEARBY_EXPONENT share one built
+    (compiled) problem; a piece whose scaling is far builds its own."""
+    from robust_pi.certificate.certify import piece_solver, validated_system
+    from robust_pi.certificate.pieces import NEARBY_EXPONENT
+
+    blocks = [list(map(int, b)) for b in DATA["blk"]]
+    system, structure = validated_system(DATA["A"], DATA["B"], DATA["C"], DATA["D"], blocks, None)
+    solver = piece_solver(system, structure, dt=DT, eps=1e-6, bits=48)
+    beta = 1.03 * float(np.max(DATA["grid_mu"]))
+    a, b, far = (2.454369260617026, 19.634954084936208), (19.634954084936208, 39.269908169872416), (0.0, 0.3)
+    ea, eb, ef = (solver.scaling_for(i).exponents for i in (a, b, far))
+    assert max(abs(x - y) for x, y in zip(ea, eb)) <= NEARBY_EXPONENT < max(abs(x - y) for x, y in zip(ea, ef))
+    solver.solve(a, beta)
+    piece = solver.solve(b, beta)
+    assert len(solver.cache) == 1 and piece.slack <= -1e-6
+    solver.solve(far, beta)
+    assert len(solver.cache) == 2
