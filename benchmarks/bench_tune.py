@@ -1,7 +1,9 @@
 """Benchmark of ``robust-pi tune`` on the default scenario (run: python benchmarks/bench_tune.py).
 
-Prints the wall time of each stage (identification of the uncertain plant on the slip plant,
-structured μ-synthesis, the multi-model H∞ tune, certification, the full-order D-K baseline) and
+Prints the wall time of each stage (the uncertain plant: from the validated disk cache when an
+entry exists, else identified on the slip plant and stored; structured μ-synthesis, the
+multi-model H∞ tune, certification, the baseline's grid μ, the plots, the full-order D-K baseline
+unless ``--no-full-order``) and
 the robust-performance μ upper bound (design grid) of the tuned PI against the scenario's
 traditional (SIMC) PI and the full-order D-K controller, with the ratios. The numbers are recorded by hand in benchmarks/README.md ("## tune").
 
@@ -23,35 +25,47 @@ from pathlib import Path
 import numpy as np
 
 
-def main() -> None:
+def main(full_order: bool = True) -> None:
+    from robust_pi.export.gains import sha256_file
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.tuning.certify_gains import certify_gains
     from robust_pi.tuning.dk_full import full_order_dk
     from robust_pi.tuning.formulation import default_formulation_path, load_formulation
     from robust_pi.tuning.multimodel import multimodel_hinf
     from robust_pi.tuning.pipeline import build_problem, design, grid_mu
+    from robust_pi.tuning.report import plots
 
     scenario = load_scenario(default_scenario_path())
     formulation = load_formulation(default_formulation_path())
     t0 = time.perf_counter()
-    problem = build_problem(scenario, formulation, seed=0)
+    problem = build_problem(scenario, formulation, seed=0, scenario_sha256=sha256_file(default_scenario_path()))
     t1 = time.perf_counter()
-    _line(f"identification (uncertain plant)   {t1 - t0:8.2f} s")
+    _line(f"uncertain plant (disk cache: {problem.plant_cache})  {t1 - t0:8.2f} s")
     d = design(problem, seed=0)
     t2 = time.perf_counter()
     _line(f"structured mu-synthesis (D-K)      {t2 - t1:8.2f} s   Kp = {d.kp:.4g}, Ki = {d.ki:.4g}, "
-          f"grid mu {d.value:.4g}, history {[round(h, 4) for h in d.musyn.history]}")
+          f"grid mu {d.value:.4g}, history {[round(h, 4) for h in d.musyn.history]}, "
+          f"K steps {[m.value for m in d.musyn.k_steps]}")
     mm = multimodel_hinf(problem, seed=0)
     t3 = time.perf_counter()
     _line(f"multi-model H-inf tune             {t3 - t2:8.2f} s   Kp = {mm.kp:.4g}, Ki = {mm.ki:.4g}, gamma = {mm.gamma:.4g}")
     outcome = certify_gains(problem, d.kp, d.ki, mu_grid=d.value, source={})
     t4 = time.perf_counter()
     _line(f"certification (GKYP cover)         {t4 - t3:8.2f} s   certified beta = {outcome.beta}")
-    _line(f"tune + certify (excl. identif.)    {t4 - t1 - (t3 - t2):8.2f} s   (target < 10 s)")
-    mu_base = float(np.max(grid_mu(problem, *problem.baseline)))
+    reuse = d.musyn.starts[0] == problem.baseline
+    mu_base = float(np.max(grid_mu(problem, *problem.baseline, after=d.musyn.first if reuse else None)))
+    t5 = time.perf_counter()
+    _line(f"baseline mu (grid)                 {t5 - t4:8.2f} s")
+    plots(problem, d.kp, d.ki, problem.omega, d.musyn.upper, d.musyn.upper)
+    t6 = time.perf_counter()
+    _line(f"plots                              {t6 - t5:8.2f} s")
+    _line(f"tune + certify (D-K, certificate, baseline mu, plots; excl. plant and multi-model) "
+          f"{t2 - t1 + t4 - t3 + t6 - t4:8.2f} s   (target < 10 s)")
     mu_mm = float(np.max(grid_mu(problem, mm.kp, mm.ki)))
     _line(f"mu peak (grid): tuned {d.value:.4g}, multi-model {mu_mm:.4g}, traditional {mu_base:.4g}; "
           f"ratio tuned/traditional = {d.value / mu_base:.3f}")
+    if not full_order:
+        return
     t5 = time.perf_counter()
     full = full_order_dk(problem.gp, problem.omega, iterations=1)
     t6 = time.perf_counter()
@@ -82,4 +96,4 @@ def _line(text: str) -> None:
 
 
 if __name__ == "__main__":
-    cli() if "--cli" in sys.argv[1:] else main()
+    cli() if "--cli" in sys.argv[1:] else main(full_order="--no-full-order" not in sys.argv[1:])

@@ -21,11 +21,11 @@ from robust_pi.tuning.batched_bfgs import batched_bfgs
 from robust_pi.tuning.batched_dg import BatchedDG
 from robust_pi.tuning.dg_step import GridScalings, _osborne_scalings, _pick, scaled_bound
 
-TEMPERATURES = (1e-2, 1e-3, 1e-4)
+TEMPERATURES = (1e-2, 1e-4)
 
 
 def fast_dg_step(Ms: np.ndarray, structure: BlockStructure, warm: GridScalings | None = None, *,
-                 temperatures: tuple[float, ...] = TEMPERATURES, max_iter: int = 60) -> GridScalings:
+                 temperatures: tuple[float, ...] = TEMPERATURES, max_iter: int = 40) -> GridScalings:
     """Scalings for each M_k in ``Ms`` (N, Σn, Σm) with verified bounds (module docstring)."""
     start = _osborne_scalings(Ms, structure)
     if warm is not None:

@@ -7,10 +7,10 @@ M_k = M(e^{jω_k T}; θ) (Fan, Tits & Doyle 1991; ``dg_step.scaled_bound``). D-K
 
 * D/G step: for fixed θ, at each ω_k, the D-G scalings minimising the bound, warm-started from
   the previous iterate's. ``d_step="fast"`` (default): batched BFGS on the smoothed generalised
-  eigenvalue (``fast_dstep``, no conic solver; the first step from Osborne scalings with three
-  temperatures, later ones warm with ``later_temperatures``). ``d_step="lmi"``: the convex LMI
-  of ``dg_step`` (cvxpy + Clarabel) at a per-frequency level refined by Dinkelbach passes (2 in
-  the first step, ``later_passes`` after). Either way the bound reported is the verified one
+  eigenvalue (``fast_dstep``, no conic solver; the first step from Osborne scalings with the
+  ``fast_dstep.TEMPERATURES``, later ones warm with ``later_temperatures``). ``d_step="lmi"``: the
+  convex LMI of ``dg_step`` (cvxpy + Clarabel) at a per-frequency level refined by Dinkelbach passes
+  (2 in the first step, ``later_passes`` after). Either way the bound reported is the verified one
   (generalised-eigenvalue check of the returned scalings);
 * K step: for frozen scalings, minimise max_k β_k(θ) over θ = log(Kp, Ki) inside the
   formulation's box, subject to nominal and corner closed-loop stability (``k_step``: CasADi
@@ -54,7 +54,7 @@ class MusynOptions:
     dk_iterations: int = 4
     d_step: Literal["fast", "lmi"] = "fast"     # D/G step optimiser (module docstring)
     later_passes: int = 1       # "lmi": Dinkelbach passes of the D steps after the first
-    later_temperatures: tuple[float, ...] = (1e-3, 1e-4)   # "fast": smoothing of the warm D steps
+    later_temperatures: tuple[float, ...] = (1e-4,)   # "fast": smoothing of the warm D steps
     k_method: KStepMethod = KStepMethod.CASADI_BFGS
 
 
@@ -101,6 +101,8 @@ def musyn_on_grid(fd: FrequencyData, structure, kp_range, ki_range, *, starts: l
         history.append(peak)
         if best is not None and peak >= best[1] * (1.0 - options.tolerance):
             status = MusynStatus.CONVERGED        # no (relative) improvement: keep the best iterate
+            if peak < best[1]:
+                best = (theta, peak, scal)        # lower by less than the tolerance: still the best
             break
         best = (theta, peak, scal)
         if it == options.dk_iterations - 1:
