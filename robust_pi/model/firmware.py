@@ -23,7 +23,11 @@ Optional stages (lti.py), each skipped entirely when absent:
   so without clamping value = K(z) e exactly, and for K(z) = Kp + Ki T_c/(1 - z^-1) the increment
   y_k - y_{k-1} = Kp (e_k - e_{k-1}) + Ki T_c e_k is the study's eq. 8 (same clamp, same sign).
   As for any velocity-form algorithm, the clamp acts as anti-windup only through integral action:
-  for a K without an integrator the offset a clamped step leaves in value_k stays.
+  for a K without an integrator the offset a clamped step leaves in value_k stays, and for a K
+  whose step response overshoots (lead, e.g. a full-order D-K controller) the increments lost in
+  the clamp while it rises are missing when it falls back, so after a large clamped step the
+  correction can reverse (a 90 deg heading step then first turns the wrong way). The PI's step
+  response Kp + Ki T_c (k + 1) is monotone: no such loss.
 """
 
 from __future__ import annotations

@@ -24,6 +24,10 @@
    real part; same factor, sign and place (SISO LTI: F commutes with the delay). Check: the LFT loop with
    (δ_k*, δ_a*) and this F, closed by the PI, has a pole at e^{jω*T} (``model_pole_distance``).
    WITNESS_REAL replays the real part alone (Δ_c = 0), to show what the complex part adds.
+   ``scale`` t replays t Δ* (1 ≤ t ≤ μ_lower, so ‖t Δ*‖ ≤ 1: still a member of the identified set).
+   t = 1 is the witness itself: a loop pole exactly on the unit circle, a marginal loop whose
+   nonlinear outcome depends on the realisation's small misfit; t > 1 moves into the set along the
+   witness's ray, where the linear loop is unstable (``model_radius`` > 1).
    REAL_BOX instead replays the (k, τ) of the identified box with the largest linear closed-loop
    spectral radius (Δ_c = 0, grid search): not the μ witness, but the worst plant the real
    parameters alone give; the summary says which one was replayed. Along that corner's ray a
@@ -143,6 +147,8 @@ class ReplayResult:
     interpolant: "AllPassInterpolant | None"   # WITNESS: Δ_c(z), Δ_c(e^{jω*T}) = δ_c*, ‖Δ_c‖∞ = |δ_c*|
     heading_filter: "LtiStage | None"          # WITNESS: F = 1 + W_d Δ_c / R_a, run in the firmware
     model_pole_distance: float | None          # WITNESS: min |p − e^{jω*T}| of the LFT loop at (δ_k*, δ_a*) and F
+    model_radius: float | None                 # WITNESS: spectral radius of that loop (1 at scale 1)
+    scale: float                               # t: t Δ* replayed (1: the witness itself)
     target: ReplayTarget
     reference_gains: tuple[float, float] | None   # a control PI run on the same two parameter sets
     reference_nominal: ManoeuvreMetrics | None
@@ -361,7 +367,7 @@ def real_destabiliser(plant, period: float, kp: float, ki: float, delta_k: float
 
 def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "heading-step", seed: int = 0,
                       target: ReplayTarget = ReplayTarget.WITNESS, reference: tuple[float, float] | None = None,
-                      identification_runs: int = 16, candidates: int = 31) -> ReplayResult:
+                      identification_runs: int = 16, candidates: int = 31, scale: float = 1.0) -> ReplayResult:
     """Steps 1-5 of the module docstring on the scenario's identified uncertain plant.
 
     ``target``: WITNESS replays the full μ witness, (k*, τ*) as slip-plant parameters and Δ_c* as the
@@ -370,7 +376,9 @@ def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "headi
     (``real_box_worst``), the strongest case the real parameters alone can give. ``reference``:
     gains of a control PI simulated on the same two parameter sets (and the same F), so that what
     the perturbation does to any PI can be told apart from what the loss of robustness does to
-    this one.
+    this one. ``scale`` t (WITNESS, WITNESS_REAL): replay t Δ* instead of Δ*, 1 ≤ t ≤ μ_lower so that
+    ‖t Δ*‖ = t/μ_lower ≤ 1 stays inside the identified set; t = 1 is the witness itself (a loop pole
+    exactly on the unit circle), t = μ_lower the member of the set on the boundary along its ray.
     """
     from robust_pi.uncertain import identified_plant
 
@@ -378,15 +386,19 @@ def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "headi
     period = float(scenario.firmware.control_period.value)
     plant = identified_plant(scenario, runs=identification_runs, seed=seed)
     witness = worst_case(plant, period, kp, ki)
+    if not 1.0 <= scale <= witness.mu_lower * (1.0 + 1e-12):
+        raise BadInputError(f"scale must lie in [1, mu_lower = {witness.mu_lower:.6g}] (t Delta* inside the "
+                            f"identified set), got {scale}", key="scale")
+    scaled = _scaled(plant, period, witness, scale)
     real_witness = None
     if target is ReplayTarget.REAL_BOX:
         dk, da, _ = real_box_worst(plant, period, kp, ki)
         k, tau = physical_values(plant, period, dk, da)
         real_witness = real_destabiliser(plant, period, kp, ki, dk, da)
     else:
-        k, tau = witness.k, witness.tau
-    interpolant, filt, distance = (_complex_part(plant, period, witness) if target is ReplayTarget.WITNESS
-                                   else (None, None, None))
+        k, tau = scaled.k, scaled.tau
+    interpolant, filt, distance, radius = (_complex_part(plant, period, scaled) if target is ReplayTarget.WITNESS
+                                           else (None, None, None, None))
     real = realise(scenario, k, tau, seed=seed, candidates=candidates)
     nominal_values = {p: float(q.nominal) for p, q in scenario.parameters().items()}
     n = round(0.5 * (plant.delay_lo + plant.delay_hi) / period)
@@ -399,15 +411,25 @@ def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "headi
                   linear_radius_nominal=linear_radius(plant.k.nominal, plant.tau.nominal, n, period, kp, ki),
                   linear_radius_replayed=linear_radius(real.achieved_k, real.achieved_tau, n, period, kp, ki, filt),
                   complex_replayed=filt is not None, interpolant=interpolant, heading_filter=filt,
-                  model_pole_distance=distance, reference_gains=reference,
+                  model_pole_distance=distance, model_radius=radius, scale=float(scale), reference_gains=reference,
                   reference_nominal=None if reference is None else run(nominal_values, reference),
                   reference_worst=None if reference is None else run(real.values, reference, filt))
     return ReplayResult(summary=_summary(result), **result)
 
 
+def _scaled(plant, period: float, w: Witness, t: float) -> Witness:
+    """The witness with its perturbation scaled by t (real part, physical values and Δ_c)."""
+    import dataclasses
+
+    k, tau = physical_values(plant, period, t * w.delta_k, t * w.delta_pole)
+    return dataclasses.replace(w, perturbation=t * w.perturbation, delta_k=t * w.delta_k,
+                               delta_pole=t * w.delta_pole, delta_c=t * w.delta_c, k=k, tau=tau,
+                               weight_gain=t * w.weight_gain)
+
+
 def _complex_part(plant, period: float, witness: Witness):
-    """(Δ_c interpolant, F = 1 + W_d Δ_c / R_a, pole distance): the LFT loop with the witness's real part
-    and the dynamic Δ_c, closed by the PI, must have a pole at e^{jω*T} (checked, returned)."""
+    """(Δ_c interpolant, F = 1 + W_d Δ_c / R_a, pole distance, spectral radius): the LFT loop with the
+    witness's real part and the dynamic Δ_c, closed by the PI; unscaled it must have a pole at e^{jω*T}."""
     from robust_pi.tuning.loop import adapt_uncertain_plant, close_upper
     from robust_pi.tuning.replay_complex import (all_pass_interpolant, perturbed_loop_poles, unit_circle_distance,
                                                  witness_filter)
@@ -418,7 +440,8 @@ def _complex_part(plant, period: float, witness: Witness):
     loop = adapt_uncertain_plant(plant, period)
     real = close_upper(loop.lft, np.diag([witness.delta_k, witness.delta_pole, witness.delta_pole, 0.0]))
     poles = perturbed_loop_poles(real, filt, witness.kp, witness.ki, period)
-    return interpolant, filt, unit_circle_distance(poles, witness.frequency, period)
+    return (interpolant, filt, unit_circle_distance(poles, witness.frequency, period),
+            float(np.max(np.abs(poles))))
 
 
 def _summary(r: dict) -> str:
@@ -431,9 +454,9 @@ def _summary(r: dict) -> str:
         f"delta_pole = {w.delta_pole:+.3f} -> tau = {1e3 * w.tau:.2f} ms; complex block: factor 1 + W_d delta_c / R_a = "
         f"{abs(factor):.3f} at {math.degrees(np.angle(factor)):+.1f} deg.",
         {ReplayTarget.WITNESS: "Replayed: the full witness, (k*, tau*) as slip-plant parameters and Delta_c through "
-                               "the firmware's heading filter F = 1 + W_d Delta_c / R_a.",
+                               "the firmware's heading filter F = 1 + W_d Delta_c / R_a" + _scale_words(r),
          ReplayTarget.WITNESS_REAL: "Replayed: the witness's real part (k*, tau*) only (Delta_c = 0): weaker than the "
-                                    "witness.",
+                                    "witness" + _scale_words(r),
          ReplayTarget.REAL_BOX: "Replayed: NOT the witness but the real-parameter worst plant of the identified box "
                                 "(largest linear spectral radius with Delta_c = 0); the witness above only certifies "
                                 "the failure." + _real_line(r)}[r["target"]],
@@ -446,8 +469,8 @@ def _summary(r: dict) -> str:
         form = "constant" if i.pole is None else f"{i.gain:+.4f} (1 - a z)/(z - a), a = {i.pole:.6f}"
         lines.append(f"Complex block replayed: Delta_c(z) = {form}, |Delta_c|_inf = {i.hinf_norm:.4f}; F = 1 + W_d "
                      f"Delta_c / R_a of order {r['heading_filter'].order} on the yaw-rate correction. Linear model check: "
-                     f"the LFT loop with (delta_k*, delta_pole*) and this F has a pole at distance "
-                     f"{r['model_pole_distance']:.1e} from e^(j w* T).")
+                     f"the LFT loop with the replayed real part and this F has spectral radius {r['model_radius']:.6f} "
+                     f"and a pole at distance {r['model_pole_distance']:.1e} from e^(j w* T).")
     else:
         lines.append("Complex block NOT replayed (Delta_c = 0).")
     lines += [
@@ -466,6 +489,14 @@ def _summary(r: dict) -> str:
                      f"deg s (x{d.iae_deg_s / c.iae_deg_s:.2f}); PI under test x{b.iae_deg_s / a.iae_deg_s:.2f}. The "
                      f"reference's ratio is what the perturbation alone does.")
     return "\n".join(lines)
+
+
+def _scale_words(r: dict) -> str:
+    t = r["scale"]
+    if t == 1.0:
+        return "."
+    return (f", scaled by t = {t:.4g} along its ray (|t Delta*| = {t / r['witness'].mu_lower:.3g} <= 1: inside the "
+            f"identified set).")
 
 
 def _real_line(r: dict) -> str:

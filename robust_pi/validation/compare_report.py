@@ -30,7 +30,9 @@ def _controller_line(spec) -> str:
     if spec.kind is ControllerKind.PI:
         what = f"incremental PI, Kp = {spec.kp:.6g} 1/s, Ki = {spec.ki:.6g} 1/s^2"
     else:
-        what = f"state-space K(z) of order {spec.stage.order}, run in the PI's incremental form with the same clamp"
+        what = (f"state-space K(z) of order {spec.stage.order}, run in the PI's incremental form with the same "
+                f"clamp (after a large clamped step a K whose step response overshoots can reverse the correction: "
+                f"robust_pi.model.firmware)")
     return f"- **{spec.name}**: {what} ({spec.source})"
 
 

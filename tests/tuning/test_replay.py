@@ -69,23 +69,29 @@ def test_non_robust_pi_worst_case_degrades_the_nonlinear_split_friction_launch()
     scenario = load_scenario(default_scenario_path())
     run = dict(manoeuvre="split-friction-launch", seed=0, reference=REFERENCE)
     full = replay_worst_case(scenario, KP, KI, target=ReplayTarget.WITNESS, **run)
+    w = full.witness
+    half = replay_worst_case(scenario, KP, KI, target=ReplayTarget.WITNESS, scale=0.5 * w.mu_lower, **run)
     real_only = replay_worst_case(scenario, KP, KI, target=ReplayTarget.WITNESS_REAL, **run)
     box = replay_worst_case(scenario, KP, KI, target=ReplayTarget.REAL_BOX, **run)
-    w = full.witness
-    assert w.mu_lower > 1.0                    # certified as failing: a destabilising Δ inside the set
+    assert w.mu_lower > 2.0                    # certified as failing: a destabilising Δ well inside the set
     _check_witness(scenario, w)
     with pytest.raises(BadInputError):        # the reference is robust: nothing inside the set to replay
         replay_worst_case(scenario, *REFERENCE, **run)
-    for r in (full, real_only, box):
+    with pytest.raises(BadInputError, match="scale"):   # beyond the identified set
+        replay_worst_case(scenario, KP, KI, scale=1.01 * w.mu_lower, **run)
+    for r in (full, half, real_only, box):
         assert not r.nominal.unstable and not r.reference_nominal.unstable
     for r in (real_only, box):
         assert not r.complex_replayed and r.heading_filter is None and "NOT replayed" in r.summary
     # the full witness: Δ_c(z) interpolates δ_c* with its own norm, and with the witness's real part the
     # LFT loop closed by the PI has a pole on the unit circle at ω* (to rounding)
+    period = float(scenario.firmware.control_period.value)
     i = full.interpolant
     assert full.complex_replayed and "Complex block replayed" in full.summary
     assert abs(i.response([w.frequency])[0] - w.delta_c) < 1e-12 and i.hinf_norm == pytest.approx(abs(w.delta_c))
-    assert full.model_pole_distance < 1e-9
+    assert full.model_pole_distance < 1e-9 and full.model_radius == pytest.approx(1.0, abs=1e-9)
+    f_star = full.heading_filter.response([w.frequency], period)[0]
+    assert abs(f_star - (1.0 + w.weight_gain)) < 1e-12        # F(e^{jω*T}) = 1 + W_d δ_c*/R_a, as reported
     # the real part is realised closely (k by the gyro-scale trim, tau by the search) ...
     real = full.realisation
     assert abs(real.achieved_k / real.target_k - 1.0) < 0.01
@@ -94,17 +100,22 @@ def test_non_robust_pi_worst_case_degrades_the_nonlinear_split_friction_launch()
     # real part alone leaves it stable
     assert abs(full.linear_radius_replayed - 1.0) < 0.01
     assert real_only.linear_radius_replayed < 1.0
-    # nonlinear launch: the full witness makes it oscillate beyond the 0.5 deg settling band for the
-    # whole run, far beyond what the same perturbation does to the robust reference PI; the real part
-    # alone does not (measured 2026-12-15 at eea41ed: IAE x14.6 vs x0.36, peak 0.41 -> 4.3 deg, tail RMS
-    # 0.019 -> 2.5 deg at 26 rad/s against 0.023 deg for the reference; real part alone IAE x1.02)
-    assert full.worst.settling_time_s >= 0.95 * scenario.manoeuvre("split-friction-launch").duration
-    assert full.iae_ratio > 5.0 * full.reference_iae_ratio and full.iae_ratio > 5.0
-    assert full.worst.peak_heading_deg > 3.0 * full.nominal.peak_heading_deg
-    assert full.worst.tail_rms_deg > 10.0 * max(full.nominal.tail_rms_deg, full.reference_worst.tail_rms_deg)
-    # the sustained oscillation is the witness's mode (its frequency lowered by the slip and PWM limits at
-    # this amplitude), not the slow mode of the reference PI (~5 rad/s)
-    assert 0.5 < full.worst.tail_frequency / w.frequency < 1.5
+    # nonlinear launch, the witness itself (marginal by construction, so its nonlinear outcome depends on
+    # the realisation's small misfit; measured 2026-12-15: IAE x14.6 vs x0.36 for the reference at eea41ed,
+    # x1.71 vs x1.13 with U's identification edits of 01:10 UTC): worse than nominal and than what the same
+    # perturbation does to the reference, with a sustained oscillation at the witness's mode
+    assert full.iae_ratio > full.reference_iae_ratio and full.iae_ratio > 1.2
+    assert full.worst.tail_rms_deg > 2.0 * full.nominal.tail_rms_deg
+    assert 0.5 < full.worst.tail_frequency / w.frequency < 1.5   # not the reference's slow mode (~5 rad/s)
+    # half-way to the set's boundary along the witness's ray (|t Δ*| = 0.5, still a member of the identified
+    # set): linearly unstable, and the launch oscillates beyond the 0.5 deg settling band for the whole run,
+    # far beyond what the same perturbation does to the reference (measured: IAE x15.6 vs x0.35, RMS 2.8 deg)
+    assert half.model_radius > 1.0 and half.linear_radius_replayed > 1.0
+    assert half.worst.settling_time_s >= 0.95 * scenario.manoeuvre("split-friction-launch").duration
+    assert half.iae_ratio > 5.0 * half.reference_iae_ratio and half.iae_ratio > 5.0
+    assert half.worst.peak_heading_deg > 3.0 * half.nominal.peak_heading_deg
+    assert half.worst.tail_rms_deg > 10.0 * max(half.nominal.tail_rms_deg, half.reference_worst.tail_rms_deg)
+    # the real part alone does not degrade the launch (measured IAE x1.02)
     assert real_only.iae_ratio < 2.0 and real_only.worst.tail_rms_deg < 3.0 * real_only.nominal.tail_rms_deg
     # the real-parameter worst plant of the box: linearly unstable even as (approximately) realised,
     # and a degradation far beyond what the same parameter change does to the robust reference PI
