@@ -19,6 +19,8 @@ reals: diagonal, Re and Im of the strict upper triangle) for a k×k one. Gradien
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
@@ -47,6 +49,20 @@ class BatchedDG:
                 part[5] = pos
                 pos += part[0] ** 2
         self.size = pos
+        # blocks with one D parameter (1x1 scalars and full blocks) are handled together
+        ones = [p for p in self.parts if p[0] == 1]
+        self.multi = [i for i, p in enumerate(self.parts) if p[0] > 1]
+        self.one_off = np.array([p[4] for p in ones], dtype=int)
+        self.one_rows = np.concatenate([np.arange(p[2].start, p[2].stop) for p in ones]).astype(int)
+        self.one_cols = np.concatenate([np.arange(p[3].start, p[3].stop) for p in ones]).astype(int)
+        self.row_map = np.concatenate([np.full(p[2].stop - p[2].start, i) for i, p in enumerate(ones)]).astype(int)
+        self.col_map = np.concatenate([np.full(p[3].stop - p[3].start, i) for i, p in enumerate(ones)]).astype(int)
+        self.row_sum = np.eye(len(ones))[self.row_map]              # (rows, blocks) indicator
+        self.col_sum = np.eye(len(ones))[self.col_map]
+        real_ones = [p for p in ones if p[1]]
+        self.g1_off = np.array([p[5] for p in real_ones], dtype=int)
+        self.g1_row = np.array([p[2].start for p in real_ones], dtype=int)
+        self.g1_col = np.array([p[3].start for p in real_ones], dtype=int)
 
     def start(self, g_blocks: list[np.ndarray | None]) -> np.ndarray:
         """Rows with D = I and the given G blocks ((N, k, k) Hermitian, None off real blocks)."""
@@ -61,10 +77,12 @@ class BatchedDG:
 
     def scalings(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(D_L, D_R, G) of every row."""
-        dl, finv, g, factors, _ = self._assemble(X)
+        dl, finv, g, f1, factors, _ = self._assemble(X)
         dr = np.zeros((X.shape[0], self.m, self.m), dtype=complex)
-        for (k, real, rs, cs, d_off, g_off), f in zip(self.parts, factors):
-            dr[:, cs, cs] = np.conj(np.swapaxes(f, 1, 2)) @ f if k > 1 else (f**2)[:, None, None] * np.eye(cs.stop - cs.start)
+        dr[:, self.one_cols, self.one_cols] = (f1**2)[:, self.col_map]
+        for i, f in zip(self.multi, factors):
+            cs = self.parts[i][3]
+            dr[:, cs, cs] = np.conj(np.swapaxes(f, 1, 2)) @ f
         return dl, dr, g
 
     def _assemble(self, X: np.ndarray):
@@ -72,27 +90,28 @@ class BatchedDG:
         dl = np.zeros((N, self.n, self.n), dtype=complex)
         finv = np.zeros((N, self.m, self.m), dtype=complex)
         g = np.zeros((N, self.m, self.n), dtype=complex)
+        f1 = np.exp(np.clip(X[:, self.one_off], -30.0, 30.0))
+        dl[:, self.one_rows, self.one_rows] = (f1**2)[:, self.row_map]
+        finv[:, self.one_cols, self.one_cols] = (1.0 / f1)[:, self.col_map]
+        g[:, self.g1_col, self.g1_row] = X[:, self.g1_off]
         factors, singular = [], np.zeros(N, dtype=bool)
-        for k, real, rs, cs, d_off, g_off in self.parts:
-            if k == 1:
-                f = np.exp(np.clip(X[:, d_off], -30.0, 30.0))
-                dl[:, rs, rs] = (f**2)[:, None, None] * np.eye(rs.stop - rs.start)
-                finv[:, cs, cs] = (1.0 / f)[:, None, None] * np.eye(cs.stop - cs.start)
-            else:
-                f = (X[:, d_off:d_off + k * k] + 1j * X[:, d_off + k * k:d_off + 2 * k * k]).reshape(N, k, k)
-                dl[:, rs, rs] = np.conj(np.swapaxes(f, 1, 2)) @ f
-                sv = np.linalg.svd(f, compute_uv=False)
-                singular |= ~(sv[:, -1] > sv[:, 0] / MAX_CONDITION)
-                finv[:, cs, cs] = np.linalg.inv(np.where(singular[:, None, None], np.eye(k), f))
+        for i in self.multi:
+            k, real, rs, cs, d_off, g_off = self.parts[i]
+            f = (X[:, d_off:d_off + k * k] + 1j * X[:, d_off + k * k:d_off + 2 * k * k]).reshape(N, k, k)
+            d = np.conj(np.swapaxes(f, 1, 2)) @ f
+            dl[:, rs, rs] = d
+            ev = np.linalg.eigvalsh(d)                  # σ(F)² = eigenvalues of F* F
+            singular |= ~(ev[:, 0] > ev[:, -1] / MAX_CONDITION**2)
+            finv[:, cs, cs] = np.linalg.inv(np.where(singular[:, None, None], np.eye(k), f))
             factors.append(f)
             if real:
                 g[:, cs, rs] = _unpack_hermitian(X[:, g_off:g_off + k * k], k)
-        return dl, finv, g, factors, singular
+        return dl, finv, g, f1, factors, singular
 
     def value_and_gradient(self, X: np.ndarray, Ms: np.ndarray, temperature: float) -> tuple[np.ndarray, np.ndarray]:
         """f_t per row (+∞ where a factor is near-singular, ``MAX_CONDITION``) and its gradient (module docstring)."""
         with np.errstate(all="ignore"):
-            dl, finv, g, factors, singular = self._assemble(X)
+            dl, finv, g, f1, factors, singular = self._assemble(X)
             MH = np.conj(np.swapaxes(Ms, 1, 2))
             gm = g @ Ms
             A = MH @ dl @ Ms + 1j * (gm - np.conj(np.swapaxes(gm, 1, 2)))
@@ -109,17 +128,18 @@ class BatchedDG:
         vecs = finv @ U
         Y = Ms @ vecs
         grad = np.zeros_like(X)
-        for (k, real, rs, cs, d_off, g_off), f in zip(self.parts, factors):
+        rows = np.einsum("krj,kj->kr", np.abs(Y[:, self.one_rows, :]) ** 2, w) @ self.row_sum
+        cols = np.einsum("kcj,kj->kc", np.abs(vecs[:, self.one_cols, :]) ** 2, w * lam) @ self.col_sum
+        grad[:, self.one_off] = 2.0 * f1**2 * (rows - cols)
+        p1 = np.einsum("kij,kij,kj->ki", Y[:, self.g1_row, :], np.conj(vecs[:, self.g1_col, :]), w)
+        grad[:, self.g1_off] = -2.0 * p1.imag                 # h = j(P − P̄) = −2 Im P for a 1×1 G
+        for i, f in zip(self.multi, factors):
+            k, real, rs, cs, d_off, g_off = self.parts[i]
             yi, xi = Y[:, rs, :], vecs[:, cs, :]
-            if k == 1:
-                trace = np.einsum("kj,kj->k", np.sum(np.abs(yi) ** 2, axis=1), w) \
-                    - np.einsum("kj,kj->k", np.sum(np.abs(xi) ** 2, axis=1), w * lam)
-                grad[:, d_off] = 2.0 * f**2 * trace
-            else:
-                S = (yi * w[:, None, :]) @ np.conj(np.swapaxes(yi, 1, 2)) \
-                    - (xi * (w * lam)[:, None, :]) @ np.conj(np.swapaxes(xi, 1, 2))
-                Z = 2.0 * f @ S
-                grad[:, d_off:d_off + 2 * k * k] = np.concatenate([Z.real.reshape(-1, k * k), Z.imag.reshape(-1, k * k)], 1)
+            S = (yi * w[:, None, :]) @ np.conj(np.swapaxes(yi, 1, 2)) \
+                - (xi * (w * lam)[:, None, :]) @ np.conj(np.swapaxes(xi, 1, 2))
+            Z = 2.0 * f @ S
+            grad[:, d_off:d_off + 2 * k * k] = np.concatenate([Z.real.reshape(-1, k * k), Z.imag.reshape(-1, k * k)], 1)
             if real:
                 P = (yi * w[:, None, :]) @ np.conj(np.swapaxes(xi, 1, 2))
                 grad[:, g_off:g_off + k * k] = _hermitian_gradient(1j * (P - np.conj(np.swapaxes(P, 1, 2))), k)
@@ -127,17 +147,22 @@ class BatchedDG:
         return value, grad
 
 
+@functools.lru_cache(maxsize=None)
+def _triu(k: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.triu_indices(k, 1)
+
+
 def _pack_hermitian(g: np.ndarray) -> np.ndarray:
     """(N, k, k) Hermitian → (N, k²): diagonal, Re and Im of the strict upper triangle."""
     k = g.shape[1]
-    iu = np.triu_indices(k, 1)
+    iu = _triu(k)
     return np.concatenate([np.real(np.diagonal(g, axis1=1, axis2=2)), g[:, iu[0], iu[1]].real,
                            g[:, iu[0], iu[1]].imag], axis=1)
 
 
 def _unpack_hermitian(v: np.ndarray, k: int) -> np.ndarray:
     N = v.shape[0]
-    iu = np.triu_indices(k, 1)
+    iu = _triu(k)
     half = len(iu[0])
     g = np.zeros((N, k, k), dtype=complex)
     g[:, np.arange(k), np.arange(k)] = v[:, :k]
@@ -148,6 +173,6 @@ def _unpack_hermitian(v: np.ndarray, k: int) -> np.ndarray:
 
 def _hermitian_gradient(h: np.ndarray, k: int) -> np.ndarray:
     """Gradient in the packed coordinates of a Hermitian G from h with df = Re tr(h dG)."""
-    iu = np.triu_indices(k, 1)
+    iu = _triu(k)
     return np.concatenate([np.real(np.diagonal(h, axis1=1, axis2=2)), 2.0 * h[:, iu[0], iu[1]].real,
                            2.0 * h[:, iu[0], iu[1]].imag], axis=1)
