@@ -6,8 +6,9 @@ D-K (robust_pi.tuning.dk_full) twice — from the unscaled problem (D = I) and w
 taken on the tuned PI's loop — and prints, for each, the verified grid μ peak (mixed μ, real blocks
 real, ``dg_step`` 3 passes on the formulation's design grid: the same evaluation as the PI's),
 controller orders, iterations, times, and the ratio μ(tuned PI)/μ(full order) against the target
-≤ 1.10, then the same verification of all three controllers on a denser N-point grid (default
-120; 0 skips) to show whether either exploits the design grid. With ``--out`` the better full-order controller is written as DIR/controller.json
+≤ 1.10; then all three controllers re-checked with the independent μ engine (robust_pi.mu.mu_bounds:
+upper and lower bounds) on the design grid and on a denser N-point grid (default 60; 0 skips) to
+show whether either exploits the design grid. With ``--out`` the better full-order controller is written as DIR/controller.json
 (robust-pi/controller@1). Progress of the D-K goes to stderr. Numbers are recorded by hand in
 benchmarks/README.md ("## full-order D-K baseline").
 """
@@ -56,7 +57,7 @@ def main(argv: list[str]) -> None:
               f"(target <= 1.10)")
     best_name = min(runs, key=lambda k: runs[k][0].mu_peak)
     _line(f"  note: {runs[best_name][0].note}")
-    dense = int(argv[argv.index("--dense") + 1]) if "--dense" in argv else 120
+    dense = int(argv[argv.index("--dense") + 1]) if "--dense" in argv else 60
     if dense:
         _dense_check(problem, d, runs, dense)
     if "--out" in argv:
@@ -73,22 +74,31 @@ def main(argv: list[str]) -> None:
 
 
 def _dense_check(problem, d, runs, points: int) -> None:
-    """The same verification on a denser log grid over the formulation's range (between-grid peaks)."""
+    """Independent re-check with robust_pi.mu.mu_bounds (MU's engine: mixed upper bound and a lower
+    bound with a witness) on the design grid and on a denser log grid over the formulation's range.
+    ``dg_step`` falls back to a loose complex bound where Clarabel does not report "optimal" (seen:
+    1.06 at 17.3 rad/s where mu_bounds gives upper = lower = 0.752), so its peaks can be high."""
     import control
 
-    from robust_pi.tuning.dk_full import verify
+    from robust_pi.mu import mu_bounds
     from robust_pi.tuning.freqdata import design_grid
-    from robust_pi.tuning.genplant import pi_controller
+    from robust_pi.tuning.genplant import lower_lft, pi_controller
 
-    f, T = problem.formulation.frequency, problem.gp.period
-    omega = design_grid(f.lo, f.hi, points, T)
-    ta = time.perf_counter()
-    mu_pi = verify(problem.gp, pi_controller(d.kp, d.ki, T), omega)[0]
-    parts = [f"PI {mu_pi:.4g}"]
-    for name, (r, (A, B, C, D)) in runs.items():
-        mu = verify(problem.gp, control.ss(A, B, -C, -D, T), omega)[0]
-        parts.append(f"full ({name}) {mu:.4g}, ratio {mu_pi / mu:.3f}")
-    _line(f"dense grid ({points} points, {time.perf_counter() - ta:.1f} s): " + "; ".join(parts))
+    f, T, gp = problem.formulation.frequency, problem.gp.period, problem.gp
+    structure = gp.blocks(performance=True)
+    loops = {"PI": pi_controller(d.kp, d.ki, T)}
+    loops.update({f"full ({name})": control.ss(A, B, -C, -D, T) for name, (r, (A, B, C, D)) in runs.items()})
+    for label, omega in (("design grid", problem.omega), (f"dense {points}-point grid", design_grid(f.lo, f.hi, points, T))):
+        ta = time.perf_counter()
+        peaks = {}
+        for name, K in loops.items():
+            cl = lower_lft(gp.system, K, n_meas=1, n_ctrl=1)
+            b = [mu_bounds(cl(np.exp(1j * w * T)), structure) for w in omega]
+            peaks[name] = (max(x.upper for x in b), max(x.lower for x in b))
+        pi_up = peaks["PI"][0]
+        text = "; ".join(f"{n} upper {u:.4g} lower {lo:.4g}" + ("" if n == "PI" else f" (ratio {pi_up / u:.3f})")
+                         for n, (u, lo) in peaks.items())
+        _line(f"robust_pi.mu on the {label} ({time.perf_counter() - ta:.0f} s): {text}")
 
 
 def _line(text: str) -> None:
