@@ -43,24 +43,31 @@
    (k, τ) of the replayed set (times F for WITNESS), closed by the PI.
 
 How close it is (mecanum-heading-v1, seed 0, 16 identification runs, 31 + 15 candidates; measured
-2026-12-15 at commit eea41ed, i.e. with the rate-additive Δ_c of robust_pi.uncertain at 61c5950):
-Kp = 28.57, Ki = 1200 has μ ≈ 3.01 at 37.3 rad/s. The witness's k* = 0.960, τ* = 15.8 ms are
-realised as k = 0.960, τ = 15.6 ms; its real part is small (|δ| = 0.33) and Δ_c* does most of the
-work: Δ_c(z) = 0.332 (1 − a z)/(z − a), a = 0.9624; F (order 3) is 1.004 at −8.7° at ω*, and the
-LFT loop has a pole 4e-16 from e^{jω*T}. Split-friction launch, full witness: linear ρ 0.981 →
-0.9995 (achieved (k, τ) times F); the heading never settles in the 2 s run (peak 0.41° → 4.3°,
-IAE ×14.6, second-half RMS 0.019° → 2.5° at 26 rad/s: the witness's mode, lowered by the slip and
-PWM limits at that amplitude) while the reference Kp = 10, Ki = 20 (μ ≈ 0.92) on the same set and F
-goes ×0.36 (RMS 0.023°; the perturbed set is easier for a gentle PI). The real part alone: ρ 0.981
-→ 0.984, IAE ×1.02, RMS 0.025°. The ``unstable`` flag stays False: the oscillation stays bounded
-below the metrics' 10° tail floor. The box worst (k = 1.046, τ = 86 ms, linear ρ = 1.031) is
-realised only as k = 1.012, τ = 51.7 ms (ρ = 1.025; the real destabiliser on its ray is t = 0.543
-at 35.7 rad/s): τ_hi came from an identification run with the FL wheel on the low-μ patch (k = 0.80
-there), which the patch-free search does not reproduce, and the gyro trim is limited to ±3 %.
-Replayed, the launch's IAE grows ×17.9 and its peak 0.41° → 4.0°, against ×1.9 for the reference
-on the same sets. (Before 61c5950, with the input-multiplicative Δ_c, the full witness gave IAE
-×14.8.) For Kp = 28.57, Ki = 400 (μ ≈ 1.32) the real-part replay's heading-step IAE grew ×1.18, as
-the reference's (×1.15): the heading step (a clamped 90° turn) is a poor probe of loop damping.
+2026-12-15 at commit a80efb6, i.e. robust_pi.uncertain with the rate-additive Δ_c of 61c5950 and
+the frequency-domain identification of cbcb6f8): Kp = 28.57, Ki = 1200 has μ ≈ 4.08 at 38.9 rad/s.
+The witness's k* = 0.965, τ* = 11.3 ms are realised as k = 0.965, τ = 11.3 ms; its entries are
+small (|δ| = 0.245): Δ_c(z) = 0.245 (1 − a z)/(z − a), a = 0.9328, F (order 3) is 1.001 at −5.3°
+at ω*, and the LFT loop has a pole 8e-16 from e^{jω*T}. Split-friction launch:
+
+* t = 1 (the witness): linear ρ 0.992 → 1.0002 (achieved (k, τ) times F); peak 0.41° → 0.80°,
+  IAE ×1.71 against ×1.13 for the reference Kp = 10, Ki = 20 (μ < 1) on the same set and F, and a
+  sustained small oscillation at the witness's mode (second-half RMS 0.019° → 0.065° at 37.3 rad/s).
+  Marginal by construction: at 8234371 (before cbcb6f8's identification, μ ≈ 3.01) the same replay
+  gave IAE ×14.6 against ×0.36.
+* t = 2.04 (‖t Δ*‖ = 0.5, half-way to the set's boundary): ρ 1.026 (LFT loop), 1.025 as realised
+  (k = 0.968 for a target 0.989: the gyro trim is limited to ±3 %; τ = 16.1 ms for 16.2 ms); the
+  heading never settles in the 2 s run: peak 5.1°, IAE ×15.6, RMS 2.8° at 23 rad/s (the witness's
+  mode, lowered by the slip and PWM limits at that amplitude), against ×0.35 and RMS 0.017° for the
+  reference (the perturbed set is easier for a gentle PI).
+* the real part alone: ρ 0.989, IAE ×1.32 against ×1.16, RMS 0.016°: no degradation of its own.
+* the box worst (k = 1.038, τ = 56.8 ms, linear ρ = 1.035; the real destabiliser on its ray is
+  t = 0.422 at 38.2 rad/s) is realised as k = 1.012, τ = 51.7 ms (ρ = 1.034): IAE ×17.9, peak
+  0.41° → 4.0°, against ×1.9 for the reference on the same sets.
+
+The ``unstable`` flag stays False throughout: the oscillation stays bounded below the metrics' 10°
+tail floor. For Kp = 28.57, Ki = 400 (μ ≈ 1.32, before 61c5950) the real-part replay's heading-step
+IAE grew ×1.18, as the reference's (×1.15): the heading step (a clamped 90° turn) is a poor probe
+of loop damping.
 """
 
 from __future__ import annotations

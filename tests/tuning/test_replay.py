@@ -101,9 +101,9 @@ def test_non_robust_pi_worst_case_degrades_the_nonlinear_split_friction_launch()
     assert abs(full.linear_radius_replayed - 1.0) < 0.01
     assert real_only.linear_radius_replayed < 1.0
     # nonlinear launch, the witness itself (marginal by construction, so its nonlinear outcome depends on
-    # the realisation's small misfit; measured 2026-12-15: IAE x14.6 vs x0.36 for the reference at eea41ed,
-    # x1.71 vs x1.13 with U's identification edits of 01:10 UTC): worse than nominal and than what the same
-    # perturbation does to the reference, with a sustained oscillation at the witness's mode
+    # the realisation's small misfit; measured 2026-12-15: IAE x1.71 vs x1.13 for the reference at a80efb6,
+    # x14.6 vs x0.36 at 8234371): worse than nominal and than what the same perturbation does to the
+    # reference, with a sustained oscillation at the witness's mode
     assert full.iae_ratio > full.reference_iae_ratio and full.iae_ratio > 1.2
     assert full.worst.tail_rms_deg > 2.0 * full.nominal.tail_rms_deg
     assert 0.5 < full.worst.tail_frequency / w.frequency < 1.5   # not the reference's slow mode (~5 rad/s)
