@@ -112,10 +112,12 @@ def full_order_dk(gp: GeneralisedPlant, omega: np.ndarray, *, iterations: int | 
 def full_order_controller(problem, *, options: DkOptions = DkOptions()):
     """(FullOrderResult, A, B, C, D) for a ``pipeline.TuneProblem``: the kept discrete controller
     (dt = control period) from the heading error e to the PI's ``value`` (yaw-rate correction
-    = −value, as the firmware PI of COMMON.md and ``genplant.pi_controller``)."""
+    = −value, as the firmware PI of COMMON.md and ``genplant.pi_controller``). ``NumericalFailure``
+    if no iterate stabilised the true discrete plant."""
     result, K = full_order_dk_controller(problem.gp, problem.omega, options=options)
     if K is None:
-        return result, None, None, None, None
+        raise NumericalFailure("full-order D-K", f"{result.status.value} (verified mu per iteration: "
+                               f"{list(result.history)})", "check the generalised plant's stabilisability")
     return result, np.asarray(K.A), np.asarray(K.B), -np.asarray(K.C), -np.asarray(K.D)
 
 
@@ -161,8 +163,9 @@ def full_order_dk_controller(gp: GeneralisedPlant, omega: np.ndarray, *, iterati
     mu, K, reduced = best[0], best[1], None
     full = K.nstates
     if options.reduce:
-        Kr, mu_r = _reduce(gp, K, omega, mixed, T)
-        if Kr is not None:
+        truncated = _reduce(gp, K, omega, mixed, T)
+        if truncated is not None:
+            Kr, mu_r = truncated
             reduced = (Kr.nstates, mu_r)
             _say(options, f"balanced truncation to order {Kr.nstates}: verified mu {mu_r:.4g}")
             if mu_r <= 1.01 * mu:
@@ -201,19 +204,20 @@ def verify(gp: GeneralisedPlant, K: control.StateSpace, omega: np.ndarray, lmi=N
 
 def _reduce(gp, K, omega, lmi, T):
     """Balanced truncation of the w-plane controller (Tustin preserves Hankel singular values):
-    the smallest order whose tail bound 2 Σ σ_i is ≤ 1e-3 σ_1, re-verified on the true plant."""
+    the smallest order whose tail bound 2 Σ σ_i is ≤ 1e-3 σ_1, re-verified on the true plant;
+    (K_r, μ) or None when K is not stable in the w-plane or nothing can be truncated."""
     Kc = control.ss(*_tustin_inverse(K, T))
     if np.max(np.linalg.eigvals(Kc.A).real) >= 0.0:
-        return None, None
+        return None
     with warnings.catch_warnings():          # a near-integrator pole makes the Gramians ill-conditioned:
         warnings.simplefilter("ignore", RuntimeWarning)   # sqrt of a negative round-off -> NaN, checked below
         hsv = control.hsvd(Kc)
     if not np.all(np.isfinite(hsv)):
-        return None, None
+        return None
     tail = 2.0 * np.cumsum(hsv[::-1])[::-1]
     r = next((i for i in range(1, hsv.size) if tail[i] <= 1e-3 * hsv[0]), hsv.size)
     if r >= hsv.size:
-        return None, None
+        return None
     Kr = control.c2d(control.balred(Kc, r, method="truncate"), T, method="tustin")
     mu, _ = verify(gp, Kr, omega, lmi)
     return Kr, mu

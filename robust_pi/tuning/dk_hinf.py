@@ -90,6 +90,8 @@ def _admissible(mats, gamma: float, n_meas: int, n_ctrl: int) -> control.StateSp
         Ak, Bk, Ck, Dk, _ = slycot.sb10fd(A.shape[0], B.shape[1], C.shape[0], n_ctrl, n_meas, gamma, A, B, C, D)
     except (slycot.exceptions.SlycotError, ValueError, np.linalg.LinAlgError):
         return None
+    if not all(np.all(np.isfinite(x)) for x in (Ak, Bk, Ck, Dk)):   # SB10FD can return NaN without an error
+        return None
     K = control.ss(Ak, Bk, Ck, Dk)
     norm = _closed_norm(mats, K, n_meas, n_ctrl)
     return K if norm <= gamma * (1.0 + 1e-6) else None

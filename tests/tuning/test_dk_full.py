@@ -17,6 +17,7 @@ from robust_pi.io.atomic import dumps_json
 from robust_pi.mu import mu_bounds
 from robust_pi.tuning.dev_heading import dev_loop
 from robust_pi.tuning.dk_full import DkOptions, full_order_controller, w_frequency, w_plane
+from robust_pi.tuning.dg_step import osborne
 from robust_pi.tuning.dk_hinf import HinfOptions, hinf_bisection
 from robust_pi.tuning.freqdata import design_grid
 from robust_pi.tuning.genplant import build_generalised_plant, lower_lft, pi_controller
@@ -80,8 +81,11 @@ def test_exported_controller_closes_a_stable_loop_and_its_mu_matches(dev_dk):
     cl = lower_lft(gp.system, K, n_meas=1, n_ctrl=1)
     assert np.max(np.abs(np.linalg.eigvals(cl.A))) < 1.0
     structure = gp.blocks(performance=True)
-    z = np.exp(1j * problem.omega * gp.period)
-    bounds = [mu_bounds(cl(zk), structure) for zk in z]   # robust_pi.mu: independent of dg_step
+    Ms = [cl(zk) for zk in np.exp(1j * problem.omega * gp.period)]
+    proxy = [np.linalg.svd((fl[:, None] * M) / fr[None, :], compute_uv=False)[0]   # Osborne complex bound
+             for M in Ms for fl, fr in [osborne(M, structure)]]
+    top = np.argsort(proxy)[-4:]                          # the peak is among the top complex-bound points
+    bounds = [mu_bounds(Ms[k], structure) for k in top]   # robust_pi.mu: independent of dg_step
     upper = max(b.upper for b in bounds)
     lower = max(b.lower for b in bounds)
     assert lower <= r.mu_peak * (1 + 1e-6)             # no valid upper bound is below a lower bound
@@ -121,3 +125,23 @@ def test_controller_json_round_trip_and_bad_input(dev_dk, tmp_path):
     assert err.value.key == "kind"
     with pytest.raises(BadInputError):
         controller_document(A, B, C, D, dt=-1.0)
+
+
+def test_gamma_bisection_fails_loudly_when_no_gamma_is_admissible():
+    from robust_pi.errors import NumericalFailure
+
+    # D12 = 0 and C1 = 0 on the u channel: (A2) fails, SB10FD rejects every γ
+    P = control.ss([[-1.0]], [[1.0, 1.0]], [[1.0], [1.0]], [[0.0, 0.0], [1.0, 0.0]])
+    with pytest.raises(NumericalFailure, match="no admissible gamma"):
+        hinf_bisection(P, options=HinfOptions(max_doublings=6))
+
+
+def test_full_order_controller_raises_when_no_iterate_is_stable(monkeypatch):
+    import robust_pi.tuning.dk_full as dk
+    from robust_pi.errors import NumericalFailure
+
+    monkeypatch.setattr(dk, "verify", lambda *args, **kwargs: (float("inf"), None))
+    gp = _dev_gp()
+    problem = SimpleNamespace(gp=gp, omega=design_grid(0.001, 628, 6, gp.period))
+    with pytest.raises(NumericalFailure, match="no controller stabilised"):
+        full_order_controller(problem, options=DkOptions(iterations=2))
