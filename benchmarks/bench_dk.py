@@ -8,7 +8,8 @@ real, ``dg_step`` 3 passes on the formulation's design grid: the same evaluation
 controller orders, iterations, times, and the ratio μ(tuned PI)/μ(full order) against the target
 ≤ 1.10; then all three controllers re-checked with the independent μ engine (robust_pi.mu.mu_bounds:
 upper and lower bounds) on the design grid and on a denser N-point grid (default 60; 0 skips) to
-show whether either exploits the design grid. With ``--out`` the better full-order controller is written as DIR/controller.json
+show whether either exploits the design grid. With ``--out`` the better full-order controller is
+written as DIR/controller.json
 (robust-pi/controller@1). Progress of the D-K goes to stderr. Numbers are recorded by hand in
 benchmarks/README.md ("## full-order D-K baseline").
 """
@@ -88,7 +89,8 @@ def _dense_check(problem, d, runs, points: int) -> None:
     structure = gp.blocks(performance=True)
     loops = {"PI": pi_controller(d.kp, d.ki, T)}
     loops.update({f"full ({name})": control.ss(A, B, -C, -D, T) for name, (r, (A, B, C, D)) in runs.items()})
-    for label, omega in (("design grid", problem.omega), (f"dense {points}-point grid", design_grid(f.lo, f.hi, points, T))):
+    grids = (("design grid", problem.omega), (f"dense {points}-point grid", design_grid(f.lo, f.hi, points, T)))
+    for label, omega in grids:
         ta = time.perf_counter()
         peaks = {}
         for name, K in loops.items():

@@ -36,18 +36,19 @@ from __future__ import annotations
 import enum
 import sys
 import time
-import warnings
 from dataclasses import dataclass, field
 
 import control
 import numpy as np
 
 from robust_pi.errors import NumericalFailure
-from robust_pi.tuning.dg_step import dg_step, level_lmi
+from robust_pi.tuning.dg_step import level_lmi
 from robust_pi.tuning.dk_hinf import HinfOptions, hinf_bisection
 from robust_pi.tuning.dk_scale import channels_of, d_data, fit_scalings, scaled_plant
 from robust_pi.tuning.freqdata import design_grid
-from robust_pi.tuning.genplant import GeneralisedPlant, lower_lft, pi_controller
+from robust_pi.tuning.dk_verify import reduce_controller, verify
+from robust_pi.tuning.dk_wplane import w_frequency, w_plane  # noqa: F401  (re-exported)
+from robust_pi.tuning.genplant import GeneralisedPlant, pi_controller
 
 
 FALLBACK_SHIFTS = (1e-6, 1e-4, 1e-3)
@@ -87,20 +88,6 @@ class FullOrderResult:
     status: DkStatus
     seconds: float
     note: str
-
-
-def w_plane(sys: control.StateSpace, period: float) -> tuple[np.ndarray, ...]:
-    """Continuous (Ac, Bc, Cc, Dc) with Gc(s) = Gd((α + s)/(α − s)), α = 2/T (A + I invertible)."""
-    A, B, C, D = (np.asarray(x, dtype=float) for x in (sys.A, sys.B, sys.C, sys.D))
-    a = 2.0 / period
-    X = np.linalg.inv(A + np.eye(A.shape[0]))
-    r = np.sqrt(2.0 * a)
-    return a * X @ (A - np.eye(A.shape[0])), r * X @ B, r * C @ X, D - C @ X @ B
-
-
-def w_frequency(omega: np.ndarray, period: float) -> np.ndarray:
-    """ν = (2/T) tan(ωT/2): the w-plane frequency of the discrete frequency ω (rad/s)."""
-    return (2.0 / period) * np.tan(0.5 * np.asarray(omega, dtype=float) * period)
 
 
 def full_order_dk(gp: GeneralisedPlant, omega: np.ndarray, *, iterations: int | None = None,
@@ -163,7 +150,7 @@ def full_order_dk_controller(gp: GeneralisedPlant, omega: np.ndarray, *, iterati
     mu, K, reduced = best[0], best[1], None
     full = K.nstates
     if options.reduce:
-        truncated = _reduce(gp, K, omega, mixed, T)
+        truncated = reduce_controller(gp, K, omega, mixed)
         if truncated is not None:
             Kr, mu_r = truncated
             reduced = (Kr.nstates, mu_r)
@@ -188,44 +175,6 @@ def _k_step(shifted, fits, channels, eps, options):
             if e == max((eps,) + FALLBACK_SHIFTS):
                 raise
     raise AssertionError("unreachable")
-
-
-def verify(gp: GeneralisedPlant, K: control.StateSpace, omega: np.ndarray, lmi=None):
-    """(μ peak, M on the grid) of F_l(G, K) on the true discrete plant; (inf, None) if unstable."""
-    cl = lower_lft(gp.system, K, n_meas=1, n_ctrl=1)
-    if np.max(np.abs(np.linalg.eigvals(cl.A))) >= 1.0:
-        return float("inf"), None
-    A, B, C, D = (np.asarray(x, dtype=float) for x in (cl.A, cl.B, cl.C, cl.D))
-    z = np.exp(1j * np.asarray(omega) * gp.period)
-    Ms = np.stack([C @ np.linalg.solve(zk * np.eye(A.shape[0]) - A, B) + D for zk in z])
-    lmi = level_lmi(gp.blocks(performance=True)) if lmi is None else lmi
-    return float(np.max(dg_step(Ms, lmi, passes=3).upper)), Ms
-
-
-def _reduce(gp, K, omega, lmi, T):
-    """Balanced truncation of the w-plane controller (Tustin preserves Hankel singular values):
-    the smallest order whose tail bound 2 Σ σ_i is ≤ 1e-3 σ_1, re-verified on the true plant;
-    (K_r, μ) or None when K is not stable in the w-plane or nothing can be truncated."""
-    Kc = control.ss(*_tustin_inverse(K, T))
-    if np.max(np.linalg.eigvals(Kc.A).real) >= 0.0:
-        return None
-    with warnings.catch_warnings():          # a near-integrator pole makes the Gramians ill-conditioned:
-        warnings.simplefilter("ignore", RuntimeWarning)   # sqrt of a negative round-off -> NaN, checked below
-        hsv = control.hsvd(Kc)
-    if not np.all(np.isfinite(hsv)):
-        return None
-    tail = 2.0 * np.cumsum(hsv[::-1])[::-1]
-    r = next((i for i in range(1, hsv.size) if tail[i] <= 1e-3 * hsv[0]), hsv.size)
-    if r >= hsv.size:
-        return None
-    Kr = control.c2d(control.balred(Kc, r, method="truncate"), T, method="tustin")
-    mu, _ = verify(gp, Kr, omega, lmi)
-    return Kr, mu
-
-
-def _tustin_inverse(K, T):
-    """The w-plane controller of a discrete K (the map of ``w_plane``)."""
-    return w_plane(K, T)
 
 
 def _result(mu, order, full, reduced, history, gammas, orders, status, eps, began) -> FullOrderResult:

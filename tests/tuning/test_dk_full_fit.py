@@ -89,8 +89,8 @@ def test_fitted_scalings_are_stable_min_phase_within_stated_error_and_absorbed_e
     Pd = scaled_plant(P, fits, ch)
     for v in (0.05, 3.0, 200.0, 5e4):
         f = np.array([fit.response(np.array([v]))[0] for fit in fits] + [1.0])
-        left = np.concatenate([np.concatenate([np.full(r.stop - r.start, f[i]) for i, r in enumerate(ch.rows)]), [1.0]])
-        right = np.concatenate([np.concatenate([np.full(c.stop - c.start, f[i]) for i, c in enumerate(ch.cols)]), [1.0]])
+        left = np.concatenate([np.full(r.stop - r.start, f[i]) for i, r in enumerate(ch.rows)] + [[1.0]])
+        right = np.concatenate([np.full(c.stop - c.start, f[i]) for i, c in enumerate(ch.cols)] + [[1.0]])
         expected = left[:, None] * P(1j * v) / right[None, :]
         assert np.max(np.abs(Pd(1j * v) - expected)) <= 1e-7 * np.max(np.abs(expected))
     # and the fitted scalings keep the scaled closed loop near the per-frequency optimum
