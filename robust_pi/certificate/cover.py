@@ -9,8 +9,8 @@ w_hi, [w_hi, inf); discrete: equal intervals of theta up to Nyquist), and bisect
 that cannot be certified (geometric midpoint in continuous time when lo > 0) until it is certified
 or narrower than ``min_width`` relative. Before each split the frequency-wise LMI is tried at the
 split point (pointwise.py): if no D, G work there, the level is hopeless and the search stops with
-NegativeVerdict (the LMI is skipped when the solver-free D-G bound of robust_pi.mu at that point is
-already below the level). Otherwise, at the limits, the last piece's error is raised (NegativeVerdict
+NegativeVerdict (the LMI is skipped when a solver-free D-G bound at that point is already below
+the level). Otherwise, at the limits, the last piece's error is raised (NegativeVerdict
 for a slack > -eps, NumericalFailure if the solver never reached status optimal there). A piece
 whose solve was not optimal is split like an uncertified one: it is never used. Each piece (and the
 pointwise test) works on M with its own power-of-two block scaling (io_scaling.py, pieces.py).
@@ -72,12 +72,13 @@ def certify_cover(A, B, C, D, blocks, beta: float, *, dt: float | None = None, e
 def _stop_if_pointwise_infeasible(system, structure, beta: float, omega: float, dt: float | None) -> None:
     """NegativeVerdict if no constant D, G satisfy the mixed-mu inequality at omega (pointwise.py).
 
-    First the solver-free D-G bound of robust_pi.mu (``mixed_bounds_batch``, certified by its
-    eigenvalue check): if it is below beta, such D, G exist and the LMI need not be solved."""
-    from robust_pi.mu.batch import mixed_bounds_batch
+    First a solver-free D-G bound (robust_pi.tuning.fast_dstep: BFGS on the smoothed bound, the value
+    recomputed by the generalised-eigenvalue check): if it is below beta, such D, G exist and the
+    LMI need not be solved. (Imported here, not at module level: tuning builds on certificate.)"""
+    from robust_pi.tuning.fast_dstep import fast_dg_step
 
     M = frequency_response(system.A, system.B, system.C, system.D, omega, dt)
-    if mixed_bounds_batch(M[None], structure)[0][0] < beta:
+    if fast_dg_step(M[None], structure).upper[0] < beta:
         return
     slack = pointwise_slack(osborne_scaling([M], structure).matrix(M, structure), structure, beta)  # same verdict, better conditioned
     if slack is not None and slack > 0:
