@@ -11,6 +11,8 @@ traditional (SIMC) PI and the full-order D-K controller, with the ratios. The nu
 the user runs it (fresh processes, imports included), first with an empty plant cache (cold:
 identification, calibration and the sampled-data cover proof) and then again with it (warm),
 the cache in a temporary directory (ROBUST_PI_CACHE), and checks that both gains.json are equal.
+It prints wall and CPU (user + sys) time of each run: on the shared machine the CPU time is the
+less load-dependent number.
 """
 
 from __future__ import annotations
@@ -81,14 +83,22 @@ def cli() -> None:
         gains = []
         for name in ("cold", "warm"):
             out = Path(tmp) / name
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), _children_cpu()
             proc = subprocess.run([sys.executable, "-m", "robust_pi.cli.main", "tune", "--quiet", "--out", str(out)],
                                   env=env, check=False)
-            wall = time.perf_counter() - t0
+            wall, cpu = time.perf_counter() - t0, _children_cpu() - c0
             gains.append((out / "gains.json").read_bytes())
             cache = [line for line in (out / "report.md").read_text().splitlines() if line.startswith("Identified")]
-            _line(f"robust-pi tune, {name} cache: {wall:8.2f} s wall, exit {proc.returncode}; {cache[0]}")
+            _line(f"robust-pi tune, {name} cache: {wall:8.2f} s wall, {cpu:8.2f} s CPU (user + sys), "
+                  f"exit {proc.returncode}; {cache[0]}")
         _line(f"gains.json identical cold/warm: {gains[0] == gains[1]}; target tune + certify < 10 s")
+
+
+def _children_cpu() -> float:
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def _line(text: str) -> None:

@@ -38,6 +38,7 @@ def certify(
     from robust_pi.tuning.certify_gains import certify_gains
     from robust_pi.tuning.formulation import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import build_problem, grid_mu
+    from robust_pi.tuning.run import CACHE_WORDS
     from robust_pi.validation.gains_reader import read_gains
 
     sc = load_scenario(scenario)
@@ -46,7 +47,9 @@ def certify(
     fixed = read_gains(gains, control_period=float(sc.firmware.control_period.value))
     say = (lambda text: None) if quiet else (lambda text: typer.echo(text, err=True))
     say("identifying the uncertain heading plant on the slip plant ...")
-    problem = build_problem(sc, form, seed=form.solver.seed if seed is None else seed)
+    problem = build_problem(sc, form, seed=form.solver.seed if seed is None else seed,
+                            scenario_sha256=sha256_file(scenario))   # validated disk cache, as in tune
+    say(f"identified plant: {CACHE_WORDS[problem.plant_cache]}")
     mu = float(grid_mu(problem, fixed.kp, fixed.ki).max()) if problem.stable(fixed.kp, fixed.ki) else float("inf")
     source = {"scenario": sc.name, "scenario_sha256": sha256_file(scenario), "gains": str(gains.name),
               "gains_sha256": sha256_file(gains), "formulation": form.name,
