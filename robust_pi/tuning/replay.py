@@ -4,7 +4,7 @@
    z_Δ, blocks diag(δ_k, δ_a I_2, Δ_c), robust_pi.tuning.loop) is swept with robust_pi.mu.mu_sweep;
    at the peak frequency ω* the verified lower bound comes with Δ*, det(I − M(e^{jω*T}) Δ*) = 0,
    σ̄(Δ*) = 1/μ_lower (robust_pi.mu.bounds). μ_lower > 1 means Δ* lies inside the identified set.
-2. Real part → physical parameters. k* = k_c + s_k δ_k (parameters.py) and the wheel-loop lag from
+2. Real part → physical parameters (replay_linear.physical_values, replay_realise.realise). k* = k_c + s_k δ_k (parameters.py) and the wheel-loop lag from
    the discrete pole a* = a_c + s_a δ_a, τ* = −T/ln a* (discrete.py: a = e^{−T/τ}). A slip-plant
    parameter set is searched for that realises (k*, τ*): ``candidates`` seeded uniform draws of the
    lag-driving parameters (LAG_PATHS) over the scenario's ranges, all else nominal, are identified
@@ -39,7 +39,7 @@
    disturbance and the saturation too (a heavier robot with weaker motors turns slower under the
    heading clamp), so a worse metric alone does not show a robustness failure: a ``reference``
    PI run on the same two sets (and the same F) measures what the perturbation does to any PI.
-5. Linear check. The spectral radius of the exact ZOH model at the nominal fit and at the achieved
+5. Linear check (replay_linear.py). The spectral radius of the exact ZOH model at the nominal fit and at the achieved
    (k, τ) of the replayed set (times F for WITNESS), closed by the PI.
 
 How close it is (mecanum-heading-v1, seed 0, 16 identification runs, 31 + 15 candidates; measured
@@ -80,15 +80,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
+from robust_pi.tuning.replay_linear import (RealWitness, linear_radius, physical_values, real_box_worst,
+                                            real_destabiliser)
+from robust_pi.tuning.replay_realise import ParameterRealisation, realise, with_values
 
 if TYPE_CHECKING:
     from robust_pi.model.lti import LtiStage
     from robust_pi.tuning.replay_complex import AllPassInterpolant
-
-LAG_PATHS = ("robot.mass", "robot.inertia", "robot.wheel_inertia", "motor.resistance", "motor.back_emf",
-             "motor.viscous_friction", "motor.efficiency", "motor.coulomb_torque", "motor.battery_voltage", "floor.mu")
-GYRO_SCALE = "sensors.gyro_scale_error"
-WINDOW = 0.3   # s, as identify_heading_ranges
 
 
 class ReplayTarget(str, Enum):
@@ -116,18 +114,6 @@ class Witness:
     k: float
     tau: float
     weight_gain: complex          # W_d δ_c / R_a at e^{jω*T}: the plant's factor is 1 + this (replay_complex.py)
-
-
-@dataclass(frozen=True, kw_only=True)
-class ParameterRealisation:
-    target_k: float
-    target_tau: float
-    achieved_k: float
-    achieved_tau: float
-    achieved_delay: float
-    residual: float               # relative RMS misfit of the first-order fit on the chosen set
-    values: dict                  # scenario key path -> SI value (one run)
-    changed: tuple[str, ...]      # paths whose value differs from the nominal
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -204,81 +190,6 @@ def worst_case(plant, period: float, kp: float, ki: float, omega: np.ndarray | N
                    delta_pole=float(d[1].real), delta_c=complex(d[3]), k=k, tau=tau, weight_gain=complex(w * d[3]))
 
 
-def physical_values(plant, period: float, delta_k: float, delta_pole: float) -> tuple[float, float]:
-    """(k, τ) of normalised (δ_k, δ_a): k = k_c + s_k δ_k; a = a_c + s_a δ_a over [e^{−T/τ_lo}, e^{−T/τ_hi}],
-    τ = −T/ln a (the discrete plant's pole normalisation, robust_pi.uncertain.discrete)."""
-    a_lo, a_hi = math.exp(-period / plant.tau.lo), math.exp(-period / plant.tau.hi)
-    if not -1.0 - 1e-12 <= delta_pole <= 1.0 + 1e-12:
-        raise BadInputError(f"delta_pole must lie in [-1, 1], got {delta_pole}", key="delta_pole")
-    a = 0.5 * (a_lo + a_hi) + 0.5 * (a_hi - a_lo) * delta_pole
-    return plant.k.value(delta_k), -period / math.log(a)
-
-
-def _with(scenario, n: int, columns: dict):
-    from types import MappingProxyType
-
-    from robust_pi.scenario import ParameterDraw, nominal_draw
-
-    base = nominal_draw(scenario).values
-    values = {p: np.array(columns[p], float) if p in columns else np.repeat(v, n) for p, v in base.items()}
-    return ParameterDraw(n=n, values=MappingProxyType(values))
-
-
-def step_fits(scenario, draw, *, seed: int):
-    """identify.fit_run of each run's unit-step response (experiments.py's experiment, no patch)."""
-    from robust_pi.model.experiments import open_loop_yaw_experiment
-    from robust_pi.scenario.mapping import engine_inputs
-    from robust_pi.uncertain.experiments import StepOptions
-    from robust_pi.uncertain.identify import fit_run
-
-    o = StepOptions()
-    inputs = engine_inputs(scenario, kp=0.0, ki=0.0, heading_enabled=False, draw=draw)
-    Tc = float(inputs.firmware.t_c)
-    steps, k0 = int(round(o.duration / Tc)), int(round(o.t_step / Tc))
-    u = np.where(np.arange(steps) >= k0, o.u_step, 0.0)
-
-    def measured(seq):
-        return open_loop_yaw_experiment(inputs.plant, inputs.firmware, inputs.sensors, inputs.floor,
-                                        cruise_vx=o.cruise_vx, u_sequence=seq, duration=o.duration, seed=seed,
-                                        batch=draw.n).psi_measured
-
-    y = (measured(u) - measured(np.zeros(steps)))[:, k0:] / o.u_step
-    return [fit_run(row, Tc, WINDOW) for row in y]
-
-
-def realise(scenario, k: float, tau: float, *, seed: int, candidates: int = 31) -> ParameterRealisation:
-    """Step 2 of the module docstring: a global round of ``candidates`` uniform draws (plus the
-    nominal set), a local round of candidates // 2 draws within ±1/8 of each range around the best,
-    the gyro-scale trim of k, and a re-identification of the chosen set."""
-    ranges = scenario.parameters()
-    rng = np.random.default_rng(seed)
-    nominal = {p: float(q.nominal) for p, q in ranges.items()}
-    lo, hi = ({p: float(getattr(ranges[p], side)) for p in LAG_PATHS} for side in ("lo", "hi"))
-    cols = {p: np.r_[nominal[p], lo[p] + (hi[p] - lo[p]) * rng.random(candidates)] for p in LAG_PATHS}
-    values, _ = _best(scenario, cols, k, tau, nominal, seed)
-    local = {p: np.clip(values[p] + (hi[p] - lo[p]) * (rng.random(candidates // 2) - 0.5) / 4.0, lo[p], hi[p])
-             for p in LAG_PATHS}
-    cols = {p: np.r_[values[p], local[p]] for p in LAG_PATHS}
-    values, scale = _best(scenario, cols, k, tau, nominal, seed)
-    values[GYRO_SCALE] = scale
-    check = step_fits(scenario, _with(scenario, 1, {p: [v] for p, v in values.items()}), seed=seed)[0]
-    changed = tuple(p for p in values if values[p] != nominal[p])
-    return ParameterRealisation(target_k=k, target_tau=tau, achieved_k=check.k, achieved_tau=check.tau,
-                                achieved_delay=check.delay, residual=check.residual, values=values, changed=changed)
-
-
-def _best(scenario, cols: dict, k: float, tau: float, nominal: dict, seed: int) -> tuple[dict, float]:
-    """The candidate (column index) closest to (k, τ) after the gyro-scale trim: cost
-    ((k_i (1 + e_i)/(1 + e_0) − k)/k)² + (ln τ_i/τ)²; returns its values and trimmed e_i."""
-    n = len(next(iter(cols.values())))
-    fits = step_fits(scenario, _with(scenario, n, cols), seed=seed)
-    g, e0 = scenario.parameters()[GYRO_SCALE], nominal[GYRO_SCALE]
-    scale = [float(np.clip((1.0 + e0) * k / f.k - 1.0, g.lo, g.hi)) for f in fits]
-    cost = [((f.k * (1 + e) / (1 + e0) - k) / k) ** 2 + math.log(f.tau / tau) ** 2 for f, e in zip(fits, scale)]
-    i = int(np.argmin(cost))
-    return dict(nominal, **{p: float(cols[p][i]) for p in LAG_PATHS}), scale[i]
-
-
 def simulate_metrics(scenario, values: dict, kp: float, ki: float, manoeuvre: str, *, seed: int,
                      heading_filter=None) -> ManoeuvreMetrics:
     """One closed-loop run of ``manoeuvre`` on the parameter set ``values`` (robust_pi.model.metrics),
@@ -289,7 +200,7 @@ def simulate_metrics(scenario, values: dict, kp: float, ki: float, manoeuvre: st
     from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
     from robust_pi.tuning.replay_complex import tail_oscillation
 
-    inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=_with(scenario, 1, {p: [v] for p, v in values.items()}))
+    inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=with_values(scenario, 1, {p: [v] for p, v in values.items()}))
     firmware = dataclasses.replace(inputs.firmware, heading_filter=heading_filter)
     spec = manoeuvre_spec(scenario.manoeuvre(manoeuvre))
     trajectory = simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=1)
@@ -299,77 +210,6 @@ def simulate_metrics(scenario, values: dict, kp: float, ki: float, manoeuvre: st
     return ManoeuvreMetrics(peak_heading_deg=m["peak_heading_deg"], settling_time_s=m["settling_time_s"],
                             iae_deg_s=m["iae_deg_s"], unstable=bool(m["unstable"]), tail_rms_deg=rms,
                             tail_frequency=frequency)
-
-
-def linear_radius(k: float, tau: float, delay_samples: int, period: float, kp: float, ki: float,
-                  heading_filter=None) -> float:
-    """Closed-loop spectral radius of the exact ZOH model k Tc((1−c)z + c−a)/((z−1)(z−a)) z^−n with the PI,
-    the plant input through F(z) = ``heading_filter`` when given."""
-    import control
-
-    from robust_pi.tuning.replay_complex import perturbed_loop_poles
-    from robust_pi.tuning.stability import StabilityTest
-    from robust_pi.uncertain.discrete import discrete_heading_model, zoh_coefficients
-
-    a, c = zoh_coefficients(tau, period)
-    system = control.ss(discrete_heading_model(k, a, c, period, delay_samples))
-    if heading_filter is not None:
-        return float(np.max(np.abs(perturbed_loop_poles(system, heading_filter, kp, ki, period))))
-    return StabilityTest.of((system,), period).spectral_radius(kp, ki)
-
-
-def real_box_worst(plant, period: float, kp: float, ki: float, *, points: int = 21) -> tuple[float, float, float]:
-    """(δ_k, δ_a, ρ) maximising the linear spectral radius ρ over a points × points grid of the
-    identified box with Δ_c = 0: the worst plant the real parameters alone give (no μ involved)."""
-    n = round(0.5 * (plant.delay_lo + plant.delay_hi) / period)
-    grid = np.linspace(-1.0, 1.0, points)
-    rho, dk, da = max((linear_radius(*physical_values(plant, period, dk, da), n, period, kp, ki), dk, da)
-                      for dk in grid for da in grid)
-    return float(dk), float(da), rho
-
-
-@dataclass(frozen=True, kw_only=True)
-class RealWitness:
-    """A real Δ = t·diag(δ_k, δ_a, δ_a, 0), t ≤ 1, putting a loop pole on the unit circle at e^{jωT}:
-    |det(I − M(e^{jωT}) Δ)| = ``det_residual`` (≈ 0) on the uncertain LFT itself."""
-
-    scale: float
-    delta_k: float
-    delta_pole: float
-    frequency: float
-    det_residual: float
-
-
-def real_destabiliser(plant, period: float, kp: float, ki: float, delta_k: float,
-                      delta_pole: float) -> RealWitness | None:
-    """Bisection of t in [0, 1] on ρ(F_u(lft, t Δ) with the PI) = 1 (None if ρ(1) < 1 or ρ(0) ≥ 1)."""
-    from robust_pi.tuning.genplant import lower_lft, pi_controller
-    from robust_pi.tuning.loop import adapt_uncertain_plant, close_upper
-    from robust_pi.tuning.stability import StabilityTest
-
-    loop = adapt_uncertain_plant(plant, period)
-    m, _ = loop.n_delta
-
-    def delta(t):
-        return np.diag(np.r_[t * delta_k, t * delta_pole, t * delta_pole, np.zeros(m - 3)])
-
-    def rho(t):
-        return StabilityTest.of((close_upper(loop.lft, delta(t)),), period).spectral_radius(kp, ki)
-
-    lo, hi = 0.0, 1.0
-    if rho(lo) >= 1.0 or rho(hi) < 1.0:
-        return None
-    for _ in range(60):
-        lo, hi = (lo, 0.5 * (lo + hi)) if rho(0.5 * (lo + hi)) >= 1.0 else (0.5 * (lo + hi), hi)
-    cl = lower_lft(close_upper(loop.lft, delta(hi)), pi_controller(kp, ki, period), n_meas=1, n_ctrl=1)
-    poles = np.linalg.eigvals(np.asarray(cl.A, float))
-    z = poles[np.argmax(np.abs(poles))]
-    omega = abs(float(np.angle(z))) / period
-    M = lower_lft(loop.lft, pi_controller(kp, ki, period), n_meas=1, n_ctrl=1)
-    zu = np.exp(1j * omega * period)
-    Mz = np.asarray(M.C) @ np.linalg.solve(zu * np.eye(M.nstates) - np.asarray(M.A), np.asarray(M.B)) + M.D
-    residual = abs(np.linalg.det(np.eye(m) - Mz @ delta(hi)))
-    return RealWitness(scale=hi, delta_k=delta_k, delta_pole=delta_pole, frequency=omega, det_residual=float(residual))
 
 
 def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "heading-step", seed: int = 0,

@@ -10,8 +10,9 @@ import pytest
 
 from robust_pi.errors import BadInputError
 from robust_pi.scenario import default_scenario_path, load_scenario
-from robust_pi.tuning.replay import (GYRO_SCALE, ReplayTarget, _with, physical_values, replay_worst_case,
-                                     step_fits)
+from robust_pi.tuning.replay import ReplayTarget, replay_worst_case
+from robust_pi.tuning.replay_linear import physical_values
+from robust_pi.tuning.replay_realise import GYRO_SCALE, step_fits, with_values
 from robust_pi.uncertain.parameters import UncertainParameter
 
 T = 0.005
@@ -38,7 +39,7 @@ def test_normalised_deltas_map_to_the_range_ends_and_the_discrete_pole():
 
 def test_gyro_scale_error_scales_the_identified_gain_only():
     scenario = load_scenario(default_scenario_path())
-    draw = _with(scenario, 2, {GYRO_SCALE: [0.0, 0.02]})
+    draw = with_values(scenario, 2, {GYRO_SCALE: [0.0, 0.02]})
     nominal, scaled = step_fits(scenario, draw, seed=0)
     # same seed: noise and bias cancel in the step-minus-reference difference, so y scales by 1 + e
     assert scaled.k / nominal.k == pytest.approx(1.02, rel=1e-6)
