@@ -1,9 +1,10 @@
 """``robust-pi compare``: heading controllers side by side on the nonlinear slip plant (CONTRACT.md).
 
 A thin adapter over robust_pi.validation.compare. Controllers: ``traditional`` = the scenario's
-baseline PI; ``robust`` = the PI of ``--gains`` (robust-pi/gains@1) or, without it, of a D-K
-design run here with the shipped default formulation (robust_pi.tuning.pipeline; not certified
-here — ``robust-pi tune`` writes the certificate); ``full-order-dk`` = the robust-pi/controller@1
+baseline PI; ``robust`` = the PI of ``--gains`` (robust-pi/gains@1) or, without it, of the D-K
+design ``robust-pi tune`` runs with its defaults (shipped formulation, its solver seed, the
+identified plant from the disk cache; robust_pi.tuning.pipeline) — not certified here, ``robust-pi
+tune`` writes the certificate; ``full-order-dk`` = the robust-pi/controller@1
 file of ``--controller``; ``scheduled`` is listed as not available with the reason. Writes
 DIR/metrics.json (robust-pi/comparison@1), DIR/report.md and DIR/plots/heading.png all at the end
 (OutputSet). Exit 1 (after writing) when a run of a compared controller was flagged unstable.
@@ -34,7 +35,7 @@ def compare(
     controller: Annotated[Optional[Path], typer.Option(help="robust-pi/controller@1 state-space controller (full-order-dk).")] = None,
     manoeuvre: Annotated[Optional[str], typer.Option(help="Only this manoeuvre (default: all of the scenario's).")] = None,
     runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges and reports the worst.")] = 1,
-    seed: Annotated[int, typer.Option(help="Seed of the parameter draw and the gyro noise (and of a D-K design run).")] = 0,
+    seed: Annotated[int, typer.Option(help="Seed of the parameter draw and the gyro noise.")] = 0,
     workers: Annotated[int, typer.Option(min=1, help="Local worker processes (one job per manoeuvre).")] = 1,
     scheduler: Annotated[Optional[str], typer.Option(help="Address of a running Dask distributed scheduler.")] = None,
     out: Annotated[Path, typer.Option(help="Output directory.")] = Path("robust-pi-out"),
@@ -47,9 +48,10 @@ def compare(
     from robust_pi.validation.executors import job_executor
 
     say = (lambda text: None) if quiet else (lambda text: typer.echo(text, err=True))
-    loaded = load_scenario(scenario if scenario is not None else default_scenario_path())
+    scenario_path = scenario if scenario is not None else default_scenario_path()
+    loaded = load_scenario(scenario_path)
     names = (loaded.manoeuvre(manoeuvre).name,) if manoeuvre else loaded.manoeuvre_names
-    specs, unavailable = _controllers(loaded, gains, controller, seed, say)
+    specs, unavailable = _controllers(loaded, scenario_path, gains, controller, say)
     with job_executor(workers=workers, scheduler=scheduler) as executor:
         result = run_comparison(loaded, specs, unavailable, manoeuvres=names, runs=runs, seed=seed,
                                 executor=executor, progress=lambda text: say(f"simulated {text}"))
@@ -63,7 +65,7 @@ def compare(
         raise typer.Exit(1)
 
 
-def _controllers(loaded, gains, controller, seed: int, say):
+def _controllers(loaded, scenario_path: Path, gains, controller, say):
     from robust_pi.validation.compare import pi_controller_spec, state_space_spec
     from robust_pi.validation.gains_reader import read_gains
 
@@ -82,20 +84,24 @@ def _controllers(loaded, gains, controller, seed: int, say):
         fixed = read_gains(gains, control_period=period)
         specs.append(pi_controller_spec("robust", fixed.kp, fixed.ki, f"gains file {gains}"))
     else:
-        specs.append(_designed(loaded, seed, say))
+        specs.append(_designed(loaded, scenario_path, say))
     return tuple(specs) + ((dk,) if dk is not None else ()), unavailable
 
 
-def _designed(loaded, seed: int, say):
-    """The robust PI of a D-K design with the shipped default formulation (no certificate)."""
+def _designed(loaded, scenario_path: Path, say):
+    """The robust PI of ``robust-pi tune``'s default D-K design (no certificate)."""
+    from robust_pi.export.gains import sha256_file
     from robust_pi.tuning.formulation import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import build_problem, design
     from robust_pi.validation.compare import pi_controller_spec
 
-    say("no --gains: designing the robust PI (identification + structured mu-synthesis) ...")
+    say("no --gains: designing the robust PI as robust-pi tune does (identified plant + structured mu-synthesis) ...")
     form = load_formulation(default_formulation_path())
-    d = design(build_problem(loaded, form, seed=seed), seed=seed)
-    return pi_controller_spec("robust", d.kp, d.ki, f"D-K design with {form.name}, seed {seed}, not certified here")
+    seed = form.solver.seed
+    problem = build_problem(loaded, form, seed=seed, scenario_sha256=sha256_file(scenario_path))
+    d = design(problem, seed=seed)
+    return pi_controller_spec("robust", d.kp, d.ki,
+                              f"D-K design as robust-pi tune ({form.name}, seed {seed}), not certified here")
 
 
 def _write(out: Path, result, document: dict) -> None:
