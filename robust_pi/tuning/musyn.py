@@ -18,9 +18,11 @@ M_k = M(e^{jω_k T}; θ) (Fan, Tits & Doyle 1991; ``dg_step.scaled_bound``). D-K
 
 The D step at a new level is not guaranteed to lower the verified peak, so the best iterate
 (gains with their verified peak) is kept; the iteration stops when the verified peak no longer
-decreases by more than ``tolerance`` (relative) or after ``dk_iterations``. Restarts: the K
-step of the first iteration is started from every start point (given ones and seeded stabilising
-log-uniform draws) and the best is kept. The numbers are upper bounds at the grid points only;
+decreases by more than ``tolerance`` (relative) or after ``dk_iterations``. Restarts: D-K is
+nonconvex (measured on the default problem, 2026-12-15: runs from 10 start points ended between
+0.869 and 1.327), so a whole D-K run is made from every start point (given ones and seeded
+stabilising log-uniform draws) and the run with the lowest verified peak is kept (``runs`` lists
+each start with its result). The numbers are upper bounds at the grid points only;
 the every-frequency statement is the certificate (robust_pi.certificate) for the final gains.
 """
 
@@ -69,7 +71,8 @@ class MusynResult:
     status: MusynStatus
     starts: tuple[tuple[float, float], ...]
     first: GridScalings         # the first D/G step's scalings, at starts[0] (reusable, e.g. for the baseline)
-    k_steps: tuple[KStepMethod, ...] = ()   # method that produced each K step's accepted point
+    k_steps: tuple[KStepMethod, ...] = ()   # method that produced each K step's accepted point (kept run)
+    runs: tuple[tuple[tuple[float, float], float], ...] = ()   # (start, its run's verified peak) per start
 
 
 def structured_musyn(gp: GeneralisedPlant, omega: np.ndarray, kp_range, ki_range, *,
@@ -86,9 +89,19 @@ def musyn_on_grid(fd: FrequencyData, structure, kp_range, ki_range, *, starts: l
     """``structured_musyn`` on given frequency data and block structure (M = G11 + P q on the grid)."""
     lmi = level_lmi(structure) if options.d_step == "lmi" else None
     points = _starts(starts, kp_range, ki_range, stable, options)
-    theta = points[0]
-    history, status, warm, methods = [], MusynStatus.ITERATION_LIMIT, None, []
     gradient = LoopGradient(fd) if options.k_method == KStepMethod.CASADI_BFGS else None
+    results = [_dk_run(fd, structure, lmi, gradient, point, kp_range, ki_range, stable, options) for point in points]
+    best = min(results, key=lambda r: r.mu_grid)                   # first of equals: deterministic
+    return MusynResult(kp=best.kp, ki=best.ki, mu_grid=best.mu_grid, omega=best.omega, upper=best.upper,
+                       history=best.history, status=best.status, starts=tuple(points), first=results[0].first,
+                       k_steps=best.k_steps, runs=tuple((pt, r.mu_grid) for pt, r in zip(points, results)))
+
+
+def _dk_run(fd: FrequencyData, structure, lmi, gradient, theta, kp_range, ki_range, stable,
+            options: MusynOptions) -> MusynResult:
+    """One D-K run from ``theta`` (module docstring)."""
+    start = (float(theta[0]), float(theta[1]))
+    history, status, warm, methods = [], MusynStatus.ITERATION_LIMIT, None, []
     best = first = None
     for it in range(options.dk_iterations):
         Ms = closed_loop_response(fd, *theta)
@@ -107,14 +120,12 @@ def musyn_on_grid(fd: FrequencyData, structure, kp_range, ki_range, *, starts: l
         best = (theta, peak, scal)
         if it == options.dk_iterations - 1:
             break                                  # a K step now would never be evaluated
-        candidates = points if it == 0 else [theta]
-        step = min((k_step(fd, scal, c, kp_range, ki_range, stable, method=options.k_method, gradient=gradient)
-                    for c in candidates), key=lambda r: r.value)
+        step = k_step(fd, scal, theta, kp_range, ki_range, stable, method=options.k_method, gradient=gradient)
         theta, warm = step.theta, scal
         methods.append(step.method)
     theta, peak, scal = best
     return MusynResult(kp=theta[0], ki=theta[1], mu_grid=peak, omega=fd.omega, upper=scal.upper,
-                       history=tuple(history), status=status, starts=tuple(points), first=first,
+                       history=tuple(history), status=status, starts=(start,), first=first,
                        k_steps=tuple(methods))
 
 

@@ -62,6 +62,8 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     report += f"\nIdentified uncertain plant: {CACHE_WORDS[problem.plant_cache]}\n"
     if d.musyn is not None:
         report += f"\n{_k_step_sentence(d.musyn.k_steps)}\n"
+        report += "\nD-K runs (start Kp, Ki → verified grid peak; the lowest is kept): " + "; ".join(
+            f"({kp:.4g}, {ki:.4g}) → {mu:.4g}" for (kp, ki), mu in d.musyn.runs) + "\n"
     report += f"\n{cover_sentence(problem.loop.cover)}\n"
     files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
              "report.md": report.encode()}
