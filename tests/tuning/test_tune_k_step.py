@@ -84,3 +84,13 @@ def test_dk_with_the_casadi_k_step_matches_nelder_mead_dk():
     assert STABLE(fast.kp, fast.ki)
     check = fast_dg_step(closed_loop_response(FD, fast.kp, fast.ki), STRUCTURE).upper     # fresh D step, same gains
     assert np.max(check) <= fast.mu_grid * (1 + 1e-3)
+
+
+def test_lmi_d_step_option_still_runs_and_is_no_tighter_than_the_fast_step():
+    """d_step="lmi" (cvxpy + Clarabel Dinkelbach passes) is kept as an option: its verified peak at
+    its own gains is an upper bound no lower than the fast step's (within the fast step's 1e-3)."""
+    r = musyn_on_grid(FD, STRUCTURE, starts=[BASELINE], stable=STABLE,
+                      options=MusynOptions(restarts=0, dk_iterations=2, d_step="lmi"), **BOX)
+    assert STABLE(r.kp, r.ki) and len(r.history) == 2
+    fast = fast_dg_step(closed_loop_response(FD, r.kp, r.ki), STRUCTURE).upper
+    assert np.max(fast) <= r.mu_grid * (1 + 1e-3)
