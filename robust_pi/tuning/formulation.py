@@ -14,7 +14,9 @@ Objective kinds (their math is in ``robust_pi.tuning.multimodel`` and ``robust_p
   norm of [W_p P S; W_u T] from the slip disturbance (nominal complex block Δ_c = 0).
 * ``robust-performance-mu``: min over (Kp, Ki) of the peak over frequency of the mixed μ of the
   closed loop with the real parameter blocks, the complex W_m block and a full complex
-  performance block (robust performance theorem, Zhou, Doyle & Glover 1996, Thm 11.9).
+  performance block (robust performance theorem, Zhou, Doyle & Glover 1996, Thm 11.9). With
+  ``objective.performance = "maximise"`` the weight W_p is scaled by the largest level α for which
+  that μ reaches the goal (``robust_pi.tuning.level``).
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from robust_pi.tuning import _toml as T
 from robust_pi.tuning.weights import TransferWeight, parse_weight
 
 OBJECTIVE_KINDS = ("multi-model-hinf", "robust-performance-mu")
+PERFORMANCE_MODES = ("fixed", "maximise")
 KINDS = ("fixed", "scheduled")
 
 
@@ -49,8 +52,14 @@ class WeightSpec:
 
 @dataclass(frozen=True, kw_only=True)
 class ObjectiveSpec:
+    """``performance``: "fixed" (the weights as written) or "maximise" (the largest level α in
+    ``level_range`` with robust performance for α·W_p, ``level_steps`` bisection steps; level.py)."""
+
     kind: str
     goal: float
+    performance: str = "fixed"
+    level_range: tuple[float, float] = (1.0, 64.0)
+    level_steps: int = 5
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -148,9 +157,16 @@ def _weights(t: dict, source: str) -> WeightSpec:
 
 
 def _objective(t: dict, source: str) -> ObjectiveSpec:
-    T.keys(t, ("kind", "goal"), ("kind",), source, "objective")
+    T.keys(t, ("kind", "goal", "performance", "level_range", "level_steps"), ("kind",), source, "objective")
     kind = T.choice(t["kind"], OBJECTIVE_KINDS, source, "objective.kind")
-    return ObjectiveSpec(kind=kind, goal=T.positive(t.get("goal", 1.0), source, "objective.goal"))
+    performance = T.choice(t.get("performance", "fixed"), PERFORMANCE_MODES, source, "objective.performance")
+    if performance == "maximise" and kind != "robust-performance-mu":
+        raise BadInputError("performance = 'maximise' needs objective kind 'robust-performance-mu'",
+                            source=source, key="objective.performance")
+    level_range = T.positive_range(t.get("level_range", [1.0, 64.0]), source, "objective.level_range")
+    return ObjectiveSpec(kind=kind, goal=T.positive(t.get("goal", 1.0), source, "objective.goal"),
+                         performance=performance, level_range=level_range,
+                         level_steps=T.integer(t.get("level_steps", 5), source, "objective.level_steps", lo=1, hi=20))
 
 
 def _frequency(t: dict, source: str) -> FrequencySpec:

@@ -10,13 +10,14 @@ for every frequency (robust_pi.certificate, KYP / GKYP cover, exact rational re-
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from robust_pi.tuning.formulation import Formulation
 from robust_pi.tuning.freqdata import closed_loop_response, design_grid, frequency_data
 from robust_pi.tuning.genplant import GeneralisedPlant, build_generalised_plant, closed_loop
+from robust_pi.tuning.level import LEVEL_HEADROOM, LevelResult, maximise_level, scaled_weight
 from robust_pi.tuning.loop import UncertainLoop, adapt_uncertain_plant
 from robust_pi.tuning.multimodel import multimodel_hinf
 from robust_pi.tuning.musyn import MusynOptions, MusynResult, structured_musyn
@@ -33,6 +34,7 @@ class TuneProblem:
     omega: np.ndarray
     baseline: tuple[float, float]
     plant_cache: str | None = None   # robust_pi.uncertain.cache.CacheUse value, None = disk cache not used
+    level: float = 1.0               # the performance weight in ``gp`` is level x the formulation's W_p
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -84,16 +86,42 @@ def build_problem(scenario, formulation: Formulation, *, seed: int, identificati
                        plant_cache=use)
 
 
-def design(problem: TuneProblem, *, seed: int) -> Design:
-    """Run the formulation's objective from the baseline PI and seeded restarts."""
+def design(problem: TuneProblem, *, seed: int, starts: list[tuple[float, float]] | None = None) -> Design:
+    """Run the formulation's objective from the baseline PI (or ``starts``) and seeded restarts."""
     c, s = problem.formulation.controller, problem.formulation.solver
     if problem.formulation.objective.kind == "multi-model-hinf":
         mm = multimodel_hinf(problem, seed=seed)
         return Design(kp=mm.kp, ki=mm.ki, objective="multi-model-hinf", value=mm.gamma, musyn=None)
     options = MusynOptions(restarts=s.restarts, seed=seed, tolerance=s.tolerance, dk_iterations=s.dk_iterations)
-    r = structured_musyn(problem.gp, problem.omega, c.kp_range, c.ki_range, starts=[problem.baseline],
+    r = structured_musyn(problem.gp, problem.omega, c.kp_range, c.ki_range, starts=starts or [problem.baseline],
                          stable=problem.stable, options=options)
     return Design(kp=r.kp, ki=r.ki, objective="robust-performance-mu", value=r.mu_grid, musyn=r)
+
+
+def with_performance_level(problem: TuneProblem, level: float) -> TuneProblem:
+    """The same problem with level x W_p in the generalised plant (robust_pi.tuning.level)."""
+    w = problem.formulation.weights
+    gp = build_generalised_plant(problem.loop, scaled_weight(w.performance, level), w.effort, w.uncertainty_scale)
+    return replace(problem, gp=gp, level=float(level))
+
+
+def design_problem(problem: TuneProblem, *, seed: int, log=None) -> tuple[TuneProblem, Design, LevelResult | None]:
+    """``design``, or for ``objective.performance = "maximise"`` the level search of level.py.
+
+    Returns the problem the design is about (with the chosen level's W_p), the design, and the
+    level search (None for fixed weights).
+    """
+    o = problem.formulation.objective
+    if o.performance != "maximise":
+        return problem, design(problem, seed=seed), None
+    baseline = [problem.baseline]
+
+    def design_at(level, starts):
+        return design(with_performance_level(problem, level), seed=seed, starts=list(starts) + baseline)
+
+    result, d = maximise_level(design_at, lo=o.level_range[0], hi=o.level_range[1], steps=o.level_steps,
+                               target=o.goal / LEVEL_HEADROOM, log=log)
+    return with_performance_level(problem, result.level), d, result
 
 
 def grid_mu(problem: TuneProblem, kp: float, ki: float, *, performance: bool = True,

@@ -11,7 +11,7 @@ from robust_pi.export.gains import gains_csv, gains_document, sha256_file
 from robust_pi.io.atomic import dumps_json
 from robust_pi.tuning.certify_gains import certify_gains
 from robust_pi.tuning.cover_words import cover_sentence
-from robust_pi.tuning.pipeline import build_problem, design, grid_mu
+from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
 from robust_pi.tuning.report import plots, report_markdown
 
 CERTIFICATE_NAME = "certificate.json"
@@ -40,7 +40,7 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     problem = build_problem(scenario, formulation, seed=seed, scenario_sha256=scenario_sha256)
     say(f"identified plant: {CACHE_WORDS[problem.plant_cache]}")
     say("structured mu-synthesis (D-K) ...")
-    d = design(problem, seed=seed)
+    problem, d, level = design_problem(problem, seed=seed, log=say)
     mu_tuned = grid_mu(problem, d.kp, d.ki) if d.musyn is None else d.musyn.upper
     mu_grid = float(np.max(mu_tuned))
     reuse = d.musyn is not None and d.musyn.starts[0] == problem.baseline   # first D step was at the baseline
@@ -60,6 +60,8 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
                              beta=outcome.beta, goal=goal, tried=outcome.tried,
                              history=d.musyn.history if d.musyn else (d.value,))
     report += f"\nIdentified uncertain plant: {CACHE_WORDS[problem.plant_cache]}\n"
+    if level is not None:
+        report += f"\n{level_sentence(level)}\n"
     if d.musyn is not None:
         report += f"\n{_k_step_sentence(d.musyn.k_steps)}\n"
         report += "\nD-K runs (start Kp, Ki → verified grid peak; the lowest is kept): " + "; ".join(
@@ -71,10 +73,23 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
         files[CERTIFICATE_NAME] = dumps_json(certificate_to_json(outcome.certificate)).encode()
     files.update(plots(problem, d.kp, d.ki, problem.omega, mu_tuned, mu_base))
     verdict = report.splitlines()[2].strip("*")
-    summary = {"kp": d.kp, "ki": d.ki, "mu_grid": mu_grid, "mu_certified": outcome.beta, "goal": goal,
+    summary = {"kp": d.kp, "ki": d.ki, "performance_level": problem.level, "mu_grid": mu_grid,
+               "mu_certified": outcome.beta, "goal": goal,
                "goal_met": goal_met, "mu_baseline": float(np.max(mu_base)), "verdict": verdict,
                "certificate": CERTIFICATE_NAME if outcome.certificate is not None else None}
     return TuneRun(files=files, summary=summary, goal_met=goal_met)
+
+
+def level_sentence(level) -> str:
+    """What the performance-level search found (robust_pi.tuning.level)."""
+    steps = ", ".join(f"α = {a:.3g} → μ {m:.4f}" for a, m in level.tried)
+    if not level.feasible:
+        return (f"Performance level: even α = {level.level:.3g} × W_p missed the grid target μ ≤ {level.target:.4f} "
+                f"(tried: {steps}); the gains are the D-K result at that level.")
+    return (f"Performance level: the loop is designed and certified with α* = {level.level:.3g} × W_p, the largest "
+            f"level D-K found with grid μ ≤ {level.target:.4f} (goal / 1.04, room for the every-frequency "
+            f"certificate); D-K is local, so α* is a lower bound of the best level. Tried: {steps}. The μ of the "
+            f"traditional PI in the table is for the same α* × W_p.")
 
 
 def _k_step_sentence(methods) -> str:

@@ -34,7 +34,8 @@ def _variant(tmp_path: Path, old: str, new: str) -> Path:
 
 
 @pytest.mark.parametrize("old,new,key,match", [
-    ("performance = { num = [1.0, 4.0], den = [1.0, 0.004] }", "performance = { num = [1.0, 0.0, 4.0], den = [1.0, 0.004] }",
+    ("performance = { num = [45.0, 90.0], den = [1.0, 5.002, 0.01] }",
+     "performance = { num = [1.0, 0.0, 0.0, 4.0], den = [1.0, 5.002, 0.01] }",
      "weights.performance", "non-proper"),
     ("effort = { num = [0.1], den = [1.0] }", "effort = { num = [0.1], den = [1.0, -2.0] }", "weights.effort.den", "unstable"),
     ("min = 0.001", "min = 700.0", "frequency", "empty frequency range"),
