@@ -11,6 +11,7 @@ from robust_pi.export.gains import gains_csv, gains_document, sha256_file
 from robust_pi.io.atomic import dumps_json
 from robust_pi.tuning.certify_gains import certify_gains
 from robust_pi.tuning.cover_words import cover_sentence
+from robust_pi.tuning.margins import corner_margins
 from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
 from robust_pi.tuning.report import plots, report_markdown
 
@@ -62,6 +63,7 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     report += f"\nIdentified uncertain plant: {CACHE_WORDS[problem.plant_cache]}\n"
     if level is not None:
         report += f"\n{level_sentence(level)}\n"
+    report += "\n" + margins_table(problem.loop, (d.kp, d.ki), problem.baseline) + "\n"
     if d.musyn is not None:
         report += f"\n{_k_step_sentence(d.musyn.k_steps)}\n"
         report += "\nD-K runs (start Kp, Ki → verified grid peak; the lowest is kept): " + "; ".join(
@@ -78,6 +80,19 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
                "goal_met": goal_met, "mu_baseline": float(np.max(mu_base)), "verdict": verdict,
                "certificate": CERTIFICATE_NAME if outcome.certificate is not None else None}
     return TuneRun(files=files, summary=summary, goal_met=goal_met)
+
+
+def margins_table(loop, tuned, baseline) -> str:
+    """Classical margins of both PIs on the corners of the identified (k, τ) box (margins.py)."""
+    rows = ["Loop margins on the 4 corners of the identified (k, τ) box (exact ZOH, nominal delay, Δ_c = 0; "
+            "evidence next to the certificate, not part of it):", "",
+            "| controller | all corners stable | worst peak \\|S\\| | worst phase margin (deg) |", "|---|---|---|---|"]
+    for name, (kp, ki) in (("robust (tuned)", tuned), ("traditional (scenario baseline)", baseline)):
+        m = corner_margins(loop, kp, ki)
+        peak = f"{m.peak_sensitivity:.2f}" if m.stable else "—"
+        pm = f"{m.phase_margin_deg:.1f}" if m.stable and np.isfinite(m.phase_margin_deg) else "—"
+        rows.append(f"| {name} | {'yes' if m.stable else 'NO'} | {peak} | {pm} |")
+    return "\n".join(rows)
 
 
 def level_sentence(level) -> str:

@@ -1,0 +1,65 @@
+"""Classical loop margins of a PI on the corners of the identified real-parameter box.
+
+For each corner plant G (exact ZOH, nominal integer delay, Δ_c = 0: ``UncertainLoop.corners``) and
+the firmware PI C(z) = Kp + Ki T/(1 − z⁻¹), the loop gain is L = G C (negative feedback, COMMON.md).
+On a dense grid over (0, π/T]: the peak sensitivity max|S| = max 1/|1 + L| (1/max|S| is the distance
+of the Nyquist curve from −1, the modulus margin; Skogestad & Postlethwaite 2005, §2.4.3) and the
+phase margin at the first gain crossover |L| = 1. These are nominal-corner evidence that the tune
+report shows next to the μ certificate: they say how close each corner loop is to instability,
+which time-domain manoeuvre metrics (peak heading, IAE) hide when clamps bound an oscillation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True, kw_only=True)
+class CornerMargins:
+    peak_sensitivity: float      # max over corners of max_w |S|
+    phase_margin_deg: float      # min over corners (nan if no crossover)
+    worst_corner: int            # index into loop.corners of the largest max|S|
+    stable: bool                 # every corner loop is stable (closed-loop poles inside the unit circle)
+
+
+def corner_margins(loop, kp: float, ki: float, points: int = 4000) -> CornerMargins:
+    T = loop.period
+    omega = np.geomspace(1e-2, np.pi / T, points)
+    z = np.exp(1j * omega * T)
+    C = kp + ki * T / (1.0 - 1.0 / z)
+    peaks, margins, stable = [], [], True
+    for G in loop.corners:
+        L = np.asarray(G(z)).reshape(-1) * C
+        peaks.append(float(np.max(1.0 / np.abs(1.0 + L))))
+        margins.append(_phase_margin(L))
+        stable &= _closed_loop_stable(G, kp, ki, T)
+    worst = int(np.argmax(peaks))
+    finite = [m for m in margins if np.isfinite(m)]
+    return CornerMargins(peak_sensitivity=max(peaks), phase_margin_deg=min(finite) if finite else float("nan"),
+                         worst_corner=worst, stable=bool(stable))
+
+
+def _phase_margin(L: np.ndarray) -> float:
+    above = np.abs(L) >= 1.0
+    crossings = np.nonzero(above[:-1] & ~above[1:])[0]
+    if crossings.size == 0:
+        return float("nan")
+    i = crossings[0]
+    return float(180.0 + np.degrees(np.angle(L[i] if abs(abs(L[i]) - 1) < abs(abs(L[i + 1]) - 1) else L[i + 1])))
+
+
+def _closed_loop_stable(G, kp: float, ki: float, T: float) -> bool:
+    """Spectral radius < 1 of the loop y = G u, u = K y with K = genplant.pi_controller (minus sign inside)."""
+    from robust_pi.tuning.genplant import pi_controller
+
+    K = pi_controller(kp, ki, T)
+    A, B, C, D = (np.asarray(x, dtype=float) for x in (G.A, G.B, G.C, G.D))
+    Ak, Bk, Ck, Dk = (np.asarray(x, dtype=float) for x in (K.A, K.B, K.C, K.D))
+    X = np.linalg.inv(np.eye(Dk.shape[0]) - Dk @ D)          # u = X (Ck xk + Dk C x)
+    Au = X @ np.hstack([Dk @ C, Ck])                          # u as a function of [x; xk]
+    Ay = np.hstack([C, np.zeros((C.shape[0], Ak.shape[0]))]) + D @ Au
+    top = np.hstack([A, np.zeros((A.shape[0], Ak.shape[0]))]) + B @ Au
+    bottom = np.hstack([np.zeros((Ak.shape[0], A.shape[0])), Ak]) + Bk @ Ay
+    return bool(np.max(np.abs(np.linalg.eigvals(np.vstack([top, bottom])))) < 1.0)
