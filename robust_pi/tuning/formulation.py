@@ -3,7 +3,7 @@
 A formulation TOML file (``schema = "robust-pi/formulation@1"``) holds the controller structure
 (the study's incremental PI at the scenario's control period), the weights (W_p on the heading's
 response to the slip disturbance at the plant input, W_u on the control effort, a scale on the
-identified multiplicative uncertainty W_m), the objective kind, the frequency range, and solver
+identified unmodelled-dynamics weight W_d, rate-additive at the control period), the objective kind, the frequency range, and solver
 settings. ``load_formulation`` is the single gatekeeper: unknown keys, wrong types, a non-proper
 or unstable weight, an empty frequency range, an unknown objective kind, or a schedule grid in a
 fixed-gain formulation are ``BadInputError`` naming the file and the key path.
