@@ -56,10 +56,11 @@ def certify_cover(A, B, C, D, blocks, beta: float, *, dt: float | None = None, e
     pieces = []
     while todo:
         interval = todo.pop(0)
+        last = len(pieces) + len(todo) + 2 > cover.max_pieces or _too_narrow(interval, dt, cover.min_width)
         try:
-            pieces.append(solver.solve(interval, beta))
+            pieces.append(solver.solve(interval, beta, retry_own=last))
         except (NegativeVerdict, NumericalFailure) as exc:
-            if len(pieces) + len(todo) + 2 > cover.max_pieces or _too_narrow(interval, dt, cover.min_width):
+            if last:
                 raise _final(exc, beta, interval, len(pieces)) from None
             halves = split(interval, dt)
             _stop_if_pointwise_infeasible(system, structure, beta, halves[0][1], dt)

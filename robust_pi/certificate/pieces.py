@@ -52,6 +52,7 @@ class PieceSolver:
     options: KypOptions = KypOptions()
     scale_io: bool = True
     cache: dict = field(default_factory=dict)
+    compiled: set = field(default_factory=set)     # (exponents, real form) already solved once (compiled)
 
     def problems_for(self, interval) -> ScaledProblems:
         """Built problems for the scaling of this piece (cached per exponent tuple)."""
@@ -69,12 +70,14 @@ class PieceSolver:
                                                            scaling=scaling)
         return self.cache[scaling.exponents]
 
-    def nearby(self, scaling: IoScaling) -> ScaledProblems | None:
-        """A built problem whose exponents differ from ``scaling``'s by at most NEARBY_EXPONENT each
-        (the closest), or None. Building (cvxpy's DPP compile) costs ~10x a re-solve."""
-        close = [(max(abs(a - b) for a, b in zip(key, scaling.exponents)), key) for key in self.cache]
-        close = [c for c in close if c[0] <= NEARBY_EXPONENT]
-        return self.cache[min(close)[1]] if close else None
+    def nearby(self, scaling: IoScaling, real: bool) -> ScaledProblems | None:
+        """A built problem whose exponents differ from ``scaling``'s by at most NEARBY_EXPONENT each,
+        or None: preferably one whose ``real`` (or complex) form is already compiled, then the closest.
+        Building and compiling (cvxpy's DPP compile, per form) costs ~10x a re-solve."""
+        close = [((key, real) not in self.compiled, max(abs(a - b) for a, b in zip(key, scaling.exponents)), key)
+                 for key in self.cache]
+        close = [c for c in close if c[1] <= NEARBY_EXPONENT]
+        return self.cache[min(close)[2]] if close else None
 
     def scaling_for(self, interval) -> IoScaling:
         """Osborne exponents averaged over frequencies of the piece (io_scaling.py)."""
@@ -83,31 +86,39 @@ class PieceSolver:
         return osborne_scaling([frequency_response(self.system.A, self.system.B, self.system.C, self.system.D, w, self.dt)
                                 for w in sample_frequencies(interval, self.system.A, self.dt)], self.structure)
 
-    def solve(self, interval, beta: float) -> Piece:
+    def solve(self, interval, beta: float, *, retry_own: bool = True) -> Piece:
         """The rounded piece for ``interval`` ("all" or (lo, hi)); NegativeVerdict if t > -eps.
 
-        A problem already built for a nearby block scaling (``nearby``) is tried first; if it does not
-        certify (or the solver fails), the piece's own scaling is built and solved as before."""
+        A problem already built for a nearby block scaling (``nearby``) is tried first. If the solver
+        fails on it, the piece's own scaling is built and solved; if it solves but does not certify,
+        so does ``retry_own`` (set it False when the caller will split the piece anyway: building
+        costs ~10x a solve, and the halves are tried again)."""
         scaling = self.scaling_for(interval)
-        near = None if scaling.exponents in self.cache else self.nearby(scaling)
+        near = None if scaling.exponents in self.cache else self.nearby(scaling, self._region(interval)[0])
         if near is not None:
             try:
                 scalings, arc = self._scalings(near, interval, beta)
                 if scalings.slack <= -self.eps:
                     return self._rounded(near, scalings, interval, arc)
+                if not retry_own:
+                    raise self._negative(interval, beta, scalings.slack)
             except NumericalFailure:
                 pass
         built = self.problems_for_scaling(scaling)
         scalings, arc = self._scalings(built, interval, beta)
         if scalings.slack > -self.eps:
-            where = "every frequency" if interval == ALL else f"interval {list(interval)} rad/s"
-            raise NegativeVerdict(f"cannot certify mu < {beta:.6g} on {where} with constant D, G: "
-                                  f"best LMI slack t = {scalings.slack:.3g} (needs <= -{self.eps:g})")
+            raise self._negative(interval, beta, scalings.slack)
         return self._rounded(built, scalings, interval, arc)
 
-    def _scalings(self, built: ScaledProblems, interval, beta: float) -> tuple[KypScalings, tuple[float, float, float] | None]:
+    def _negative(self, interval, beta: float, slack: float) -> NegativeVerdict:
+        where = "every frequency" if interval == ALL else f"interval {list(interval)} rad/s"
+        return NegativeVerdict(f"cannot certify mu < {beta:.6g} on {where} with constant D, G: "
+                               f"best LMI slack t = {slack:.3g} (needs <= -{self.eps:g})")
+
+    def _region(self, interval) -> tuple[bool, tuple[float, ...] | None, tuple[float, float, float] | None]:
+        """(real form?, Psi values, discrete arc) of a piece; "all" (Psi = 0) uses the real form."""
         if interval == ALL:
-            return built.real_problem.solve(beta, None), None
+            return True, None, None
         lo, hi = interval
         arc = None
         if self.dt is None:
@@ -116,8 +127,12 @@ class PieceSolver:
             arc = discrete_arc(lo * self.dt, np.pi if hi is None else hi * self.dt)
             psi = discrete_psi(*(to_fmpq(x) for x in arc))
         values = tuple(float(x) for x in psi)
-        problem = built.real_problem if values[2] == 0 else built.problem  # real Psi: the real form (kyp.py)
-        return problem.solve(beta, values), arc
+        return values[2] == 0, values, arc       # real Psi: the real form (kyp.py)
+
+    def _scalings(self, built: ScaledProblems, interval, beta: float) -> tuple[KypScalings, tuple[float, float, float] | None]:
+        real, values, arc = self._region(interval)
+        self.compiled.add((built.scaling.exponents, real))
+        return (built.real_problem if real else built.problem).solve(beta, values), arc
 
     def _rounded(self, built: ScaledProblems, s: KypScalings, interval, arc) -> Piece:
         """Multipliers back in the certificate's coordinates and scaling (D_i, G_i times 4^k_i), rounded."""
