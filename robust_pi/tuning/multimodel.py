@@ -4,9 +4,11 @@
 
 with the complex block Δ_c = 0 (MATLAB systune's multi-model form; Apkarian & Noll 2006). The
 peak over a frequency grid is minimised by Nelder–Mead over log gains subject to closed-loop
-stability of every corner (``stability``); the returned γ is then the exact H∞ norm of each
-corner's closed loop (python-control ``norm``, slycot ab13dd: Bruinsma–Steinbuch bisection), not
-the grid value. A multi-model design says nothing about plants between the corners or the
+stability of every corner (``stability``); the returned γ is then the H∞ norm of each corner's
+closed loop by the Bruinsma–Steinbuch level-set method (robust_pi.synthesis.hamiltonian, the upper
+end of its bracket, relative width 2e-10), not the grid value. (python-control ``norm`` returned
+inf with a warning once the performance weight had a pole at s = -0.002: z = 0.99999 is "close to
+the unit circle" for its check, though the loop is stable.) A multi-model design says nothing about plants between the corners or the
 unmodelled dynamics: that is what the robust-performance μ objective and the certificate add.
 """
 
@@ -32,7 +34,6 @@ class MultiModelResult:
 
 def corner_plants(problem) -> list[control.StateSpace]:
     """Generalised plants [d; u] → [z_p; z_u; e] for every corner (Δ channels removed)."""
-    gp, nw, nz = problem.gp.system, problem.gp.n_wd, problem.gp.n_zd
     out = []
     for corner in problem.loop.corners:
         from robust_pi.tuning.genplant import build_generalised_plant
@@ -72,9 +73,11 @@ def multimodel_hinf(problem, *, seed: int) -> MultiModelResult:
 
 
 def exact_gamma(plants, kp: float, ki: float, period: float) -> float:
-    """max over plants of the exact H∞ norm of the PI-closed loop."""
-    return max(float(control.norm(lower_lft(p, pi_controller(kp, ki, period), n_meas=1, n_ctrl=1), p="inf"))
-               for p in plants)
+    """max over plants of the H∞ norm of the PI-closed loop (upper end of the Bruinsma–Steinbuch bracket)."""
+    from robust_pi.synthesis.hamiltonian import hinf_norm_bs
+
+    loops = [lower_lft(p, pi_controller(kp, ki, period), n_meas=1, n_ctrl=1) for p in plants]
+    return max(hinf_norm_bs(cl.A, cl.B, cl.C, cl.D, dt=period).upper for cl in loops)
 
 
 def _with_dummy_delta(plant: control.StateSpace) -> control.StateSpace:
