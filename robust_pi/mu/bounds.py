@@ -99,8 +99,14 @@ def mu_bounds(m: np.ndarray, structure: BlockStructure, options: MuOptions = MuO
 
 def _fast_mixed(m: np.ndarray, structure: BlockStructure, complex_bound: ComplexBound,
                 initial: Scalings | None) -> MixedBound:
-    """The fast D-G path; ``initial`` scalings (re-certified on M) are kept if they are better."""
+    """The fast D-G path; ``initial`` scalings (re-certified on M) are kept if they are better.
+    If it does not improve on a merely balanced complex bound (rare: D-G optima at singular D),
+    the optimised complex D bound is computed and kept when better."""
     mixed = fast_mixed_bound(m, structure, complex_bound)
+    if mixed.upper >= complex_bound.upper and not complex_bound.optimised:
+        optimised = complex_upper_bound(m, structure)
+        if optimised.upper < mixed.upper:
+            mixed = MixedBound(upper=optimised.upper, scalings=optimised.scalings, bracket_low=0.0, solves=0)
     if initial is not None:
         value = certified_upper(m, initial)
         if value < mixed.upper:

@@ -7,8 +7,9 @@ value sigma_max(F_L M F_R^{-1}) is an upper bound of mu (also of mixed mu: real 
 subset of complex ones), so the optimiser needs no care for soundness: it is re-checked.
 
 Algorithm: Osborne balancing of the block-norm matrix (start), then BFGS on the parameters of F
-(compiled in numba for structures of 1x1 scalars and full blocks, jit_bound.py, where it
-minimises lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) = sigma^2 over log f_i; scipy otherwise).
+(compiled in numba, jit_bound.py / jit_general.py, where it minimises
+lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) = sigma^2 over the same parameters; scipy with
+``compiled=False``, which is the reference the compiled path is tested against).
 Gradient at a simple top singular value sigma with singular vectors u, v of S = F_L M F_R^{-1}:
 d sigma = sigma * Re tr(F_i^{-1} (u_i u_i^* - v_i v_i^*) dF_i) per block (u_i on M's rows of
 block i, v_i on its columns); for f_i = exp(x_i): d sigma / d x_i = sigma (|u_i|^2 - |v_i|^2).
@@ -22,8 +23,9 @@ import numpy as np
 import scipy.optimize
 
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.mu.jit_bound import compiled_complex_d, diagonal_layout, osborne_d2
-from robust_pi.mu.scalings import Scalings, certified_upper
+from robust_pi.mu.jit_bound import (COMPLEX_TEMPERATURES, compiled_complex_d, compiled_general, diagonal_layout,
+                                   general_layout, osborne_d2)
+from robust_pi.mu.scalings import Scalings, certified_upper, well_conditioned
 
 _LOG_CLIP = 30.0
 
@@ -42,7 +44,7 @@ def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tupl
                         max_iter: int = 200, optimise: bool = True, compiled: bool = True) -> ComplexBound:
     """Best D found by Osborne balancing then BFGS (optionally warm-started from ``start``);
     ``optimise=False`` stops after balancing (still a valid, usually looser, bound).
-    ``compiled``: structures of 1x1 scalars and full blocks run the BFGS in numba (jit_bound.py);
+    ``compiled``: the BFGS runs in numba (jit_bound.py; jit_general.py with repeated scalars);
     False forces the scipy reference path. Either way ``upper`` is certified_upper on M."""
     layout = _Layout(structure)
     diagonal = diagonal_layout(structure) if compiled and optimise and layout.size > 1 else None
@@ -60,15 +62,31 @@ def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tupl
                             optimised=layout.size <= 1)
     x0 = layout.pack(start) if start is not None else layout.pack(osborne_factors(m, structure))
     if layout.size > 1 and optimise:
-        result = scipy.optimize.minimize(_value_and_gradient, x0, args=(m, layout), jac=True, method="BFGS",
-                                         options={"maxiter": max_iter, "gtol": 1e-9})
-        x = result.x if result.fun <= _value_and_gradient(x0, m, layout)[0] else x0
+        x = _compiled_general(m, structure, x0, max_iter) if compiled else None
+        if x is None:
+            result = scipy.optimize.minimize(_value_and_gradient, x0, args=(m, layout), jac=True, method="BFGS",
+                                             options={"maxiter": max_iter, "gtol": 1e-9})
+            x = result.x
+        x = x if _value_and_gradient(x, m, layout)[0] <= _value_and_gradient(x0, m, layout)[0] else x0
     else:
         x = x0
     factors = layout.unpack(x)
     scalings = factors_to_scalings(structure, factors)
     return ComplexBound(upper=certified_upper(m, scalings), scalings=scalings, factors=factors,
                         optimised=optimise or layout.size <= 1)
+
+
+def _compiled_general(m: np.ndarray, structure: BlockStructure, x0: np.ndarray, max_iter: int) -> np.ndarray | None:
+    """Repeated scalars, compiled: BFGS on lambda_max of (M^* D_L M, D_R) = sigma^2 of the scaled
+    matrix (jit_general.py without G; same packing as _Layout), M normalised by sigma_max(M)."""
+    norm = float(np.linalg.norm(m, 2))
+    if not norm > 0.0:
+        return None
+    x = compiled_general(m / norm, general_layout(structure, with_g=False), x0, COMPLEX_TEMPERATURES, max_iter)
+    if x is None or not np.all(np.isfinite(x)):
+        return None
+    d_right = factors_to_scalings(structure, _Layout(structure).unpack(x)).d_right
+    return x if well_conditioned(d_right) else None  # D towards singular: leave it to the scipy path
 
 
 def osborne_factors(m: np.ndarray, structure: BlockStructure, sweeps: int = 20) -> tuple[np.ndarray, ...]:

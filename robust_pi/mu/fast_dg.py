@@ -16,8 +16,9 @@ df = sum_k w_k x_k^* (dA - lambda_k dB) x_k, i.e. per block
 Parameters: D_i = exp(2 a_i) for 1x1 and full blocks, D_i = F_i^* F_i (F_i complex k x k, full
 Hermitian D) for k x k repeated scalars; G_i Hermitian k x k (full blocks for repeated reals).
 M is pre-balanced by the complex-bound factors and normalised, as in mixed_bound.py.
-This Python objective is the reference implementation; structures of 1x1 scalars and full blocks
-(diagonal D and G) run the same objective and BFGS compiled (jit_kernels.py, jit_bfgs.py).
+This Python objective is the reference implementation; by default the same objective runs
+compiled (jit_kernels.py for 1x1 scalars and full blocks, jit_general.py with repeated scalars)
+with the numba BFGS of jit_bfgs.py.
 """
 
 from __future__ import annotations
@@ -29,12 +30,14 @@ import scipy.optimize
 from robust_pi.errors import NumericalFailure
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.complex_bound import ComplexBound
-from robust_pi.mu.jit_bound import (MIXED_TEMPERATURES, balanced_normalised, compiled_dg, diagonal_layout,
-                                   mapped_back)
+from robust_pi.mu.jit_bound import (MIXED_TEMPERATURES, balanced_normalised, compiled_dg, compiled_general,
+                                   diagonal_layout, general_layout, mapped_back)
 from robust_pi.mu.mixed_bound import MixedBound, map_back
-from robust_pi.mu.scalings import Scalings, certified_upper
+from robust_pi.mu.scalings import Scalings, certified_upper, well_conditioned
 
 TEMPERATURES = (1e-2, 1e-4)
+#: relative shifts tried when the optimised D_R is ill-conditioned (fast_mixed_bound)
+REGULARISATION = (1e-10, 1e-8, 1e-6)
 
 
 class FastDG:
@@ -168,17 +171,25 @@ def fast_dg_scalings(m_tilde: np.ndarray, structure: BlockStructure, *, max_iter
                      temperatures: tuple[float, ...] | None = None, compiled: bool = True) -> Scalings:
     """D, G for the (pre-balanced, normalised) matrix ``m_tilde`` found by BFGS on f_t with
     decreasing t. Only a candidate: callers certify it with ``certified_upper``.
-    ``compiled`` (default): structures of 1x1 scalars and full blocks run in numba (jit_bound.py,
-    temperatures MIXED_TEMPERATURES = (1e-2, 1e-4, 1e-6) unless given; t = 0 is lambda_max itself);
-    otherwise, or with ``compiled=False``, scipy BFGS on the objective below (TEMPERATURES)."""
+    ``compiled`` (default): numba BFGS (jit_bfgs.py) on the diagonal objective (1x1 scalars and
+    full blocks, jit_kernels.py) or on the general one (repeated scalars, jit_general.py), with
+    temperatures MIXED_TEMPERATURES = (1e-2, 1e-4, 1e-6) unless given (t = 0 is lambda_max
+    itself); ``compiled=False`` (or a failure of the compiled linear algebra): scipy BFGS on the
+    objective below with TEMPERATURES (which must be > 0 there)."""
     diagonal = diagonal_layout(structure) if compiled else None
     if diagonal is not None:
         d, g = compiled_dg(m_tilde, diagonal, MIXED_TEMPERATURES if temperatures is None else temperatures, max_iter)
         return diagonal.scalings(d, g, structure.matrix_shape)
-    temperatures = TEMPERATURES if temperatures is None else temperatures
-    if min(temperatures) <= 0.0:
-        raise ValueError("the Python reference path needs temperatures > 0")
     layout = FastDG(structure)
+    if compiled:  # repeated scalars: the same objective compiled (jit_general.py), same packing
+        x = compiled_general(m_tilde, general_layout(structure), layout.start(),
+                             MIXED_TEMPERATURES if temperatures is None else temperatures, max_iter)
+        if x is not None and np.all(np.isfinite(x)):
+            scalings = layout.scalings(x)
+            if well_conditioned(scalings.d_right):
+                return scalings
+        # the compiled run drove D_R towards singular (D-G infimum not attained): Python path
+    temperatures = tuple(t for t in (temperatures or ()) if t > 0.0) or TEMPERATURES
     x = layout.start()
     for t in temperatures:
         result = scipy.optimize.minimize(layout.value_and_gradient, x, args=(m_tilde, t), jac=True, method="BFGS",
@@ -191,7 +202,8 @@ def fast_dg_scalings(m_tilde: np.ndarray, structure: BlockStructure, *, max_iter
 def fast_mixed_bound(m: np.ndarray, structure: BlockStructure, complex_bound: ComplexBound) -> MixedBound:
     """Certified mixed bound from the fast path: M is balanced by the complex-bound factors and
     normalised by its value (as in mixed_bound.py), the BFGS scalings are mapped back and the
-    bound is ``certified_upper`` on the original M; never worse than the complex bound."""
+    bound is ``certified_upper`` on the original M; never worse than the complex bound. If the
+    optimised D_R is ill-conditioned, D + eps I (REGULARISATION) is certified too and the best kept."""
     scale = complex_bound.upper
     best = MixedBound(upper=scale, scalings=complex_bound.scalings, bracket_low=0.0, solves=0)
     if scale <= 0.0:
@@ -206,8 +218,21 @@ def fast_mixed_bound(m: np.ndarray, structure: BlockStructure, complex_bound: Co
         f_right = structure.block_diag(list(complex_bound.factors), "right")
         m_tilde = f_left @ np.linalg.solve(f_right.T, m.T).T / scale
         scalings = map_back(fast_dg_scalings(m_tilde, structure), f_left, f_right, scale)
-    try:
-        value = certified_upper(m, scalings)
-    except NumericalFailure:  # D_R numerically singular: these scalings prove nothing, keep the complex bound
-        return best
-    return MixedBound(upper=value, scalings=scalings, bracket_low=0.0, solves=0) if value < scale else best
+    for candidate in (scalings, *(_regularised(scalings, eps) for eps in REGULARISATION)):
+        try:
+            value = certified_upper(m, candidate)
+        except NumericalFailure:  # D_R numerically singular: these scalings prove nothing
+            continue
+        if value < best.upper:
+            best = MixedBound(upper=value, scalings=candidate, bracket_low=0.0, solves=0)
+        if well_conditioned(candidate.d_right):
+            break
+    return best
+
+
+def _regularised(s: Scalings, eps: float) -> Scalings:
+    """D + eps |D| I on both sides (still commuting with the structure, and positive definite),
+    for optima approached with D_R singular (the D-G infimum is then not attained)."""
+    shift = eps * float(np.abs(s.d_right).max())
+    return Scalings(d_left=s.d_left + shift * np.eye(s.d_left.shape[0]),
+                    d_right=s.d_right + shift * np.eye(s.d_right.shape[0]), g=s.g)

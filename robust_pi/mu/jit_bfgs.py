@@ -17,23 +17,43 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from robust_pi.mu.jit_general import general_objective
 from robust_pi.mu.jit_kernels import LOG_CLIP, osborne_d2, pencil_eig, smoothed_objective
 
 ARMIJO = 1e-4
 MAX_BACKTRACKS = 30
 FTOL = 1e-14
+DIAGONAL, GENERAL = 0, 1  # which objective: jit_kernels.smoothed_objective or jit_general.general_objective
 
 
 @njit(cache=True)
-def bfgs(objective, x0, h0, m, lay, t, max_iter, gtol, rescale):
-    """Minimise f_t = objective(x, m, lay, t) (value, gradient) from x0; stops at max|grad| <= gtol, after max_iter steps, when the line
+def objective(kind, x, m, lay_d, lay_g, t):
+    """(f_t, gradient) of the diagonal objective (layout tuple ``lay_d`` = (row_block, col_block,
+    g_rows, g_cols, nb)) or of the general one (``lay_g``, jit_general.py). One dispatching
+    function rather than a function argument: numba cannot cache code that takes compiled
+    functions as values."""
+    if kind == DIAGONAL:
+        return smoothed_objective(x, m, lay_d[0], lay_d[1], lay_d[2], lay_d[3], lay_d[4], t)
+    return general_objective(x, m, lay_g, t)
+
+
+@njit(cache=True)
+def empty_general():
+    """A general layout of no blocks (the unused argument when kind == DIAGONAL)."""
+    e = np.zeros(0, dtype=np.int64)
+    return (np.zeros(0, dtype=np.bool_), e, e, e, e, e, e, e, 0)
+
+
+@njit(cache=True)
+def bfgs(kind, x0, h0, m, lay_d, lay_g, t, max_iter, gtol, rescale):
+    """Minimise f_t = objective(kind, x, m, lay_d, lay_g, t) (value, gradient) from x0; stops at max|grad| <= gtol, after max_iter steps, when the line
     search finds no decrease or when a step decreases f by less than FTOL |f| (at t -> 0 the
     objective is not smooth at the optimum and the gradient test alone may never be met).
     ``h0``: initial inverse Hessian, scaled by (6.20) after the first step if ``rescale``.
     Returns the last accepted point and the inverse-Hessian approximation there."""
     n = x0.shape[0]
     x = x0.copy()
-    f, g = objective(x, m, lay, t)
+    f, g = objective(kind, x, m, lay_d, lay_g, t)
     h = h0.copy()
     for it in range(max_iter):
         if np.max(np.abs(g)) <= gtol:
@@ -47,7 +67,7 @@ def bfgs(objective, x0, h0, m, lay, t, max_iter, gtol, rescale):
         alpha, accepted = 1.0, False
         for _ in range(MAX_BACKTRACKS):
             x_new = x + alpha * p
-            f_new, g_new = objective(x_new, m, lay, t)
+            f_new, g_new = objective(kind, x_new, m, lay_d, lay_g, t)
             if np.isfinite(f_new) and f_new <= f + ARMIJO * alpha * slope:
                 accepted = True
                 break
@@ -88,21 +108,16 @@ def balance(m, row_block, col_block, d0):
 
 
 @njit(cache=True)
-def optimise(objective, balanced, lay, x0, temperatures, max_iter):
+def optimise(kind, balanced, lay_d, lay_g, x0, temperatures, max_iter):
     """Parameters for the balanced, normalised matrix: BFGS from x0 (D = I, G = 0; for the
     diagonal objective x = (log sqrt(d~), g~) and x0 = 0) at each temperature in turn (t = 0: lambda_max itself, gradient test 1e-10). Each stage starts
     from the previous stage's point and inverse Hessian (half to a third of the evaluations of
     restarting from the identity on random 8x8 and 16x16 cases, same bound)."""
     x, h = x0.copy(), np.eye(x0.shape[0])
     for i, t in enumerate(temperatures):
-        x, h = bfgs(objective, x, h, balanced, lay, t, max_iter, 1e-3 * t if t > 0.0 else 1e-10, i == 0)
+        x, h = bfgs(kind, x, h, balanced, lay_d, lay_g, t, max_iter, 1e-3 * t if t > 0.0 else 1e-10, i == 0)
     return x
 
-
-@njit(cache=True)
-def diagonal_objective(x, m, lay, t):
-    """jit_kernels.smoothed_objective with the layout tuple (row_block, col_block, g_rows, g_cols, nb)."""
-    return smoothed_objective(x, m, lay[0], lay[1], lay[2], lay[3], lay[4], t)
 
 
 @njit(cache=True)
@@ -116,28 +131,26 @@ def map_back(x, d0, scale, row_block, g_rows, nb):
 
 
 @njit(cache=True)
-def diagonal_bound(objective, m, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
-    """(d per block, g per real block, s = the Osborne-balanced complex bound) for one matrix;
-    ``objective`` is ``diagonal_objective``, passed in (a compiled function referenced as a global
-    value would make numba's on-disk cache unusable)."""
+def diagonal_bound(m, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
+    """(d per block, g per real block, s = the Osborne-balanced complex bound) for one matrix."""
     d0 = osborne_d2(m, row_block, col_block, nb, 20)
     balanced, scale = balance(m, row_block, col_block, d0)
     if not (scale > 0.0 and np.isfinite(scale)):
         return d0, np.zeros(g_rows.shape[0]), scale
-    x = optimise(objective, balanced, (row_block, col_block, g_rows, g_cols, nb),
+    x = optimise(DIAGONAL, balanced, (row_block, col_block, g_rows, g_cols, nb), empty_general(),
                  np.zeros(nb + g_rows.shape[0]), temperatures, max_iter)
     d, g = map_back(x, d0, scale, row_block, g_rows, nb)
     return d, g, scale
 
 
 @njit(cache=True)
-def diagonal_bounds_batch(objective, ms, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
+def diagonal_bounds_batch(ms, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
     """``diagonal_bound`` for each ms[k] (one compiled loop, no Python call per matrix)."""
     count = ms.shape[0]
     ds = np.empty((count, nb))
     gs = np.empty((count, g_rows.shape[0]))
     scales = np.empty(count)
     for k in range(count):
-        ds[k], gs[k], scales[k] = diagonal_bound(objective, ms[k], row_block, col_block, g_rows, g_cols, nb,
-                                                 temperatures, max_iter)
+        ds[k], gs[k], scales[k] = diagonal_bound(ms[k], row_block, col_block, g_rows, g_cols, nb, temperatures,
+                                                 max_iter)
     return ds, gs, scales

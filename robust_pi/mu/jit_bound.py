@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.mu.jit_bfgs import balance, diagonal_bounds_batch, diagonal_objective, map_back, optimise
+from robust_pi.mu.jit_bfgs import DIAGONAL, GENERAL, balance, diagonal_bounds_batch, map_back, optimise
 from robust_pi.mu.jit_kernels import osborne_d2 as osborne_kernel
 from robust_pi.mu.scalings import Scalings
 
@@ -28,6 +28,8 @@ MIXED_TEMPERATURES = (1e-2, 1e-4, 1e-6)
 #: the complex D bound: BFGS on lambda_max directly (its optimum is usually smooth)
 COMPLEX_TEMPERATURES = (0.0,)
 MAX_ITER = 100
+_EMPTY_DIAGONAL = (np.zeros(0, dtype=np.int64),) * 4 + (0,)  # unused layout arguments
+_EMPTY_GENERAL = (np.zeros(0, dtype=np.bool_),) + (np.zeros(0, dtype=np.int64),) * 7 + (0,)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -105,15 +107,15 @@ def compiled_complex_d(m: np.ndarray, layout: DiagonalLayout, start_d2: np.ndarr
     balanced, scale = balance(m, lay.row_block, lay.col_block, np.asarray(start_d2, dtype=float))
     if not (scale > 0.0 and np.isfinite(scale)):
         return np.asarray(start_d2, dtype=float)
-    x = optimise(diagonal_objective, balanced, lay.kernel_args(), np.zeros(lay.blocks), np.array(COMPLEX_TEMPERATURES),
-                 max_iter)
+    x = optimise(DIAGONAL, balanced, lay.kernel_args(), _EMPTY_GENERAL, np.zeros(lay.blocks),
+                 np.array(COMPLEX_TEMPERATURES), max_iter)
     return map_back(x, np.asarray(start_d2, dtype=float), scale, lay.row_block, lay.g_rows, lay.blocks)[0]
 
 
 def compiled_dg(m_tilde: np.ndarray, layout: DiagonalLayout, temperatures: tuple[float, ...] = MIXED_TEMPERATURES,
                 max_iter: int = MAX_ITER) -> tuple[np.ndarray, np.ndarray]:
     """(d, g) per block from BFGS at D = I, G = 0 on an already balanced, normalised matrix."""
-    x = optimise(diagonal_objective, np.ascontiguousarray(m_tilde, dtype=complex), layout.kernel_args(),
+    x = optimise(DIAGONAL, np.ascontiguousarray(m_tilde, dtype=complex), layout.kernel_args(), _EMPTY_GENERAL,
                  np.zeros(layout.blocks + len(layout.g_rows)), np.asarray(temperatures, dtype=float), max_iter)
     return np.exp(2.0 * np.clip(x[:layout.blocks], -30.0, 30.0)), x[layout.blocks:].copy()
 
@@ -121,7 +123,7 @@ def compiled_dg(m_tilde: np.ndarray, layout: DiagonalLayout, temperatures: tuple
 def compiled_batch(ms: np.ndarray, layout: DiagonalLayout, temperatures: tuple[float, ...],
                    max_iter: int = MAX_ITER) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(d per matrix and block, g per matrix and real block, Osborne-balanced complex bound)."""
-    return diagonal_bounds_batch(diagonal_objective, np.ascontiguousarray(ms, dtype=complex), layout.row_block, layout.col_block,
+    return diagonal_bounds_batch(np.ascontiguousarray(ms, dtype=complex), layout.row_block, layout.col_block,
                                  layout.g_rows, layout.g_cols, layout.blocks, np.asarray(temperatures, dtype=float),
                                  max_iter)
 
@@ -136,3 +138,35 @@ def mapped_back(layout: DiagonalLayout, d: np.ndarray, g: np.ndarray, d0: np.nda
                 shape: tuple[int, int]) -> Scalings:
     """Scalings for M from those of M~ (d~, g~): d = d0 d~, g = s d0 g~ (mixed_bound.map_back)."""
     return layout.scalings(d0 * d, scale * d0[layout.row_block[layout.g_rows]] * g, shape)
+
+
+def general_layout(structure: BlockStructure, with_g: bool = True) -> tuple:
+    """The layout tuple of jit_general.general_objective, in fast_dg.FastDG's parameter order
+    (all D parameters block by block, then the G parameters of the real blocks)."""
+    return _cached_general(tuple(tuple(r) for r in structure.to_blk()), with_g)
+
+
+@functools.lru_cache(maxsize=64)
+def _cached_general(blk: tuple[tuple[int, ...], ...], with_g: bool) -> tuple:
+    structure = BlockStructure.from_blk([list(r) for r in blk])
+    ksize = np.array([b.rows if b.is_scalar else 1 for b in structure.blocks], dtype=np.int64)
+    real = np.array([with_g and b.kind == "real" for b in structure.blocks])
+    d_size = np.where(ksize == 1, 1, 2 * ksize * ksize)
+    d_off = np.concatenate([[0], np.cumsum(d_size)[:-1]]).astype(np.int64)
+    g_size = np.where(real, ksize * ksize, 0)
+    g_off = np.where(real, d_size.sum() + np.concatenate([[0], np.cumsum(g_size)[:-1]]), -1).astype(np.int64)
+    rows, cols = structure.row_slices(), structure.col_slices()
+    return (real, ksize, np.array([r.start for r in rows], dtype=np.int64), np.array([r.stop for r in rows], dtype=np.int64),
+            np.array([c.start for c in cols], dtype=np.int64), np.array([c.stop for c in cols], dtype=np.int64),
+            d_off, g_off, len(structure.blocks))
+
+
+def compiled_general(m: np.ndarray, lay: tuple, x0: np.ndarray, temperatures: tuple[float, ...],
+                     max_iter: int = MAX_ITER) -> np.ndarray | None:
+    """BFGS on jit_general.general_objective from x0; None if the compiled linear algebra failed
+    (a singular F_i met on the way), so that callers fall back to the Python path."""
+    try:
+        return optimise(GENERAL, np.ascontiguousarray(m, dtype=complex), _EMPTY_DIAGONAL, lay,
+                        np.asarray(x0, dtype=float), np.asarray(temperatures, dtype=float), max_iter)
+    except (np.linalg.LinAlgError, ZeroDivisionError, ValueError):
+        return None

@@ -89,8 +89,9 @@ class _Split:
         relaxed = complex_power_lower(self.m, self.structure, rng=rng)
         x_starts = [np.zeros(len(self.real_sizes))]
         if relaxed.perturbation is not None:
-            diag = np.diag(relaxed.perturbation)[self.r_cols[np.cumsum([0] + self.real_sizes[:-1])]]
-            x_starts.append(diag.real)
+            # entry delta_i of each real block: Delta's rows are M's columns and its columns M's rows
+            first = np.cumsum([0] + self.real_sizes[:-1])
+            x_starts.append(relaxed.perturbation[self.r_cols[first], self.r_rows[first]].real)
         scale = 1.0 / max(relaxed.lower, 1e-12)
         x_starts += [scale * rng.uniform(-1, 1, len(self.real_sizes)) for _ in range(starts)]
         x_starts = x_starts[: 1 + starts]

@@ -11,6 +11,9 @@ scalings the smallest such beta is sqrt(lambda_max) of the Hermitian pencil
 (M^* D_L M + j(G M - M^* G^*), D_R); ``certified_upper`` computes it by one generalised
 Hermitian eigenvalue solve, independently of whichever optimiser produced the scalings.
 With G = 0 this is sigma_max(D_L^{1/2} M D_R^{-1/2}), the complex D-scaling bound.
+When D_R is ill-conditioned (cond > WELL_CONDITIONED) the pencil's eigenvalues lose accuracy
+(optimisers drive D towards singular matrices when the D-G infimum is not attained); then the
+level is re-verified on the LMI matrix itself by a standard Hermitian eigenvalue solve.
 """
 
 from __future__ import annotations
@@ -23,6 +26,9 @@ import scipy.linalg
 from robust_pi.errors import NumericalFailure
 from robust_pi.io.jsonio import complex_to_json
 from robust_pi.mu.blocks import BlockStructure
+
+#: cond(D_R) above which the generalised eigenvalue is not trusted and the level is re-verified
+WELL_CONDITIONED = 1e8
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -59,7 +65,46 @@ def certified_upper(m: np.ndarray, scalings: Scalings) -> float:
     except np.linalg.LinAlgError as exc:
         raise NumericalFailure("mu upper bound check", f"D_R is not positive definite ({exc})",
                                "rescale the problem") from None
-    return float(np.sqrt(max(0.0, float(eigenvalues[-1]))))
+    beta = float(np.sqrt(max(0.0, float(eigenvalues[-1]))))
+    d_eig = np.linalg.eigvalsh(d_right)
+    if not d_eig[0] > 0.0:
+        raise NumericalFailure("mu upper bound check", "D_R is not positive definite", "rescale the problem")
+    return beta if d_eig[-1] <= WELL_CONDITIONED * d_eig[0] else _verified_level(top, d_right, beta)
+
+
+def well_conditioned(d_right: np.ndarray) -> bool:
+    """D_R positive definite with cond(D_R) <= WELL_CONDITIONED."""
+    d_eig = np.linalg.eigvalsh(0.5 * (d_right + d_right.conj().T))
+    return bool(d_eig[0] > 0.0 and d_eig[-1] <= WELL_CONDITIONED * d_eig[0])
+
+
+def _verified_level(top: np.ndarray, d_right: np.ndarray, beta: float) -> float:
+    """For ill-conditioned D_R the pencil's eigenvalues can be far off (even below mu); instead the
+    smallest level b (to 1e-12 relative, by doubling then bisection from the pencil's value) with
+    lambda_max(T (top - b^2 D_R) T) <= 0 by a standard Hermitian eigenvalue solve (backward stable),
+    T = diag(D_R)^{-1/2} (a congruence: same sign pattern, equilibrated entries)."""
+    t = 1.0 / np.sqrt(np.real(np.diag(d_right)))
+    top_t, d_t = t[:, None] * top * t[None, :], t[:, None] * d_right * t[None, :]
+
+    def holds(b: float) -> bool:
+        return bool(np.linalg.eigvalsh(top_t - b * b * d_t)[-1] <= 0.0)
+
+    if holds(beta):
+        return beta
+    low, high = beta, max(2.0 * beta, 1e-150)
+    for _ in range(1000):
+        if holds(high):
+            break
+        low, high = high, 2.0 * high
+        if high > 1e150:
+            break
+    if not holds(high):
+        raise NumericalFailure("mu upper bound check", "no level satisfies the LMI for these scalings",
+                               "the scalings prove nothing")
+    while high - low > 1e-12 * high:
+        mid = 0.5 * (low + high)
+        low, high = (low, mid) if holds(mid) else (mid, high)
+    return high
 
 
 def structure_violation(structure: BlockStructure, scalings: Scalings) -> float:

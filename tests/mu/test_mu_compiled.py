@@ -11,11 +11,12 @@ from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.bounds import mu_bounds
 from robust_pi.mu.complex_bound import complex_upper_bound, osborne_factors
 from robust_pi.mu.fast_dg import FastDG, fast_dg_scalings
-from robust_pi.mu.jit_bound import diagonal_layout
+from robust_pi.mu.jit_bound import diagonal_layout, general_layout
+from robust_pi.mu.jit_general import general_objective
 from robust_pi.mu.jit_kernels import smoothed_objective
 from robust_pi.mu import lower
 from robust_pi.mu.mixed_lower import mixed_lower_bound
-from robust_pi.mu.scalings import certified_upper, structure_violation
+from robust_pi.mu.scalings import certified_upper, lmi_matrix, structure_violation
 
 MIXED = [[[-1, 0], [-1, 0], [1, 0], [1, 1]], [[-1, 0], [-1, 0], [-1, 0], [1, 0], [1, 0], [1, 1], [2, 2]]]
 COMPLEX = [[[1, 0]] * 4, [[1, 0]] * 4 + [[2, 2], [2, 2]]]
@@ -152,3 +153,84 @@ def test_compiled_power_iteration_equals_the_python_reference(blk):
         delta, b_out = lower._power_iteration(m, structure, b, iterations)
         delta_ref, b_ref = lower._power_iteration_python(m, structure, b, iterations)
         assert np.abs(delta - delta_ref).max() <= 1e-12 and np.abs(b_out - b_ref).max() <= 1e-12
+
+
+REPEATED = [[-2, 0], [2, 0], [2, 1], [-1, 0]]
+
+
+@pytest.mark.parametrize("blk", [REPEATED, [[-3, 0], [-2, 0], [1, 1]]])
+def test_compiled_general_objective_equals_the_python_reference(blk):
+    """Repeated scalars (full Hermitian D = F^*F and G blocks): jit_general vs FastDG's general objective."""
+    structure = BlockStructure.from_blk(blk)
+    rng = np.random.default_rng(61)
+    m, reference = _matrix(rng, structure), FastDG(structure)
+    reference.diagonal = False
+    for t in (0.05, 1e-4):
+        x = reference.start() + 0.2 * rng.standard_normal(reference.size)
+        value, grad = general_objective(x, m, general_layout(structure), t)
+        ref_value, ref_grad = reference.value_and_gradient(x, m, t)
+        assert value == pytest.approx(ref_value, rel=1e-12)
+        assert np.abs(grad - ref_grad).max() <= 1e-10 * np.abs(ref_grad).max()
+
+
+@pytest.mark.parametrize("blk", [REPEATED, [[2, 0], [1, 0], [2, 2]]])
+def test_compiled_repeated_scalar_bounds_are_no_looser_than_the_python_path(blk):
+    """Complex D bound and mixed D-G bound with repeated scalars: compiled vs scipy reference,
+    both certified on M (the compiled mixed path ends at t = 1e-6, the reference at 1e-4)."""
+    structure = BlockStructure.from_blk(blk)
+    rng = np.random.default_rng(71)
+    for _ in range(3):
+        m = _matrix(rng, structure)
+        fast, ref = complex_upper_bound(m, structure), complex_upper_bound(m, structure, compiled=False)
+        assert fast.upper == certified_upper(m, fast.scalings)
+        assert ref.upper * (1 - 1e-6) <= fast.upper <= ref.upper * (1 + 1e-9)
+        if not structure.has_real:
+            continue
+        cb = complex_upper_bound(m, structure, optimise=False)
+        f_left, f_right = structure.block_diag(list(cb.factors), "left"), structure.block_diag(list(cb.factors), "right")
+        m_tilde = f_left @ m @ np.linalg.inv(f_right) / cb.upper
+        values = [certified_upper(m_tilde, fast_dg_scalings(m_tilde, structure, compiled=c)) for c in (True, False)]
+        assert values[0] <= values[1] * (1 + 1e-9)
+        result = mu_bounds(m, structure)
+        assert result.upper == certified_upper(m, result.scalings) and result.lower <= result.upper
+        assert structure_violation(structure, result.scalings) <= 1e-9 * np.abs(result.scalings.d_right).max()
+
+
+def test_mixed_lower_bound_with_a_non_square_block_before_a_real_one():
+    """Regression: the relaxation's real entries were read off Delta's main diagonal, which is
+    wrong (and out of range) when a non-square full block precedes a real block."""
+    structure = BlockStructure.from_blk(REPEATED)
+    rng = np.random.default_rng(72)
+    for _ in range(3):
+        m = _matrix(rng, structure)
+        low = mixed_lower_bound(m, structure)
+        assert low.perturbation is not None and 0.0 < low.lower
+        assert lower.verify_witness(m, structure, low.perturbation, rtol=1e-7)
+        assert low.lower <= mu_bounds(m, structure, lower=low).upper * (1 + 1e-12)
+
+
+def test_dg_optimum_at_singular_d_is_still_certified_tightly():
+    """[[-2,0],[2,1]], seed 1171 (found by hypothesis): both optimisers drive D_R to singular
+    (the D-G infimum is not attained); the regularised scalings D + eps I certify a bound at the
+    verified lower bound instead of falling back to the merely balanced complex bound (3.8 vs 1.83)."""
+    structure = BlockStructure.from_blk([[-2, 0], [2, 1]])
+    rng = np.random.default_rng(1171)
+    n, m_cols = structure.matrix_shape
+    m = rng.standard_normal((n, m_cols)) + 1j * rng.standard_normal((n, m_cols))
+    result = mu_bounds(m, structure)
+    assert result.upper == certified_upper(m, result.scalings)
+    assert result.lower <= result.upper <= result.lower * (1 + 1e-6)
+
+
+def test_ill_conditioned_d_right_is_re_verified_on_the_lmi_matrix():
+    """With cond(D_R) ~ 1e20 the pencil's eigenvalue is unreliable; the returned level must
+    satisfy the LMI (standard Hermitian eigenvalue solve) and stay above the verified lower bound."""
+    structure = BlockStructure.from_blk([[-1, 0], [-1, 0], [1, 0], [1, 1]])
+    rng = np.random.default_rng(5)
+    m = _matrix(rng, structure)
+    layout = diagonal_layout(structure)
+    scalings = layout.scalings(np.array([1.0, 1e-20, 3.0, 0.5]), rng.standard_normal(2), structure.matrix_shape)
+    value = certified_upper(m, scalings)
+    t = 1.0 / np.sqrt(np.diag(scalings.d_right).real)  # congruence: the sign of the LMI is kept
+    assert np.linalg.eigvalsh(t[:, None] * lmi_matrix(m, scalings, value) * t[None, :]).max() <= 0.0
+    assert value >= mixed_lower_bound(m, structure).lower
