@@ -44,7 +44,7 @@ class KStep:
     method: KStepMethod = KStepMethod.CASADI_BFGS
 
 
-BFGS = BfgsOptions(max_iter=200, rtol=1e-7, window=8, gtol=1e-9)
+BFGS = BfgsOptions(max_iter=100, rtol=1e-6, window=5, gtol=1e-9, max_bisections=30)
 
 
 def peak_scaled_bound(fd: FrequencyData, scal: GridScalings, kp: float, ki: float) -> float:

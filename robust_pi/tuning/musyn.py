@@ -28,7 +28,7 @@ the every-frequency statement is the certificate (robust_pi.certificate) for the
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import Enum
 from typing import Callable, Literal
 
@@ -90,43 +90,73 @@ def musyn_on_grid(fd: FrequencyData, structure, kp_range, ki_range, *, starts: l
     lmi = level_lmi(structure) if options.d_step == "lmi" else None
     points = _starts(starts, kp_range, ki_range, stable, options)
     gradient = LoopGradient(fd) if options.k_method == KStepMethod.CASADI_BFGS else None
-    results = [_dk_run(fd, structure, lmi, gradient, point, kp_range, ki_range, stable, options) for point in points]
+    results = _dk_runs(fd, structure, lmi, gradient, points, kp_range, ki_range, stable, options)
     best = min(results, key=lambda r: r.mu_grid)                   # first of equals: deterministic
     return MusynResult(kp=best.kp, ki=best.ki, mu_grid=best.mu_grid, omega=best.omega, upper=best.upper,
                        history=best.history, status=best.status, starts=tuple(points), first=results[0].first,
                        k_steps=best.k_steps, runs=tuple((pt, r.mu_grid) for pt, r in zip(points, results)))
 
 
-def _dk_run(fd: FrequencyData, structure, lmi, gradient, theta, kp_range, ki_range, stable,
-            options: MusynOptions) -> MusynResult:
-    """One D-K run from ``theta`` (module docstring)."""
-    start = (float(theta[0]), float(theta[1]))
-    history, status, warm, methods = [], MusynStatus.ITERATION_LIMIT, None, []
-    best = first = None
+@dataclass(kw_only=True)
+class _Run:
+    """Mutable state of one D-K run (internal)."""
+
+    start: tuple[float, float]
+    theta: tuple[float, float]
+    warm: GridScalings | None = None
+    first: GridScalings | None = None
+    best: tuple | None = None
+    history: list = field(default_factory=list)
+    methods: list = field(default_factory=list)
+    status: MusynStatus = MusynStatus.ITERATION_LIMIT
+    active: bool = True
+
+
+def _dk_runs(fd: FrequencyData, structure, lmi, gradient, points, kp_range, ki_range, stable,
+             options: MusynOptions) -> list[MusynResult]:
+    """One D-K run from every point (module docstring), in lockstep: the D steps of all active runs
+    are one batched call (every frequency of every run is its own row, so the numbers are those of
+    separate calls); the K steps are per run."""
+    runs = [_Run(start=(float(p[0]), float(p[1])), theta=(float(p[0]), float(p[1]))) for p in points]
     for it in range(options.dk_iterations):
-        Ms = closed_loop_response(fd, *theta)
-        if lmi is not None:
-            scal = dg_step(Ms, lmi, warm, passes=2 if it == 0 else options.later_passes)
-        else:
-            scal = fast_dg_step(Ms, structure, warm, temperatures=TEMPERATURES if it == 0 else options.later_temperatures)
-        first = scal if first is None else first
-        peak = float(np.max(scal.upper))
-        history.append(peak)
-        if best is not None and peak >= best[1] * (1.0 - options.tolerance):
-            status = MusynStatus.CONVERGED        # no (relative) improvement: keep the best iterate
-            if peak < best[1]:
-                best = (theta, peak, scal)        # lower by less than the tolerance: still the best
+        active = [r for r in runs if r.active]
+        if not active:
             break
-        best = (theta, peak, scal)
-        if it == options.dk_iterations - 1:
-            break                                  # a K step now would never be evaluated
-        step = k_step(fd, scal, theta, kp_range, ki_range, stable, method=options.k_method, gradient=gradient)
-        theta, warm = step.theta, scal
-        methods.append(step.method)
-    theta, peak, scal = best
-    return MusynResult(kp=theta[0], ki=theta[1], mu_grid=peak, omega=fd.omega, upper=scal.upper,
-                       history=tuple(history), status=status, starts=(start,), first=first,
-                       k_steps=tuple(methods))
+        for run, scal in zip(active, _d_steps(fd, structure, lmi, active, it, options)):
+            run.first = scal if run.first is None else run.first
+            peak = float(np.max(scal.upper))
+            run.history.append(peak)
+            if run.best is not None and peak >= run.best[1] * (1.0 - options.tolerance):
+                run.status, run.active = MusynStatus.CONVERGED, False   # no (relative) improvement
+                if peak < run.best[1]:
+                    run.best = (run.theta, peak, scal)    # lower by less than the tolerance: still the best
+                continue
+            run.best = (run.theta, peak, scal)
+            if it == options.dk_iterations - 1:
+                run.active = False                        # a K step now would never be evaluated
+                continue
+            step = k_step(fd, scal, run.theta, kp_range, ki_range, stable, method=options.k_method, gradient=gradient)
+            run.theta, run.warm = step.theta, scal
+            run.methods.append(step.method)
+    return [MusynResult(kp=r.best[0][0], ki=r.best[0][1], mu_grid=r.best[1], omega=fd.omega, upper=r.best[2].upper,
+                        history=tuple(r.history), status=r.status, starts=(r.start,), first=r.first,
+                        k_steps=tuple(r.methods)) for r in runs]
+
+
+def _d_steps(fd: FrequencyData, structure, lmi, runs: list[_Run], it: int, options: MusynOptions) -> list[GridScalings]:
+    """The D/G step of every run at its current gains, warm-started from its previous scalings."""
+    Ms = [closed_loop_response(fd, *r.theta) for r in runs]
+    if lmi is not None:
+        return [dg_step(M, lmi, r.warm, passes=2 if it == 0 else options.later_passes) for M, r in zip(Ms, runs)]
+    warm = None if it == 0 else GridScalings(
+        d_left=np.concatenate([r.warm.d_left for r in runs]), d_right=np.concatenate([r.warm.d_right for r in runs]),
+        g=np.concatenate([r.warm.g for r in runs]), upper=np.concatenate([r.warm.upper for r in runs]), fallbacks=0)
+    scal = fast_dg_step(np.concatenate(Ms), structure, warm,
+                        temperatures=TEMPERATURES if it == 0 else options.later_temperatures)
+    N = fd.omega.size
+    return [GridScalings(d_left=scal.d_left[k * N:(k + 1) * N], d_right=scal.d_right[k * N:(k + 1) * N],
+                         g=scal.g[k * N:(k + 1) * N], upper=scal.upper[k * N:(k + 1) * N], fallbacks=0)
+            for k in range(len(runs))]
 
 
 def _starts(given, kp_range, ki_range, stable, options: MusynOptions) -> list[tuple[float, float]]:
