@@ -112,7 +112,8 @@ def repeated_real_rows(count: int, rng: np.random.Generator) -> list[dict]:
     for _ in range(count):
         m = rng.standard_normal((7, 7)) + 1j * rng.standard_normal((7, 7))
         ours, t, _ = _timed(lambda: mu_bounds(m, structure))
-        out.append({"seconds": t, "gap": ours.gap})
+        upper, t_upper, _ = _best(lambda: mu_bounds(m, structure, lower=NO_LOWER), 3)
+        out.append({"seconds": t, "gap": ours.gap, "upper_seconds": t_upper, "upper": upper.upper})
     return out
 
 
@@ -190,7 +191,8 @@ def main() -> None:
     worst = max(rows, key=lambda r: r["value_ratio"])
     print(f"worst ours/ab13md value {worst['value_ratio']:.9f} ({worst['n']}x{worst['n']} {worst['structure']}); "
           f"max time ratio (upper) {max(r['time_ratio_wall'] for r in rows if r['n'] <= 8):.2f} at n <= 8")
-    print(f"repeated real scalars [[-2,0],[-2,0],[1,0],[2,2]] (ab13md: unsupported): median "
+    print(f"repeated real scalars [[-2,0],[-2,0],[1,0],[2,2]] (ab13md: unsupported): upper bound alone median "
+          f"{np.median([r['upper_seconds'] for r in repeated]):.4f} s; with the full lower bound "
           f"{np.median([r['seconds'] for r in repeated]):.3f} s, median gap {np.median([r['gap'] for r in repeated]):.2e}")
     print(f"median gap (upper-lower)/upper: complex {report['median_gap']['complex']:.2e}, mixed {report['median_gap']['mixed']:.2e}")
     print(f"500-frequency sweep of the heading-like loop with coverage: {sweep['sweep_seconds_wall']:.2f} s wall "

@@ -218,7 +218,8 @@ def fast_mixed_bound(m: np.ndarray, structure: BlockStructure, complex_bound: Co
         f_right = structure.block_diag(list(complex_bound.factors), "right")
         m_tilde = f_left @ np.linalg.solve(f_right.T, m.T).T / scale
         scalings = map_back(fast_dg_scalings(m_tilde, structure), f_left, f_right, scale)
-    for candidate in (scalings, *(_regularised(scalings, eps) for eps in REGULARISATION)):
+    for eps in (0.0, *REGULARISATION):  # the shifted candidates only while D_R is ill-conditioned
+        candidate = scalings if eps == 0.0 else _regularised(scalings, eps)
         try:
             value = certified_upper(m, candidate)
         except NumericalFailure:  # D_R numerically singular: these scalings prove nothing
