@@ -27,6 +27,7 @@ VERBS = {
     "hinfstruct": "robust_pi.cli.hinfstruct_cmd",
     "simulate": "robust_pi.cli.simulate_cmd",
     "compare": "robust_pi.cli.compare_cmd",
+    "export-c": "robust_pi.cli.export_c_cmd",
 }
 VERB_MODULES = tuple(VERBS.values())
 

@@ -1,0 +1,61 @@
+"""``robust-pi export-c G --out DIR``: C header and source of the firmware heading PI (CONTRACT.md).
+
+A thin adapter: read the fixed gains of a ``robust-pi/gains@1`` file and the scenario's clamp and
+control period (``robust_pi.export.c_inputs``), generate ``robust_pi_heading.h`` and
+``robust_pi_heading.c`` (``robust_pi.export.c_source``; float by default, Q16.16 with
+``--fixed-point``) and write both at the end (``OutputSet``): bad input leaves no file.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from robust_pi.errors import BadInputError
+from robust_pi.io.atomic import OutputSet, dumps_json
+
+RESULT_SCHEMA = "robust-pi/export-c@1"
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``export-c`` verb to the application."""
+    app.command("export-c")(export_c)
+
+
+def export_c(
+    gains: Annotated[Path, typer.Argument(help="robust-pi/gains@1 JSON with fixed kp, ki (kind 'fixed').")],
+    out: Annotated[Path, typer.Option(help="Output directory for robust_pi_heading.h and robust_pi_heading.c.")],
+    fixed_point: Annotated[bool, typer.Option("--fixed-point", help="int32 Q16.16 with int64 products instead of float.")] = False,
+    scenario: Annotated[Optional[Path], typer.Option(help="Scenario TOML giving the clamp and control period (default: the shipped mecanum-heading-v1).")] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No summary.")] = False,
+    json_output: Annotated[bool, typer.Option("--json", help="Print the result (files, constants) as JSON on standard output.")] = False,
+) -> None:
+    """Write the firmware heading PI (study eq. 8) as C99 for a Cortex-M3.
+
+    The gains file's control period must equal the scenario's. Exit 2 on bad input (file and key
+    named), with nothing written.
+    """
+    from robust_pi.export.c_inputs import read_export_spec
+    from robust_pi.export.c_source import generate_c
+
+    spec = read_export_spec(gains, scenario)
+    generated = generate_c(spec, fixed_point=fixed_point)
+    files = OutputSet(out)
+    for name, text in generated.files.items():
+        files.add_text(name, text)
+    try:
+        written = files.commit()
+    except OSError as exc:
+        raise BadInputError(f"cannot write the outputs ({exc.strerror}: {exc.filename})", source=str(out),
+                            key="--out") from None
+    result = {"schema": RESULT_SCHEMA, "variant": generated.variant, "files": sorted(generated.files),
+              "kp": spec.kp, "ki": spec.ki, "control_period": spec.control_period,
+              "heading_limit": spec.heading_limit, "gains_sha256": spec.gains_sha256,
+              "scenario": spec.scenario_name, "scenario_sha256": spec.scenario_sha256}
+    if json_output:
+        typer.echo(dumps_json(result), nl=False)
+    elif not quiet:
+        typer.echo(f"wrote {', '.join(str(p) for p in written)} ({generated.variant}; Kp = {spec.kp:.6g} 1/s, "
+                   f"Ki = {spec.ki:.6g} 1/s^2, Tc = {spec.control_period:g} s, clamp {spec.heading_limit:g} rad/s)")
