@@ -46,9 +46,10 @@ def empty_general():
 
 @njit(cache=True)
 def bfgs(kind, x0, h0, m, lay_d, lay_g, t, max_iter, gtol, rescale):
-    """Minimise f_t = objective(kind, x, m, lay_d, lay_g, t) (value, gradient) from x0; stops at max|grad| <= gtol, after max_iter steps, when the line
-    search finds no decrease or when a step decreases f by less than FTOL |f| (at t -> 0 the
-    objective is not smooth at the optimum and the gradient test alone may never be met).
+    """Minimise f_t = objective(kind, x, m, lay_d, lay_g, t) (value, gradient) from x0; stops at
+    max|grad| <= gtol, after max_iter steps, when the line search finds no decrease or when a step
+    decreases f by less than FTOL |f| (at t -> 0 the objective is not smooth at the optimum and the
+    gradient test alone may never be met).
     ``h0``: initial inverse Hessian, scaled by (6.20) after the first step if ``rescale``.
     Returns the last accepted point and the inverse-Hessian approximation there."""
     n = x0.shape[0]
@@ -110,9 +111,10 @@ def balance(m, row_block, col_block, d0):
 @njit(cache=True)
 def optimise(kind, balanced, lay_d, lay_g, x0, temperatures, max_iter):
     """Parameters for the balanced, normalised matrix: BFGS from x0 (D = I, G = 0; for the
-    diagonal objective x = (log sqrt(d~), g~) and x0 = 0) at each temperature in turn (t = 0: lambda_max itself, gradient test 1e-10). Each stage starts
-    from the previous stage's point and inverse Hessian (half to a third of the evaluations of
-    restarting from the identity on random 8x8 and 16x16 cases, same bound)."""
+    diagonal objective x = (log sqrt(d~), g~) and x0 = 0) at each temperature in turn (t = 0:
+    lambda_max itself, gradient test 1e-10). Each stage starts from the previous stage's point and
+    inverse Hessian (half to a third of the evaluations of restarting from the identity on random
+    8x8 and 16x16 cases, same bound)."""
     x, h = x0.copy(), np.eye(x0.shape[0])
     for i, t in enumerate(temperatures):
         x, h = bfgs(kind, x, h, balanced, lay_d, lay_g, t, max_iter, 1e-3 * t if t > 0.0 else 1e-10, i == 0)

@@ -156,9 +156,11 @@ def _cached_general(blk: tuple[tuple[int, ...], ...], with_g: bool) -> tuple:
     g_size = np.where(real, ksize * ksize, 0)
     g_off = np.where(real, d_size.sum() + np.concatenate([[0], np.cumsum(g_size)[:-1]]), -1).astype(np.int64)
     rows, cols = structure.row_slices(), structure.col_slices()
-    return (real, ksize, np.array([r.start for r in rows], dtype=np.int64), np.array([r.stop for r in rows], dtype=np.int64),
-            np.array([c.start for c in cols], dtype=np.int64), np.array([c.stop for c in cols], dtype=np.int64),
-            d_off, g_off, len(structure.blocks))
+    def ints(values: list[int]) -> np.ndarray:
+        return np.array(values, dtype=np.int64)
+
+    return (real, ksize, ints([r.start for r in rows]), ints([r.stop for r in rows]), ints([c.start for c in cols]),
+            ints([c.stop for c in cols]), d_off, g_off, len(structure.blocks))
 
 
 def compiled_general(m: np.ndarray, lay: tuple, x0: np.ndarray, temperatures: tuple[float, ...],

@@ -74,7 +74,7 @@ def verify_witness(m: np.ndarray, structure: BlockStructure, delta: np.ndarray, 
     for block, rs, cs in zip(structure.blocks, structure.col_slices(), structure.row_slices()):
         mask[rs, cs] = True
         part = delta[rs, cs]
-        if block.is_scalar and not np.allclose(part, part[0, 0] * np.eye(block.rows), rtol=0, atol=1e-12 * scale):
+        if block.is_scalar and not np.abs(part - part[0, 0] * np.eye(block.rows)).max() <= 1e-12 * scale:
             return False
         if block.kind == "real" and abs(part[0, 0].imag) > 1e-12 * scale:
             return False

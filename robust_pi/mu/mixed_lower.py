@@ -97,8 +97,10 @@ class _Split:
         x_starts = x_starts[: 1 + starts]
         best_x, best_phi = None, np.inf
         for x0 in x_starts:
-            result = scipy.optimize.minimize(lambda x: self.phi(x)[0], x0, method="Nelder-Mead",
-                                             options={"xatol": 1e-10, "fatol": 1e-12, "maxfev": 150})
+            # phi = inf where I - M_rr Delta_r is singular: NM's convergence test then computes inf - inf
+            with np.errstate(invalid="ignore"):
+                result = scipy.optimize.minimize(lambda x: self.phi(x)[0], x0, method="Nelder-Mead",
+                                                 options={"xatol": 1e-10, "fatol": 1e-12, "maxfev": 150})
             if result.fun < best_phi:
                 best_x, best_phi = result.x, float(result.fun)
         if best_x is None or not np.isfinite(best_phi):
