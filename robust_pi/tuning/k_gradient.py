@@ -38,6 +38,13 @@ class LoopGradient:
         q_im = (k_im * den_re - k_re * den_im) / mag
         q = ca.vertcat(q_re, q_im)
         self._fun = ca.Function("pi_loop_q", [theta], [q, ca.jacobian(q, theta)])
+        self._frozen: tuple | None = None         # (scalings, L⁻¹ of D_R = L L*) of the last call
+
+    def _inverse_factor(self, scal: GridScalings) -> np.ndarray:
+        """L⁻¹ with D_R = L L* per grid point, computed once per (frozen) scalings object."""
+        if self._frozen is None or self._frozen[0] is not scal:
+            self._frozen = (scal, np.linalg.inv(np.linalg.cholesky(scal.d_right)))
+        return self._frozen[1]
 
     def q_and_jacobian(self, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """q (N,) complex and dq/dθ (N, 2) complex."""
@@ -53,8 +60,7 @@ class LoopGradient:
         MH = np.conj(np.swapaxes(M, 1, 2))
         gm = scal.g @ M
         H = MH @ scal.d_left @ M + 1j * (gm - np.conj(np.swapaxes(gm, 1, 2)))
-        L = np.linalg.cholesky(scal.d_right)
-        Li = np.linalg.inv(L)
+        Li = self._inverse_factor(scal)
         lam, U = np.linalg.eigh(Li @ H @ np.conj(np.swapaxes(Li, 1, 2)))
         k = int(np.argmax(lam[:, -1]))
         beta = float(np.sqrt(max(lam[k, -1], 0.0)))
