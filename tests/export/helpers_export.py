@@ -1,0 +1,144 @@
+"""Shared helpers of the export-c tests: gains files, compiling the generated C with a harness,
+the Python reference (the numba ``heading_pi`` of the firmware model), bit-level emulations and
+the rounding-error bounds stated in the generated headers (robust_pi.export.c_float / c_fixed)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robust_pi.model.engine import layout as L
+from robust_pi.model.firmware import heading_pi
+
+CFLAGS = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-O2", "-ffp-contract=off"]
+U32 = 2.0 ** -24     # float unit roundoff
+U64 = 2.0 ** -53     # double unit roundoff
+HALF_LSB = 2.0 ** -17
+
+GAINS = {"schema": "robust-pi/gains@1", "kind": "fixed", "kp": 28.57, "ki": 204.1, "control_period": 0.005,
+         "form": "incremental", "units": {"kp": "1/s", "ki": "1/s^2"}, "mu_peak": 0.93, "margin": 1.0752,
+         "certificate": "certificate.json",
+         "provenance": {"scenario": "mecanum-heading-v1", "scenario_sha256": "ab" * 32, "formulation": "robust-pi-v1",
+                        "formulation_sha256": "cd" * 32, "tool_version": "0.1.0", "seed": 0}}
+
+FLOAT_HARNESS = r"""#include <stdio.h>
+#include "robust_pi_heading.h"
+int main(void)
+{
+    robust_pi_heading_state state;
+    float yaw, setpoint;
+    robust_pi_heading_init(&state);
+    while (scanf("%a %a", &yaw, &setpoint) == 2) {
+        printf("%a\n", (double)robust_pi_heading_update(&state, yaw, setpoint));
+    }
+    return 0;
+}
+"""
+
+FIXED_HARNESS = r"""#include <stdio.h>
+#include "robust_pi_heading.h"
+int main(void)
+{
+    robust_pi_heading_state state;
+    long yaw, setpoint;
+    robust_pi_heading_init(&state);
+    while (scanf("%ld %ld", &yaw, &setpoint) == 2) {
+        printf("%ld\n", (long)robust_pi_heading_update(&state, (int32_t)yaw, (int32_t)setpoint));
+    }
+    return 0;
+}
+"""
+
+
+def write_gains(directory: Path, changes: dict | None = None, name: str = "gains.json", text: str | None = None) -> Path:
+    path = directory / name
+    path.write_text(text if text is not None else json.dumps({**GAINS, **(changes or {})}))
+    return path
+
+
+def compiler() -> str:
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        pytest.skip("no C compiler (cc/gcc) on PATH: the generated C cannot be compiled here")
+    return cc
+
+
+def build_harness(directory: Path, harness: str) -> Path:
+    """Compile the generated robust_pi_heading.c in ``directory`` with ``harness``; returns the binary."""
+    (directory / "harness.c").write_text(harness)
+    binary = directory / "harness"
+    subprocess.run([compiler(), *CFLAGS, "-I", str(directory), str(directory / "harness.c"),
+                    str(directory / "robust_pi_heading.c"), "-o", str(binary)], check=True, capture_output=True,
+                   text=True, timeout=60)
+    return binary
+
+
+def run_harness(binary: Path, lines: list[str]) -> list[str]:
+    done = subprocess.run([str(binary)], input="\n".join(lines) + "\n", capture_output=True, text=True, check=True,
+                          timeout=30)
+    return done.stdout.split()
+
+
+def heading_sequence(seed: int, n: int = 2000, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Seeded (yaw, setpoint), rad: set heading jumps every 200 steps, yaw = set heading + ``scale`` x an AR(1)
+    error with rare large jumps, so the PI both saturates and runs linear (scale ~ 28.57 / Kp)."""
+    rng = np.random.default_rng(seed)
+    setpoint = np.repeat(rng.uniform(-1.0, 1.0, n // 200 + 1), 200)[:n]
+    r = np.zeros(n)
+    for k in range(1, n):
+        r[k] = 0.97 * r[k - 1] + rng.normal(0.0, 0.01) + (rng.normal(0.0, 0.4) if rng.random() < 0.01 else 0.0)
+    return setpoint + scale * r, setpoint
+
+
+def reference(yaw, setpoint, *, kp, ki, tc, limit):
+    """The firmware model's heading PI (numba ``heading_pi``) from zero state: (corrections, clipped)."""
+    fw = np.zeros(L.NFW)
+    par = np.zeros(L.NPAR)
+    par[L.HKP], par[L.HKI], par[L.TC], par[L.HCLAMP] = kp, ki, tc, limit
+    out, clipped = np.empty(len(yaw)), np.zeros(len(yaw), dtype=bool)
+    for k in range(len(yaw)):
+        out[k], clipped[k] = heading_pi(fw, float(yaw[k]), float(setpoint[k]), par)
+    return out, clipped
+
+
+def emulate_float(yaw, setpoint, *, kp32, kit32, limit32):
+    """numpy float32 transcription of the generated float C (same operation order, no FMA)."""
+    f = np.float32
+    value, e_prev, out = f(0.0), f(0.0), []
+    for y, s in zip(yaw, setpoint):
+        e = f(y) - f(s)
+        v = value + f(kp32) * (e - e_prev) + f(kit32) * e
+        v = min(max(v, f(-limit32)), f(limit32))
+        value, e_prev = f(v), e
+        out.append(-float(v))
+    return np.array(out)
+
+
+def emulate_fixed(yaw_q, setpoint_q, *, kp_q, kit_q, limit_q):
+    """Python-integer transcription of the generated Q16.16 C."""
+    def rnd(x):
+        return (x + (1 << 15)) >> 16 if x >= 0 else -((-x + (1 << 15)) >> 16)
+    e_max = 2 ** 30 - 1
+    value, e_prev, out = 0, 0, []
+    for y, s in zip(yaw_q, setpoint_q):
+        e = max(-e_max, min(e_max, int(y) - int(s)))
+        v = max(-limit_q, min(limit_q, value + rnd(kp_q * (e - e_prev) + kit_q * e)))
+        value, e_prev = v, e
+        out.append(-v)
+    return out
+
+
+def accumulated_bound(yaw, setpoint, ref, local):
+    """B_k = B_{k-1} + local(e_k, e_{k-1}, |value_{k-1}| + B_{k-1}): the clamp is 1-Lipschitz, errors add."""
+    e = np.asarray(yaw, float) - np.asarray(setpoint, float)
+    bounds, b, e_prev, v_prev = [], 0.0, 0.0, 0.0
+    for k in range(len(e)):
+        b += local(abs(e[k]), abs(e_prev), abs(e[k] - e_prev), abs(v_prev) + b)
+        bounds.append(b)
+        e_prev, v_prev = e[k], -ref[k]
+    return np.array(bounds)
