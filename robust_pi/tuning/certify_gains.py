@@ -40,9 +40,20 @@ def certify_gains(problem: TuneProblem, kp: float, ki: float, *, mu_grid: float,
     for beta in levels:
         try:
             cert = certify_cover(A, B, C, D, blocks, beta, dt=problem.gp.period, kind="robust-performance",
-                                 names=names, source=source, eps=problem.formulation.solver.certificate_eps)
+                                 names=names, ranges=block_ranges(problem.loop, len(blocks)), source=source,
+                                 eps=problem.formulation.solver.certificate_eps)
             tried.append((float(beta), "certified"))
             return CertifyOutcome(certificate=cert, beta=float(beta), tried=tuple(tried))
         except (NegativeVerdict, NumericalFailure) as exc:
             tried.append((float(beta), str(exc)))
     return CertifyOutcome(certificate=None, beta=None, tried=tuple(tried))
+
+
+def block_ranges(loop, count: int) -> list | None:
+    """[lo, hi] of each real block's physical parameter (k; the discrete pole a = e^{-Tc/tau}), None for
+    complex blocks: the certificate's descriptive ``claim.uncertainty.ranges`` (loop.description)."""
+    if loop.description is None:
+        return None
+    params = {p["name"]: p["range"] for p in loop.description["parameters"]}
+    out = [params.get(name) for name in loop.names] + [None] * (count - len(loop.names))
+    return [None if r is None else [float(r[0]), float(r[1])] for r in out]

@@ -33,6 +33,7 @@ class UncertainLoop:
     nominal: control.StateSpace
     period: float
     cover: object = None    # the discrete weight's CoverProof (robust_pi.uncertain.cover), None if not given
+    description: dict | None = None   # robust_pi.uncertain.summary.discrete_summary of the plant (plain data)
 
     @property
     def blocks(self) -> BlockStructure:
@@ -67,7 +68,17 @@ def adapt_uncertain_plant(plant, period: float, **options) -> UncertainLoop:
     corners = tuple(close_upper(lft, _corner_delta(structure, signs)) for signs in _corner_signs(structure))
     nominal = close_upper(lft, np.zeros(structure.delta_shape))
     return UncertainLoop(lft=lft, blk=tuple(tuple(b) for b in blk), names=tuple(names),
-                         corners=corners, nominal=nominal, period=period, cover=getattr(disc, "cover", None))
+                         corners=corners, nominal=nominal, period=period, cover=getattr(disc, "cover", None),
+                         description=_description(disc))
+
+
+def _description(disc) -> dict | None:
+    """Plain-data description of a robust_pi.uncertain discrete plant (None for other LFT sources)."""
+    if not hasattr(disc, "pole"):
+        return None
+    from robust_pi.uncertain.summary import discrete_summary
+
+    return discrete_summary(disc)
 
 
 def _lft_parts(disc):

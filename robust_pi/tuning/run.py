@@ -47,7 +47,8 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     reuse = d.musyn is not None and d.musyn.starts[0] == problem.baseline   # first D step was at the baseline
     mu_base = grid_mu(problem, *problem.baseline, after=d.musyn.first if reuse else None)
     source = {"scenario": scenario.name, "scenario_sha256": scenario_sha256,
-              "formulation": formulation.name, "formulation_sha256": sha256_file(formulation_path)}
+              "formulation": formulation.name, "formulation_sha256": sha256_file(formulation_path),
+              "performance_level": problem.level, "uncertain_plant": problem.loop.description}
     say("certifying every frequency (GKYP cover, exact check) ...")
     outcome = certify_gains(problem, d.kp, d.ki, mu_grid=mu_grid, source=source)
     goal = formulation.objective.goal

@@ -43,7 +43,9 @@ def continuous_summary(plant) -> dict:
 def discrete_summary(plant) -> dict:
     """The discrete-time uncertain heading plant as plain data."""
     weight = plant.weight
-    return {"model": "exact ZOH of k/(s (tau s + 1)) z^-n (1 + W_d Delta_c)", "time": "discrete",
+    return {"model": "k Tc z^-n/(z - 1) (R_a(z) + W_d(z) Delta_c), R_a = ((1 - c) z + (c - a))/(z - a): the exact ZOH "
+                     "of k/(s (tau s + 1)) z^-n plus a rate-additive unmodelled-dynamics block (robust_pi.uncertain.discrete)",
+            "time": "discrete",
             "period": plant.Tc, "delay_samples": plant.delay_samples,
             "residual_delay": list(plant.residual_delay),
             "parameters": [_parameter(plant.k), _parameter(plant.pole)], "c_coeffs": list(plant.c_coeffs),
