@@ -28,7 +28,11 @@ class StabilityTest:
         return cls(plants=mats, period=period)
 
     def spectral_radius(self, kp: float, ki: float) -> float:
-        """max over the plants of the closed-loop spectral radius."""
+        """max over the plants of the closed-loop spectral radius (one stacked eigenvalue call when
+        the plants have the same order)."""
+        if len({A.shape[0] for A, _, _, _ in self.plants}) == 1:
+            return float(np.max(np.abs(np.linalg.eigvals(np.stack([_closed(A, B, C, D, kp, ki, self.period)
+                                                                   for A, B, C, D in self.plants])))))
         return max(_radius(A, B, C, D, kp, ki, self.period) for A, B, C, D in self.plants)
 
     def __call__(self, kp: float, ki: float) -> bool:
@@ -36,11 +40,16 @@ class StabilityTest:
 
 
 def _radius(A, B, C, D, kp, ki, T) -> float:
+    return float(np.max(np.abs(np.linalg.eigvals(_closed(A, B, C, D, kp, ki, T)))))
+
+
+def _closed(A, B, C, D, kp, ki, T) -> np.ndarray:
+    """The closed-loop state matrix (plant states, then the PI state)."""
     dk, ck = -(kp + ki * T), -ki * T            # u = ck x_c + dk y
     r = 1.0 / (1.0 - D * dk)                    # y = r (C x + D ck x_c)
     top = np.hstack([A + B @ (dk * r * C), B * (ck + dk * r * D * ck)])
     bottom = np.hstack([r * C, [[1.0 + r * D * ck]]])
-    return float(np.max(np.abs(np.linalg.eigvals(np.vstack([top, bottom])))))
+    return np.vstack([top, bottom])
 
 
 def closed_loop_matrix_reference(system: control.StateSpace, kp: float, ki: float, T: float) -> float:
