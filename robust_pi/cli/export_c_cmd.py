@@ -50,12 +50,12 @@ def export_c(
     except OSError as exc:
         raise BadInputError(f"cannot write the outputs ({exc.strerror}: {exc.filename})", source=str(out),
                             key="--out") from None
-    result = {"schema": RESULT_SCHEMA, "variant": generated.variant, "files": sorted(generated.files),
+    result = {"schema": RESULT_SCHEMA, "variant": generated.variant.value, "files": sorted(generated.files),
               "kp": spec.kp, "ki": spec.ki, "control_period": spec.control_period,
               "heading_limit": spec.heading_limit, "gains_sha256": spec.gains_sha256,
               "scenario": spec.scenario_name, "scenario_sha256": spec.scenario_sha256}
     if json_output:
         typer.echo(dumps_json(result), nl=False)
     elif not quiet:
-        typer.echo(f"wrote {', '.join(str(p) for p in written)} ({generated.variant}; Kp = {spec.kp:.6g} 1/s, "
+        typer.echo(f"wrote {', '.join(str(p) for p in written)} ({generated.variant.value}; Kp = {spec.kp:.6g} 1/s, "
                    f"Ki = {spec.ki:.6g} 1/s^2, Tc = {spec.control_period:g} s, clamp {spec.heading_limit:g} rad/s)")

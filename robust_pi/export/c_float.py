@@ -26,8 +26,9 @@ UNIT_ROUNDOFF = 2.0 ** -24
 
 
 def float32(x: float) -> float:
-    """x rounded to the nearest single-precision float (returned as a Python float)."""
-    return float(np.float32(x))
+    """x rounded to the nearest single-precision float (returned as a Python float; inf beyond its range)."""
+    with np.errstate(over="ignore"):
+        return float(np.float32(x))
 
 
 def c_float_literal(x: float) -> str:

@@ -41,6 +41,7 @@ class ExportSpec:
     margin: float | None      #: the certificate claim's margin (1/beta), if certified
     mu_peak: float | None
     tuned_on: str | None      #: provenance.scenario of the gains document, if given
+    tuned_on_sha256: str | None = None   #: provenance.scenario_sha256 of the gains document, if given
     tool_version: str = TOOL_VERSION
 
     @property
@@ -74,5 +75,10 @@ def read_export_spec(gains_path: str | Path, scenario_path: str | Path | None = 
         certificate=document.get("certificate"),
         margin=float(document["margin"]) if "margin" in document else None,
         mu_peak=float(document["mu_peak"]) if "mu_peak" in document else None,
-        tuned_on=provenance.get("scenario") if isinstance(provenance.get("scenario"), str) else None,
+        tuned_on=_text(provenance, "scenario"), tuned_on_sha256=_text(provenance, "scenario_sha256"),
     )
+
+
+def _text(mapping: dict, key: str) -> str | None:
+    value = mapping.get(key)
+    return value if isinstance(value, str) else None

@@ -92,7 +92,7 @@ def test_export_c_objects_need_no_library(tmp_path):
         where.mkdir()
         _, out = _export(where, {}, *fixed)
         obj = out / "o.o"
-        subprocess.run([cc, *["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-Wconversion", "-O2"],
+        subprocess.run([cc, *["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-Wconversion", "-Wdouble-promotion", "-Wshadow", "-Wstrict-prototypes", "-Wmissing-prototypes", "-O2"],
                         "-ffreestanding", *extra, "-c", str(out / "robust_pi_heading.c"), "-o", str(obj)],
                        check=True, capture_output=True, text=True, timeout=60)
         undefined = subprocess.run(["nm", "-u", str(obj)], check=True, capture_output=True, text=True).stdout

@@ -47,6 +47,7 @@ def test_export_provenance_names_hashes_certificate_and_version(tmp_path):
         assert f"{scenario.name} sha256 {scenario.sha256}" in text
         assert "certificate.json, margin 1.0752" in text and f"robust-pi {__version__}" in text
         assert str(tmp_path) not in text          # no directories: bytes independent of where it ran
+        assert "NOTE: the gains name scenario sha256 " + "ab" * 32 in text    # GAINS carries a foreign hash
 
 
 def test_export_json_result_and_variants_differ(tmp_path, capsys):
@@ -146,3 +147,42 @@ def test_export_uses_the_named_scenario_period_and_clamp(tmp_path, capsys):
                              'heading_limit = { value = 40000.0, unit = "rad/s" }')
     assert run(["export-c", str(gains), "--out", str(tmp_path / "q"), "--scenario", str(wide), "--fixed-point"]) == 2
     assert f"{wide}: firmware.heading_limit:" in capsys.readouterr().err and not (tmp_path / "q").exists()
+
+
+def test_export_reads_the_document_tune_writes(tmp_path):
+    """The gains@1 writer of robust_pi.export.gains (what `tune` writes) is accepted as is."""
+    from robust_pi.export.gains import gains_document
+    from robust_pi.io.atomic import dumps_json
+    from robust_pi.tuning.formulation import default_formulation_path
+
+    doc = gains_document(kp=7.25, ki=11.5, period=0.005, mu_peak=0.81, certified_beta=0.8,
+                         scenario_name="mecanum-heading-v1", scenario_path=str(default_scenario_path()),
+                         formulation_name="robust-pi-v1", formulation_path=str(default_formulation_path()), seed=3,
+                         certificate="certificate.json")
+    gains = write_gains(tmp_path, text=dumps_json(doc))
+    assert run(["export-c", str(gains), "--out", str(tmp_path / "fw"), "--quiet", "--fixed-point"]) == 0
+    header = (tmp_path / "fw" / HEADER_NAME).read_text()
+    assert "certificate.json, margin 1.25 (claim.margin, 1/beta)" in header and "NOTE" not in header
+    assert f"INT32_C({math.floor(7.25 * 65536 + 0.5)})" in header and "mu peak:     0.81" in header
+
+
+def test_export_float_refuses_a_gain_beyond_float_range(tmp_path, capsys):
+    gains = write_gains(tmp_path, {"kp": 1e39})
+    assert run(["export-c", str(gains), "--out", str(tmp_path / "fw")]) == 2
+    assert f"{gains}: kp:" in capsys.readouterr().err and not (tmp_path / "fw").exists()
+    with pytest.raises(BadInputError, match="does not fit a single-precision float"):
+        generate_c(read_export_spec(gains))
+
+
+def test_export_unwritable_out_is_bad_input(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    assert run(["export-c", str(write_gains(tmp_path)), "--out", str(blocker)]) == 2
+    assert f"{blocker}: --out:" in capsys.readouterr().err and blocker.read_text() == "not a directory"
+
+
+def test_export_fixed_point_quantise_messages():
+    with pytest.raises(BadInputError, match="does not fit Q16.16"):
+        quantise(32768.0, source="g.json", key="kp")
+    with pytest.raises(BadInputError, match="rounds to 0 in Q16.16"):
+        quantise(2.0 ** -18, source="g.json", key="ki")
