@@ -153,11 +153,10 @@ def test_export_reads_the_document_tune_writes(tmp_path):
     """The gains@1 writer of robust_pi.export.gains (what `tune` writes) is accepted as is."""
     from robust_pi.export.gains import gains_document
     from robust_pi.io.atomic import dumps_json
-    from robust_pi.tuning.formulation import default_formulation_path
 
     doc = gains_document(kp=7.25, ki=11.5, period=0.005, mu_peak=0.81, certified_beta=0.8,
                          scenario_name="mecanum-heading-v1", scenario_path=str(default_scenario_path()),
-                         formulation_name="robust-pi-v1", formulation_path=str(default_formulation_path()), seed=3,
+                         formulation_name="robust-pi-v1", formulation_path=str(default_scenario_path()), seed=3,  # only hashed
                          certificate="certificate.json")
     gains = write_gains(tmp_path, text=dumps_json(doc))
     assert run(["export-c", str(gains), "--out", str(tmp_path / "fw"), "--quiet", "--fixed-point"]) == 0
