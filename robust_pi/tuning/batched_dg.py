@@ -53,10 +53,10 @@ class BatchedDG:
         ones = [p for p in self.parts if p[0] == 1]
         self.multi = [i for i, p in enumerate(self.parts) if p[0] > 1]
         self.one_off = np.array([p[4] for p in ones], dtype=int)
-        self.one_rows = np.concatenate([np.arange(p[2].start, p[2].stop) for p in ones]).astype(int)
-        self.one_cols = np.concatenate([np.arange(p[3].start, p[3].stop) for p in ones]).astype(int)
-        self.row_map = np.concatenate([np.full(p[2].stop - p[2].start, i) for i, p in enumerate(ones)]).astype(int)
-        self.col_map = np.concatenate([np.full(p[3].stop - p[3].start, i) for i, p in enumerate(ones)]).astype(int)
+        self.one_rows = _indices([np.arange(p[2].start, p[2].stop) for p in ones])
+        self.one_cols = _indices([np.arange(p[3].start, p[3].stop) for p in ones])
+        self.row_map = _indices([np.full(p[2].stop - p[2].start, i) for i, p in enumerate(ones)])
+        self.col_map = _indices([np.full(p[3].stop - p[3].start, i) for i, p in enumerate(ones)])
         self.row_sum = np.eye(len(ones))[self.row_map]              # (rows, blocks) indicator
         self.col_sum = np.eye(len(ones))[self.col_map]
         real_ones = [p for p in ones if p[1]]
@@ -145,6 +145,10 @@ class BatchedDG:
                 grad[:, g_off:g_off + k * k] = _hermitian_gradient(1j * (P - np.conj(np.swapaxes(P, 1, 2))), k)
         value[bad] = np.inf
         return value, grad
+
+
+def _indices(parts: list[np.ndarray]) -> np.ndarray:
+    return np.concatenate(parts).astype(int) if parts else np.zeros(0, dtype=int)
 
 
 @functools.lru_cache(maxsize=None)

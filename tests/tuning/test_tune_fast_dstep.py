@@ -82,3 +82,38 @@ def test_fast_step_matches_the_lmi_optimum_of_the_mu_engine(which):
         assert fast[k] >= ref.lower * (1 - 1e-9)
         assert fast[k] >= ref.upper * (1 - 1e-4)
         assert fast[k] <= ref.upper * (1 + 1e-3)
+
+
+@pytest.mark.parametrize("blk", [[[-2, 0]], [[2, 0], [1, 1]], [[-1, 0], [-1, 0], [1, 0]], [[1, 2], [-3, 0]]])
+def test_other_structures_give_valid_bounds_no_worse_than_osborne(blk):
+    """Only repeated blocks, no real blocks, only scalars, non-square full blocks: the step runs and
+    its verified bound is ≤ Osborne's and ≥ a sampled lower bound: |λ| for an eigenvalue λ of MΔ,
+    Δ structured with σ̄(Δ_i) = 1, is a lower bound of μ when Δ/λ is in the structure — always for
+    complex structures; with real blocks M and Δ are taken real and only real λ count."""
+    structure = BlockStructure.from_blk(blk)
+    rng = np.random.default_rng(5)
+    n, m = structure.matrix_shape
+    real = structure.has_real
+    Ms = rng.standard_normal((3, n, m)) + (0 if real else 1j * rng.standard_normal((3, n, m)))
+    fast = fast_dg_step(Ms.astype(complex), structure)
+    assert np.all(fast.upper <= _osborne_scalings(Ms.astype(complex), structure).upper * (1 + 1e-12))
+    for M, upper in zip(Ms, fast.upper):
+        lower = 0.0
+        for _ in range(300):
+            delta = _real_structured(structure, rng) if real else structure.random_delta(rng)
+            lam = np.linalg.eigvals(M @ delta)
+            lam = lam[np.abs(lam.imag) <= 1e-12 * np.abs(lam)] if real else lam
+            lower = max(lower, float(np.max(np.abs(lam), initial=0.0)))
+        assert 0 < lower <= upper * (1 + 1e-9)
+
+
+def _real_structured(structure, rng):
+    """A real Δ in the structure with σ̄(Δ_i) = 1 per block (real scalars ±1, real unit-norm full blocks)."""
+    values = []
+    for block in structure.blocks:
+        if block.kind == "full":
+            z = rng.standard_normal((block.rows, block.cols))
+            values.append(z / np.linalg.norm(z, 2))
+        else:
+            values.append(rng.choice([-1.0, 1.0]))
+    return structure.assemble_delta(values).real
