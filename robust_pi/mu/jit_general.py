@@ -10,6 +10,9 @@ S = F^{-*} A F^{-1}; its eigenvectors u_k give the D_R-orthonormal x_k = F^{-1} 
 ``lay`` = (real, k, row_start, row_stop, col_start, col_stop, d_offset, g_offset, nb): per block
 whether it is real, the size of its D block (1 for 1x1 and full blocks), its rows and columns of
 M, and where its D and G parameters start in x (g_offset = -1 without G).
+
+Maintenance: as for jit_kernels.py, numba's cache is keyed by each function's own file; after
+editing this file clear robust_pi/mu/__pycache__/jit_bfgs*.nbi/.nbc (its callers) as well.
 """
 
 from __future__ import annotations
