@@ -160,9 +160,11 @@ def _d_steps(fd: FrequencyData, structure, lmi, runs: list[_Run], it: int, optio
 
 
 def _starts(given, kp_range, ki_range, stable, options: MusynOptions) -> list[tuple[float, float]]:
-    """Stabilising given starts inside the box, then ``restarts`` seeded stabilising draws."""
-    inside = [(float(kp), float(ki)) for kp, ki in given
-              if kp_range[0] <= kp <= kp_range[1] and ki_range[0] <= ki <= ki_range[1] and stable(kp, ki)]
+    """Stabilising given starts inside the box (repeats dropped: each is a whole D-K run), then
+    ``restarts`` seeded stabilising draws."""
+    inside = list(dict.fromkeys((float(kp), float(ki)) for kp, ki in given
+                                if kp_range[0] <= kp <= kp_range[1] and ki_range[0] <= ki <= ki_range[1]
+                                and stable(kp, ki)))
     rng = np.random.default_rng(options.seed)
     draws: list[tuple[float, float]] = []
     for _ in range(200 * max(options.restarts, 1)):

@@ -94,3 +94,9 @@ def test_lmi_d_step_option_still_runs_and_is_no_tighter_than_the_fast_step():
     assert STABLE(r.kp, r.ki) and len(r.history) == 2
     fast = fast_dg_step(closed_loop_response(FD, r.kp, r.ki), STRUCTURE).upper
     assert np.max(fast) <= r.mu_grid * (1 + 1e-3)
+
+
+def test_repeated_starts_are_one_run():
+    r = musyn_on_grid(FD, STRUCTURE, starts=[BASELINE, BASELINE, (190.0, 1900.0)], stable=STABLE,
+                      options=MusynOptions(restarts=0, dk_iterations=2), **BOX)
+    assert r.starts == (BASELINE,) and len(r.runs) == 1          # the unstable start is dropped too
