@@ -15,6 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Optional
 
+import numpy as np
 import typer
 
 from robust_pi.errors import BadInputError
@@ -51,11 +52,14 @@ def compare(
     scenario_path = scenario if scenario is not None else default_scenario_path()
     loaded = load_scenario(scenario_path)
     names = (loaded.manoeuvre(manoeuvre).name,) if manoeuvre else loaded.manoeuvre_names
-    specs, unavailable = _controllers(loaded, scenario_path, gains, controller, say)
+    problem = _problem(loaded, scenario_path, say)
+    specs, unavailable = _controllers(loaded, scenario_path, gains, controller, say, problem)
     with job_executor(workers=workers, scheduler=scheduler) as executor:
         result = run_comparison(loaded, specs, unavailable, manoeuvres=names, runs=runs, seed=seed,
                                 executor=executor, progress=lambda text: say(f"simulated {text}"))
     document = comparison_metrics(result)
+    for spec in specs:
+        document["controllers"][spec.name]["margins"] = _margins(problem.loop, spec)
     _write(out, result, document)
     if json_output:
         typer.echo(dumps_json(document), nl=False)
@@ -65,7 +69,35 @@ def compare(
         raise typer.Exit(1)
 
 
-def _controllers(loaded, scenario_path: Path, gains, controller, say):
+def _problem(loaded, scenario_path: Path, say):
+    """The tuning problem of ``robust-pi tune``'s defaults (identified plant from the disk cache when valid)."""
+    from robust_pi.export.gains import sha256_file
+    from robust_pi.tuning.formulation import default_formulation_path, load_formulation
+    from robust_pi.tuning.pipeline import build_problem
+
+    say("identified uncertain plant (for the margins; disk cache when valid) ...")
+    form = load_formulation(default_formulation_path())
+    return build_problem(loaded, form, seed=form.solver.seed, scenario_sha256=sha256_file(scenario_path))
+
+
+def _margins(loop, spec) -> dict:
+    """Classical margins on the corners of the identified (k, tau) box (robust_pi.tuning.margins)."""
+    from robust_pi.tuning.margins import controller_margins, corner_margins
+    from robust_pi.validation.compare import ControllerKind
+
+    if spec.kind is ControllerKind.PI:
+        m = corner_margins(loop, spec.kp, spec.ki)
+    else:
+        st = spec.stage
+        m = controller_margins(loop, (np.array(st.a, dtype=float).reshape(len(st.b), len(st.b)),
+                                      np.array(st.b, dtype=float).reshape(-1, 1),
+                                      np.array(st.c, dtype=float).reshape(1, -1), np.array([[st.d]])))
+    return {"corners_stable": m.stable, "peak_sensitivity": m.peak_sensitivity if m.stable else None,
+            "phase_margin_deg": m.phase_margin_deg if m.stable and np.isfinite(m.phase_margin_deg) else None,
+            "worst_corner": m.worst_corner}
+
+
+def _controllers(loaded, scenario_path: Path, gains, controller, say, problem):
     from robust_pi.validation.compare import pi_controller_spec, state_space_spec
     from robust_pi.validation.gains_reader import read_gains
 
@@ -84,24 +116,20 @@ def _controllers(loaded, scenario_path: Path, gains, controller, say):
         fixed = read_gains(gains, control_period=period)
         specs.append(pi_controller_spec("robust", fixed.kp, fixed.ki, f"gains file {gains}"))
     else:
-        specs.append(_designed(loaded, scenario_path, say))
+        specs.append(_designed(problem, say))
     return tuple(specs) + ((dk,) if dk is not None else ()), unavailable
 
 
-def _designed(loaded, scenario_path: Path, say):
-    """The robust PI of ``robust-pi tune``'s default D-K design (no certificate)."""
-    from robust_pi.export.gains import sha256_file
-    from robust_pi.tuning.formulation import default_formulation_path, load_formulation
-    from robust_pi.tuning.pipeline import build_problem, design
+def _designed(problem, say):
+    """The robust PI of ``robust-pi tune``'s default design (no certificate)."""
+    from robust_pi.tuning.pipeline import design_problem
     from robust_pi.validation.compare import pi_controller_spec
 
     say("no --gains: designing the robust PI as robust-pi tune does (identified plant + structured mu-synthesis) ...")
-    form = load_formulation(default_formulation_path())
-    seed = form.solver.seed
-    problem = build_problem(loaded, form, seed=seed, scenario_sha256=sha256_file(scenario_path))
-    d = design(problem, seed=seed)
+    form = problem.formulation
+    _, d, _ = design_problem(problem, seed=form.solver.seed)
     return pi_controller_spec("robust", d.kp, d.ki,
-                              f"D-K design as robust-pi tune ({form.name}, seed {seed}), not certified here")
+                              f"D-K design as robust-pi tune ({form.name}, seed {form.solver.seed}), not certified here")
 
 
 def _write(out: Path, result, document: dict) -> None:

@@ -25,16 +25,27 @@ class CornerMargins:
 
 
 def corner_margins(loop, kp: float, ki: float, points: int = 4000) -> CornerMargins:
+    """Margins of the firmware PI C(z) = Kp + Ki T/(1 − z⁻¹) (module docstring)."""
+    T = loop.period
+    K = (np.array([[1.0]]), np.array([[1.0]]), np.array([[ki * T]]), np.array([[kp + ki * T]]))  # e -> value
+    return controller_margins(loop, K, points=points)
+
+
+def controller_margins(loop, K: tuple, points: int = 4000) -> CornerMargins:
+    """Margins of a discrete controller K(z) = Ck (zI − Ak)⁻¹ Bk + Dk from the heading error e to the
+    firmware's ``value`` (correction u = −value, COMMON.md; the PI and robust_pi.export.controller)."""
+    Ak, Bk, Ck, Dk = (np.atleast_2d(np.asarray(x, dtype=float)) for x in K)
     T = loop.period
     omega = np.geomspace(1e-2, np.pi / T, points)
     z = np.exp(1j * omega * T)
-    C = kp + ki * T / (1.0 - 1.0 / z)
+    eye = np.eye(Ak.shape[0])
+    C = np.array([(Ck @ np.linalg.solve(zk * eye - Ak, Bk) + Dk)[0, 0] for zk in z]) if Ak.size else np.full(z.shape, Dk[0, 0])
     peaks, margins, stable = [], [], True
     for G in loop.corners:
         L = np.asarray(G(z)).reshape(-1) * C
         peaks.append(float(np.max(1.0 / np.abs(1.0 + L))))
         margins.append(_phase_margin(L))
-        stable &= _closed_loop_stable(G, kp, ki, T)
+        stable &= _closed_loop_stable(G, (Ak, Bk, -Ck, -Dk))
     worst = int(np.argmax(peaks))
     finite = [m for m in margins if np.isfinite(m)]
     return CornerMargins(peak_sensitivity=max(peaks), phase_margin_deg=min(finite) if finite else float("nan"),
@@ -50,13 +61,10 @@ def _phase_margin(L: np.ndarray) -> float:
     return float(180.0 + np.degrees(np.angle(L[i] if abs(abs(L[i]) - 1) < abs(abs(L[i + 1]) - 1) else L[i + 1])))
 
 
-def _closed_loop_stable(G, kp: float, ki: float, T: float) -> bool:
-    """Spectral radius < 1 of the loop y = G u, u = K y with K = genplant.pi_controller (minus sign inside)."""
-    from robust_pi.tuning.genplant import pi_controller
-
-    K = pi_controller(kp, ki, T)
+def _closed_loop_stable(G, K: tuple) -> bool:
+    """Spectral radius < 1 of the loop y = G u, u = K y (K = (Ak, Bk, Ck, Dk), the minus sign included)."""
     A, B, C, D = (np.asarray(x, dtype=float) for x in (G.A, G.B, G.C, G.D))
-    Ak, Bk, Ck, Dk = (np.asarray(x, dtype=float) for x in (K.A, K.B, K.C, K.D))
+    Ak, Bk, Ck, Dk = K
     X = np.linalg.inv(np.eye(Dk.shape[0]) - Dk @ D)          # u = X (Ck xk + Dk C x)
     Au = X @ np.hstack([Dk @ C, Ck])                          # u as a function of [x; xk]
     Ay = np.hstack([C, np.zeros((C.shape[0], Ak.shape[0]))]) + D @ Au

@@ -42,6 +42,24 @@ def _cell(value) -> str:
     return str(value) if isinstance(value, int) else f"{value:.4g}"
 
 
+def _margin_lines(document: dict, names) -> list[str]:
+    """Linear margins on the identified box corners (``margins`` in metrics.json), when present."""
+    rows = [(n, document["controllers"][n].get("margins")) for n in names]
+    if not any(m is not None for _, m in rows):
+        return []
+    out = ["", "## Linear margins on the identified plant", "",
+           "The 4 corners of the identified (k, τ) box (exact ZOH, nominal delay, no unmodelled dynamics), as "
+           "`robust-pi tune` identifies them; a peak |S| of 2 or a phase margin under 30° is a poorly damped loop, "
+           "which peak-heading and IAE figures can hide when clamps bound an oscillation.", "",
+           "| controller | all corners stable | worst peak \\|S\\| | worst phase margin [deg] |", "|---|---|---:|---:|"]
+    for name, m in rows:
+        if m is None:
+            continue
+        out.append(f"| {name} | {'yes' if m['corners_stable'] else 'NO'} | {_cell(m['peak_sensitivity'])} | "
+                   f"{_cell(m['phase_margin_deg'])} |")
+    return out
+
+
 def report_markdown(c: Comparison, document: dict) -> str:
     lines = [f"# Controller comparison on {c.scenario}", "",
              f"Nonlinear slip plant, seed {c.seed}, "
@@ -51,6 +69,7 @@ def report_markdown(c: Comparison, document: dict) -> str:
     lines += [_controller_line(s) for s in c.controllers]
     lines += [f"- **{name}**: not run: {reason}" for name, reason in c.unavailable.items()]
     names = [s.name for s in c.controllers]
+    lines += _margin_lines(document, names)
     columns = (*FIELDS, "unstable_runs")
     for manoeuvre in next(iter(document["controllers"].values()))["manoeuvres"]:
         lines += ["", f"## {manoeuvre}", "", "| controller | " + " | ".join(UNITS[k] for k in columns) + " |",

@@ -47,8 +47,15 @@ def test_compare_writes_every_controller_and_says_which_are_not_run(tmp_path):
         assert ss[key] == pytest.approx(robust[key], rel=1e-6, abs=1e-9)
     # a weak PI (6, 4) holds the launch less tightly than the SIMC baseline: the comparison tells them apart
     assert robust["peak_heading_deg"] > doc["controllers"]["traditional"]["manoeuvres"][LAUNCH]["peak_heading_deg"]
+    # linear margins on the identified box: the PI and its state-space form are one controller
+    mr, ms = (doc["controllers"][c]["margins"] for c in ("robust", "full-order-dk"))
+    assert mr["corners_stable"] and ms["corners_stable"]
+    assert ms["peak_sensitivity"] == pytest.approx(mr["peak_sensitivity"], rel=1e-9)
+    assert ms["phase_margin_deg"] == pytest.approx(mr["phase_margin_deg"], rel=1e-9)
+    assert doc["controllers"]["traditional"]["margins"]["peak_sensitivity"] > 1.0
     report = (out / "report.md").read_text()
     assert "**scheduled**: not run" in report and f"## {LAUNCH}" in report and "| full-order-dk |" in report
+    assert "## Linear margins on the identified plant" in report
     assert (out / "plots" / "heading.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
