@@ -23,7 +23,6 @@ from dataclasses import dataclass
 
 import warnings
 
-import cvxpy as cp
 import numpy as np
 
 from robust_pi.mu.blocks import Block, BlockStructure
@@ -53,6 +52,8 @@ class LevelLmi:
     """min t s.t. the Schur-form LMI at level β₀ (module docstring), built once per structure."""
 
     def __init__(self, structure: BlockStructure, *, relaxation: bool = True):
+        import cvxpy as cp            # here, not at module level: the solver-free D step needs no cvxpy
+
         self.structure = structure
         # the same structure with real blocks treated as complex (G = 0): a valid, looser bound
         # used where the mixed LMI is not solved to "optimal"
@@ -97,6 +98,8 @@ class LevelLmi:
         not report "optimal" (e.g. "optimal_inaccurate"): then the returned scalings are those of
         the complex relaxation (real blocks as complex, G = 0), or if that fails too the Osborne D
         with G = 0 — valid complex-μ bounds, never the inaccurate solution."""
+        import cvxpy as cp
+
         f_left, f_right = osborne(M, self.structure)
         self.M.value = (f_left[:, None] * np.asarray(M, dtype=complex)) / f_right[None, :]
         self.beta2.value = float(beta) ** 2

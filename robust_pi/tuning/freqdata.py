@@ -13,9 +13,12 @@ evaluates M for given gains (numpy, batched over the grid).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
+
+if TYPE_CHECKING:   # python-control only for the annotation (its import costs seconds)
+    import control
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Callable, Literal
+from typing import TYPE_CHECKING, Callable, Literal
 
 import numpy as np
 
@@ -38,9 +38,11 @@ from robust_pi.errors import NumericalFailure
 from robust_pi.tuning.dg_step import GridScalings, dg_step, level_lmi
 from robust_pi.tuning.fast_dstep import TEMPERATURES, fast_dg_step
 from robust_pi.tuning.freqdata import FrequencyData, closed_loop_response, frequency_data
-from robust_pi.tuning.genplant import GeneralisedPlant
 from robust_pi.tuning.k_gradient import LoopGradient
 from robust_pi.tuning.k_step import KStepMethod, k_step
+
+if TYPE_CHECKING:   # the generalised plant module imports python-control
+    from robust_pi.tuning.genplant import GeneralisedPlant
 
 
 class MusynStatus(str, Enum):

@@ -10,9 +10,12 @@ step checks this first.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
+
+if TYPE_CHECKING:   # python-control only in the test oracle below (its import costs seconds)
+    import control
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -54,6 +57,8 @@ def _closed(A, B, C, D, kp, ki, T) -> np.ndarray:
 
 def closed_loop_matrix_reference(system: control.StateSpace, kp: float, ki: float, T: float) -> float:
     """The same spectral radius through python-control's ``feedback`` (test oracle)."""
+    import control
+
     from robust_pi.tuning.genplant import pi_controller
 
     cl = control.feedback(system, pi_controller(kp, ki, T), sign=+1)
