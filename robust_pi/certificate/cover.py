@@ -6,14 +6,18 @@ frequency. Piecewise-constant scalings on a cover of intervals approach the freq
 bound as the cover is refined (reference/math.md, GKYP; Ferreres' split-and-verify algorithm,
 reliability.md B1). Here: start from a coarse cover (continuous: [0, w_lo], log-spaced intervals to
 w_hi, [w_hi, inf); discrete: equal intervals of theta up to Nyquist), and bisect every interval
-that cannot be certified (geometric midpoint in continuous time when lo > 0) until it is certified
-or narrower than ``min_width`` relative. Before each split the frequency-wise LMI is tried at the
+that cannot be certified (geometric midpoint in continuous time when lo > 0, and in discrete time
+in the low band below LOW_BAND x Nyquist, where the piece containing 0 shrinks by 8 per split:
+with integral action the scalings vary with log frequency there) until it is certified or
+narrower than ``min_width`` relative (``_too_narrow``). Before each split the frequency-wise LMI is tried at the
 split point (pointwise.py): if no D, G work there, the level is hopeless and the search stops with
 NegativeVerdict (the LMI is skipped when a solver-free D-G bound at that point is already below
 the level). Otherwise, at the limits, the last piece's error is raised (NegativeVerdict
 for a slack > -eps, NumericalFailure if the solver never reached status optimal there). A piece
 whose solve was not optimal is split like an uncertified one: it is never used. Each piece (and the
-pointwise test) works on M with its own power-of-two block scaling (io_scaling.py, pieces.py).
+pointwise test) works on M with its own power-of-two block scaling (io_scaling.py, pieces.py;
+a problem compiled for a nearby scaling is reused first). None of this changes what a piece
+proves: every piece is re-proven by the exact checker.
 """
 
 from __future__ import annotations
