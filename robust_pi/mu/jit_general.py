@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from robust_pi.mu.jit_kernels import LOG_CLIP
+from robust_pi.mu.jit_kernels import LOG_CLIP, smoothed_max
 
 
 @njit(cache=True)
@@ -76,15 +76,7 @@ def general_objective(x, m, lay, t):
     s = np.conj(f_inv).T.copy() @ a @ f_inv
     s = 0.5 * (s + np.conj(s).T)
     lam, u = np.linalg.eigh(s)
-    top = lam[nc - 1]
-    w = np.zeros(nc)
-    if t > 0.0:
-        w = np.exp((lam - top) / t)
-    else:
-        w[nc - 1] = 1.0
-    total = w.sum()
-    w /= total
-    value = top + (t * np.log(total) if t > 0.0 else 0.0)
+    value, w = smoothed_max(lam, t)
     vecs = f_inv @ u
     y = m @ vecs
     grad = np.zeros(x.shape[0])

@@ -82,10 +82,9 @@ def pencil_eig(x, m, row_block, col_block, g_rows, g_cols, nb):
 
 
 @njit(cache=True)
-def smoothed_objective(x, m, row_block, col_block, g_rows, g_cols, nb, t):
-    """(f_t(x), gradient) of the module docstring; t <= 0 gives lambda_max and the gradient
-    from its eigenvector alone (valid where the top eigenvalue is simple)."""
-    lam, vecs, d = pencil_eig(x, m, row_block, col_block, g_rows, g_cols, nb)
+def smoothed_max(lam, t):
+    """(f_t, softmax weights) for ascending eigenvalues lam: f_t = t log sum_k exp(lam_k / t) >= lam_max,
+    computed from the top one (no overflow); t <= 0 gives lam_max and the weight on the top eigenvalue."""
     nc = lam.shape[0]
     top = lam[nc - 1]
     w = np.zeros(nc)
@@ -95,7 +94,16 @@ def smoothed_objective(x, m, row_block, col_block, g_rows, g_cols, nb, t):
         w[nc - 1] = 1.0
     total = w.sum()
     w /= total
-    value = top + (t * np.log(total) if t > 0.0 else 0.0)
+    return top + (t * np.log(total) if t > 0.0 else 0.0), w
+
+
+@njit(cache=True)
+def smoothed_objective(x, m, row_block, col_block, g_rows, g_cols, nb, t):
+    """(f_t(x), gradient) of the module docstring; t <= 0 gives lambda_max and the gradient
+    from its eigenvector alone (valid where the top eigenvalue is simple)."""
+    lam, vecs, d = pencil_eig(x, m, row_block, col_block, g_rows, g_cols, nb)
+    nc = lam.shape[0]
+    value, w = smoothed_max(lam, t)
     y = m @ vecs
     grad = np.zeros(x.shape[0])
     for r in range(y.shape[0]):
