@@ -46,6 +46,7 @@ class CoverOptions:
     discrete_pieces: int = 4
     max_pieces: int = 64
     min_width: float = 1e-3
+    low_band_splits: int = 0     # discrete: the first piece [0, w1] starts pre-split into octaves (initial_cover)
 
 
 def certify_cover(A, B, C, D, blocks, beta: float, *, dt: float | None = None, eps: float = 1e-6,
@@ -104,7 +105,8 @@ def initial_cover(A: np.ndarray, dt: float | None, cover: CoverOptions) -> list[
     """Coarse intervals covering [0, inf) (continuous) or [0, pi/dt] (discrete; hi None = Nyquist)."""
     if dt is not None:
         edges = np.linspace(0.0, np.pi / dt, cover.discrete_pieces + 1)
-        return [(float(lo), float(hi)) for lo, hi in zip(edges[:-2], edges[1:-1])] + [(float(edges[-2]), None)]
+        pieces = [(float(lo), float(hi)) for lo, hi in zip(edges[:-2], edges[1:-1])] + [(float(edges[-2]), None)]
+        return _low_band(pieces[0][1], cover.low_band_splits) + pieces[1:] if cover.low_band_splits else pieces
     mags = np.abs(np.linalg.eigvals(A))
     mags = mags[mags > 0]
     lo_exp = int(np.floor(np.log10(mags.min() if mags.size else 1.0))) - 1
@@ -112,6 +114,14 @@ def initial_cover(A: np.ndarray, dt: float | None, cover: CoverOptions) -> list[
     edges = np.logspace(lo_exp, hi_exp, (hi_exp - lo_exp) * cover.per_decade + 1)
     return ([(0.0, float(edges[0]))] + [(float(a), float(b)) for a, b in zip(edges[:-1], edges[1:])]
             + [(float(edges[-1]), None)])
+
+
+def _low_band(top: float, octaves: int) -> list[tuple[float, float]]:
+    """[0, top] as [0, w/8], [w/8, w], [w, 2w], ..., [top/2, top] with w = top / 2^octaves: the pieces
+    the low-band splits (``split``) would reach after ``octaves`` + 1 failures at 0, given at once."""
+    w = top / 2.0**octaves
+    edges = [w * 2.0**k for k in range(octaves + 1)]
+    return [(0.0, w / 8.0), (w / 8.0, edges[0])] + [(float(a), float(b)) for a, b in zip(edges[:-1], edges[1:])]
 
 
 def split(interval, dt: float | None) -> list[tuple[float, float | None]]:

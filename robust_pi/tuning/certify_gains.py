@@ -26,9 +26,16 @@ class CertifyOutcome:
     tried: tuple[tuple[float, str], ...]
 
 
+#: The PI's integral action makes the scalings vary with log frequency at low frequency: the cover
+#: starts with [0, N/4] (N = Nyquist) already split into [0, N/256], [N/256, N/32] and the octaves
+#: N/32 ... N/4 (what the low-band refinement reached on the default loop after 4 failed pieces;
+#: measured 16 -> 13 and 12 -> 8 KYP solves on two tuned loops).
+LOW_BAND_SPLITS = 3
+
+
 def certify_gains(problem: TuneProblem, kp: float, ki: float, *, mu_grid: float, source: dict,
                   headroom: float = 0.03) -> CertifyOutcome:
-    from robust_pi.certificate import certify_cover
+    from robust_pi.certificate import CoverOptions, certify_cover
 
     A, B, C, D = closed_loop_matrices(problem, kp, ki)
     blocks = [list(b) for b in problem.gp.blk_robust_performance]
@@ -41,7 +48,8 @@ def certify_gains(problem: TuneProblem, kp: float, ki: float, *, mu_grid: float,
         try:
             cert = certify_cover(A, B, C, D, blocks, beta, dt=problem.gp.period, kind="robust-performance",
                                  names=names, ranges=block_ranges(problem.loop, len(blocks)), source=source,
-                                 eps=problem.formulation.solver.certificate_eps)
+                                 eps=problem.formulation.solver.certificate_eps,
+                                 cover=CoverOptions(low_band_splits=LOW_BAND_SPLITS))
             tried.append((float(beta), "certified"))
             return CertifyOutcome(certificate=cert, beta=float(beta), tried=tuple(tried))
         except (NegativeVerdict, NumericalFailure) as exc:

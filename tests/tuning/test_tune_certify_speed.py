@@ -72,3 +72,19 @@ def test_a_nearby_built_problem_is_reused():
     assert len(solver.cache) == 1 and piece.slack <= -1e-6
     solver.solve(far, beta)
     assert len(solver.cache) == 2
+
+
+def test_low_band_initial_cover_tiles_and_certifies_with_fewer_solves():
+    """CoverOptions(low_band_splits=3) (what certify_gains uses) starts with the octaves the low-band
+    refinement reaches anyway: the same frequencies covered, a certificate the checker accepts."""
+    from robust_pi.certificate.cover import CoverOptions, initial_cover
+
+    pieces = initial_cover(DATA["A"], DT, CoverOptions(low_band_splits=3))
+    assert pieces[0][0] == 0.0 and pieces[-1][1] is None
+    assert all(a[1] == b[0] for a, b in zip(pieces[:-1], pieces[1:]))
+    assert pieces[1] == (NYQUIST / 4 / 64, NYQUIST / 4 / 8)
+    blocks = [list(map(int, b)) for b in DATA["blk"]]
+    cert = certify_cover(DATA["A"], DATA["B"], DATA["C"], DATA["D"], blocks, 1.03 * float(np.max(DATA["grid_mu"])),
+                         dt=DT, kind="robust-performance", names=["k", "tau", "unmodelled", "performance"],
+                         cover=CoverOptions(low_band_splits=3))
+    assert check_certificate(certificate_to_json(cert)).valid
