@@ -38,12 +38,15 @@ from robust_pi.mu.blocks import BlockStructure
 #: KYP LMIs are degenerate at their optimum; on infeasible levels the default 1e-8 tolerances
 #: sometimes stall where 1e-7 or a larger static regularisation converge. A positive result is
 #: re-proven exactly anyway; these only decide whether a level is reported as not certifiable.
-SOLVER_ATTEMPTS = (
+#: Every attempt runs Clarabel single-threaded: on the shared 2-core machine its default (all cores)
+#: made a complex-Psi piece 2.5-3x slower (0.55 s vs 0.2 s, same iterations and result).
+SINGLE_THREAD = {"max_threads": 1}
+SOLVER_ATTEMPTS = tuple({**SINGLE_THREAD, **attempt} for attempt in (
     {},
     {"tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7},
     {"static_regularization_constant": 1e-7},
     {"max_iter": 500, "max_step_fraction": 0.9},
-)
+))
 
 
 @dataclass(frozen=True, kw_only=True)

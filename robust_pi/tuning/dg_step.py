@@ -39,7 +39,8 @@ class GridScalings:
 
 #: Clarabel's defaults (1e-8) stall a digit short on these small SDPs; the tolerance affects only
 #: how tight the scalings are, since every bound is re-verified by ``scaled_bound``.
-SOLVER_OPTIONS = {"tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7, "tol_ktratio": 1e-6, "max_iter": 500}
+SOLVER_OPTIONS = {"tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7, "tol_ktratio": 1e-6, "max_iter": 500,
+                  "max_threads": 1}   # single-threaded: faster on the shared 2-core machine (certificate/kyp.py)
 
 
 #: Each pass solves at a level slightly below the current bound: at exactly the optimum the LMI
