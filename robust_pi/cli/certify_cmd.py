@@ -16,6 +16,7 @@ from typing import Annotated, Optional
 import typer
 
 from robust_pi.io.atomic import OutputSet, dumps_json
+from robust_pi.tuning.threads import single_threaded_blas
 
 
 def register(app: typer.Typer) -> None:
@@ -32,6 +33,7 @@ def certify(
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
 ) -> None:
     """Certify robust performance of given heading-PI gains on the scenario."""
+    single_threaded_blas()
     from robust_pi.certificate import certificate_to_json
     from robust_pi.export.gains import sha256_file
     from robust_pi.scenario import load_scenario

@@ -15,6 +15,7 @@ import typer
 
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
+from robust_pi.tuning.threads import single_threaded_blas
 
 
 def register(app: typer.Typer) -> None:
@@ -30,6 +31,7 @@ def tune(
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
 ) -> None:
     """Tune fixed Kp, Ki of the incremental heading PI and certify robust performance."""
+    single_threaded_blas()
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.tuning.formulation import default_formulation_path, load_formulation
     from robust_pi.tuning.run import run_tune
