@@ -9,8 +9,10 @@ def test_user_choice_is_kept_and_the_default_is_one(monkeypatch):
     monkeypatch.setenv("OPENBLAS_NUM_THREADS", "3")
     for name in VARIABLES[1:]:
         monkeypatch.delenv(name, raising=False)
-    assert single_threaded_blas() is False          # numpy is already loaded in the test process
     import os
+    import sys
+
+    assert single_threaded_blas() is ("numpy" not in sys.modules)    # can it still take effect?
 
     assert os.environ["OPENBLAS_NUM_THREADS"] == "3"
     assert all(os.environ[name] == "1" for name in VARIABLES[1:])
