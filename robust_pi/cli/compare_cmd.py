@@ -88,10 +88,8 @@ def _margins(loop, spec) -> dict:
     if spec.kind is ControllerKind.PI:
         m = corner_margins(loop, spec.kp, spec.ki)
     else:
-        st = spec.stage
-        m = controller_margins(loop, (np.array(st.a, dtype=float).reshape(len(st.b), len(st.b)),
-                                      np.array(st.b, dtype=float).reshape(-1, 1),
-                                      np.array(st.c, dtype=float).reshape(1, -1), np.array([[st.d]])))
+        S, n = spec.stage.packed(), spec.stage.order          # [[A, B], [C, D]]
+        m = controller_margins(loop, (S[:n, :n], S[:n, n:], S[n:, :n], S[n:, n:]))
     return {"corners_stable": m.stable, "peak_sensitivity": m.peak_sensitivity if m.stable else None,
             "phase_margin_deg": m.phase_margin_deg if m.stable and np.isfinite(m.phase_margin_deg) else None,
             "worst_corner": m.worst_corner}
