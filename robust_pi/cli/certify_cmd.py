@@ -15,6 +15,7 @@ from typing import Annotated, Optional
 
 import typer
 
+from robust_pi.cli.options import FormulationOpt, QuietProgress
 from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.tuning.threads import single_threaded_blas
 
@@ -26,10 +27,10 @@ def register(app: typer.Typer) -> None:
 def certify(
     scenario: Annotated[Path, typer.Argument(help="Scenario TOML.")],
     gains: Annotated[Path, typer.Option(help="robust-pi/gains@1 JSON with fixed kp, ki.")],
-    formulation: Annotated[Optional[Path], typer.Option(help="Formulation TOML (default: the shipped robust-pi-v1).")] = None,
+    formulation: FormulationOpt = None,
     out: Annotated[Path, typer.Option(help="Certificate file to write.")] = Path("certificate.json"),
     seed: Annotated[Optional[int], typer.Option(help="Seed of the identification runs (default: the formulation's).")] = None,
-    quiet: Annotated[bool, typer.Option("--quiet", help="No progress on standard error.")] = False,
+    quiet: QuietProgress = False,
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
 ) -> None:
     """Certify robust performance of given heading-PI gains on the scenario."""

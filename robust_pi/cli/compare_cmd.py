@@ -18,6 +18,7 @@ from typing import Annotated, Optional
 import numpy as np
 import typer
 
+from robust_pi.cli.options import DrawSeed, OutDir, QuietProgress, ScenarioArg, Scheduler, Workers
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 
@@ -31,16 +32,16 @@ def register(app: typer.Typer) -> None:
 
 
 def compare(
-    scenario: Annotated[Optional[Path], typer.Argument(help="Scenario TOML (default: the shipped mecanum-heading-v1).")] = None,
+    scenario: ScenarioArg = None,
     gains: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 of the robust PI (default: a D-K design run now).")] = None,
     controller: Annotated[Optional[Path], typer.Option(help="robust-pi/controller@1 state-space controller (full-order-dk).")] = None,
     manoeuvre: Annotated[Optional[str], typer.Option(help="Only this manoeuvre (default: all of the scenario's).")] = None,
     runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges and reports the worst.")] = 1,
-    seed: Annotated[int, typer.Option(help="Seed of the parameter draw and the gyro noise.")] = 0,
-    workers: Annotated[int, typer.Option(min=1, help="Local worker processes (one job per manoeuvre).")] = 1,
-    scheduler: Annotated[Optional[str], typer.Option(help="Address of a running Dask distributed scheduler.")] = None,
-    out: Annotated[Path, typer.Option(help="Output directory.")] = Path("robust-pi-out"),
-    quiet: Annotated[bool, typer.Option("--quiet", help="No progress on standard error.")] = False,
+    seed: DrawSeed = 0,
+    workers: Workers = 1,
+    scheduler: Scheduler = None,
+    out: OutDir = Path("robust-pi-out"),
+    quiet: QuietProgress = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the comparison document on standard output.")] = False,
 ) -> None:
     """Compare the traditional, robust and full-order D-K heading controllers on the scenario's manoeuvres."""

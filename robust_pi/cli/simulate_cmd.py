@@ -16,6 +16,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 from rich.table import Table
 
+from robust_pi.cli.options import DrawSeed, OutDir, ScenarioArg, Scheduler, Workers
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.scenario import default_scenario_path, load_scenario
@@ -33,15 +34,15 @@ def register(app: typer.Typer) -> None:
 
 
 def simulate(
-    scenario: Annotated[Optional[Path], typer.Argument(help="Scenario TOML (default: the shipped mecanum-heading-v1).")] = None,
+    scenario: ScenarioArg = None,
     gains: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 JSON with fixed kp, ki (default: the scenario's baseline PI).")] = None,
     manoeuvre: Annotated[Optional[str], typer.Option(help="Run only this manoeuvre (default: all of the scenario's).")] = None,
     heading_loop: Annotated[bool, typer.Option("--heading-loop/--no-heading-loop", help="Run with the heading PI (default) or without it (the open-loop comparison).")] = True,
     runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges (Monte Carlo) and reports the worst.")] = 1,
-    seed: Annotated[int, typer.Option(help="Seed of the parameter draw and the gyro noise.")] = 0,
-    workers: Annotated[int, typer.Option(min=1, help="Local worker processes (one job per manoeuvre).")] = 1,
-    scheduler: Annotated[Optional[str], typer.Option(help="Address of a running Dask distributed scheduler.")] = None,
-    out: Annotated[Path, typer.Option(help="Output directory.")] = Path("robust-pi-out"),
+    seed: DrawSeed = 0,
+    workers: Workers = 1,
+    scheduler: Scheduler = None,
+    out: OutDir = Path("robust-pi-out"),
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar or summary.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the metrics document on standard output.")] = False,
 ) -> None:

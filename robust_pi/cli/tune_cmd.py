@@ -13,6 +13,7 @@ from typing import Annotated, Optional
 
 import typer
 
+from robust_pi.cli.options import FormulationOpt, OutDir, QuietProgress, ScenarioArg
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.tuning.threads import single_threaded_blas
@@ -23,11 +24,11 @@ def register(app: typer.Typer) -> None:
 
 
 def tune(
-    scenario: Annotated[Optional[Path], typer.Argument(help="Scenario TOML (default: the shipped mecanum-heading-v1).")] = None,
-    formulation: Annotated[Optional[Path], typer.Option(help="Formulation TOML (default: the shipped robust-pi-v1).")] = None,
+    scenario: ScenarioArg = None,
+    formulation: FormulationOpt = None,
     seed: Annotated[Optional[int], typer.Option(help="Seed (identification runs and restarts; default: the formulation's).")] = None,
-    out: Annotated[Path, typer.Option(help="Output directory.")] = Path("robust-pi-out"),
-    quiet: Annotated[bool, typer.Option("--quiet", help="No progress on standard error.")] = False,
+    out: OutDir = Path("robust-pi-out"),
+    quiet: QuietProgress = False,
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
 ) -> None:
     """Tune fixed Kp, Ki of the incremental heading PI and certify robust performance."""
