@@ -28,7 +28,7 @@ def main(argv: list[str]) -> None:
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.tuning.dk_full import DkOptions, full_order_controller
     from robust_pi.tuning.formulation import default_formulation_path, load_formulation
-    from robust_pi.tuning.pipeline import build_problem, design, grid_mu
+    from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
 
     scenario_path = default_scenario_path()
     sha = hashlib.sha256(open(scenario_path, "rb").read()).hexdigest()
@@ -39,7 +39,7 @@ def main(argv: list[str]) -> None:
     _line(f"load average {os.getloadavg()[0]:.2f}; plant ({problem.plant_cache or 'no'} cache) {t1 - t0:.1f} s; "
           f"generalised plant order {problem.gp.system.nstates}, blocks {problem.gp.blk_robust_performance}, "
           f"grid {problem.omega.size} points")
-    d = design(problem, seed=0)
+    problem, d, _ = design_problem(problem, seed=0)   # as robust-pi tune: honours a level search
     t2 = time.perf_counter()
     mu_pi = float(np.max(grid_mu(problem, d.kp, d.ki)))
     _line(f"structured PI (tune design step)  {t2 - t1:7.1f} s   Kp = {d.kp:.4g}, Ki = {d.ki:.4g}, "

@@ -34,7 +34,7 @@ def main(full_order: bool = True) -> None:
     from robust_pi.tuning.dk_full import full_order_dk
     from robust_pi.tuning.formulation import default_formulation_path, load_formulation
     from robust_pi.tuning.multimodel import multimodel_hinf
-    from robust_pi.tuning.pipeline import build_problem, design, grid_mu
+    from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
     from robust_pi.tuning.report import plots
 
     scenario = load_scenario(default_scenario_path())
@@ -43,7 +43,7 @@ def main(full_order: bool = True) -> None:
     problem = build_problem(scenario, formulation, seed=0, scenario_sha256=sha256_file(default_scenario_path()))
     t1 = time.perf_counter()
     _line(f"uncertain plant (disk cache: {problem.plant_cache})  {t1 - t0:8.2f} s")
-    d = design(problem, seed=0)
+    problem, d, _ = design_problem(problem, seed=0)   # as robust-pi tune: honours a level search
     t2 = time.perf_counter()
     _line(f"structured mu-synthesis (D-K)      {t2 - t1:8.2f} s   Kp = {d.kp:.4g}, Ki = {d.ki:.4g}, "
           f"grid mu {d.value:.4g}, history {[round(h, 4) for h in d.musyn.history]}, "
