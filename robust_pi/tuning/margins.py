@@ -62,12 +62,13 @@ def _phase_margin(L: np.ndarray) -> float:
 
 
 def _closed_loop_stable(G, K: tuple) -> bool:
-    """Spectral radius < 1 of the loop y = G u, u = K y (K = (Ak, Bk, Ck, Dk), the minus sign included)."""
+    """Spectral radius < 1 of the loop y = G u, u = K y (K = (Ak, Bk, Ck, Dk), the minus sign included),
+    closed by the synthesis package's numpy lower LFT (G carried as a plant whose z is y and w enters nowhere)."""
+    from robust_pi.synthesis.plant import PartitionedPlant
+    from robust_pi.synthesis.verify import closed_loop_numpy, stability_abscissa
+
     A, B, C, D = (np.asarray(x, dtype=float) for x in (G.A, G.B, G.C, G.D))
-    Ak, Bk, Ck, Dk = K
-    X = np.linalg.inv(np.eye(Dk.shape[0]) - Dk @ D)          # u = X (Ck xk + Dk C x)
-    Au = X @ np.hstack([Dk @ C, Ck])                          # u as a function of [x; xk]
-    Ay = np.hstack([C, np.zeros((C.shape[0], Ak.shape[0]))]) + D @ Au
-    top = np.hstack([A, np.zeros((A.shape[0], Ak.shape[0]))]) + B @ Au
-    bottom = np.hstack([np.zeros((Ak.shape[0], A.shape[0])), Ak]) + Bk @ Ay
-    return bool(np.max(np.abs(np.linalg.eigvals(np.vstack([top, bottom])))) < 1.0)
+    plant = PartitionedPlant(A=A, B1=np.zeros((A.shape[0], 1)), B2=B, C1=C, C2=C, D11=np.zeros((1, 1)), D12=D,
+                             D21=np.zeros((1, 1)), D22=D, dt=float(G.dt))
+    A_cl = closed_loop_numpy(plant, *K)[0]
+    return stability_abscissa(A_cl, float(G.dt)) < 0.0
