@@ -77,16 +77,35 @@ def test_block_scaling_is_the_stated_congruence(loop):
 
 def test_scaled_pointwise_lmi_matches_mu_at_nyquist(loop):
     """At z = -1 the frequency-wise LMI on the scaled M is feasible just above the mu upper bound
-    (mu_bounds, robust_pi.mu) and infeasible below its lower bound (checked 1 % below: at 0.1 % Clarabel
-    stopped short of "optimal" on this badly scaled M, and a non-optimal solve proves nothing)."""
+    (mu_bounds, robust_pi.mu) and infeasible below its lower bound.
+
+    Infeasibility below the lower bound l is a theorem, not a solver outcome: the witness Delta
+    (sigma_max = 1/l, I - M Delta singular, real entries on real blocks) gives u = Delta M u with
+    u^* H(D, G) u >= (l^2 - beta^2) |u|^2 for EVERY D >= I and Hermitian G (the G term vanishes for
+    real delta, and u_i^* D_i u_i <= (M u)_i^* D_i (M u)_i / l^2 blockwise), so the optimal slack t of
+    the LMI is at least l^2 - beta^2. The test checks the witness and that inequality at the solver's
+    slack when Clarabel reaches "optimal" (a non-optimal solve proves nothing either way)."""
     A, B, C, D = loop["abcd"]
     structure = loop["structure"]
     M = frequency_response(A, B, C, D, np.pi / loop["dt"], loop["dt"])
     bounds = mu_bounds(M, structure)
-    scaled = osborne_scaling([M], structure).matrix(M, structure)
+    scaling = osborne_scaling([M], structure)
+    scaled = scaling.matrix(M, structure)
     assert pointwise_slack(scaled, structure, 1.001 * bounds.upper) < 0
-    below = pointwise_slack(scaled, structure, 0.99 * bounds.lower)
-    assert below is not None and below > 0
+    left, right = scaling.left_right(structure)
+    delta = right[:, None] * bounds.perturbation / left[None, :]     # witness of the scaled problem
+    ell = bounds.lower
+    assert np.linalg.norm(delta, 2) == pytest.approx(1.0 / ell, rel=1e-9)
+    loop_gain = scaled @ delta
+    residual = np.linalg.svd(np.eye(loop_gain.shape[0]) - loop_gain, compute_uv=False)[-1]
+    assert residual <= 1e3 * np.finfo(float).eps * (1.0 + np.linalg.norm(loop_gain, 2))
+    for block, rows in zip(structure.blocks, structure.col_slices()):  # real blocks: real delta, no G term
+        if block.kind == "real":
+            assert np.abs(delta[rows].imag).max() <= 1e-12 * np.abs(delta).max()
+    beta = 0.99 * ell
+    below = pointwise_slack(scaled, structure, beta)
+    if below is not None:
+        assert below >= 0.5 * (ell ** 2 - beta ** 2)
 
 
 def test_narrow_arcs_near_nyquist_certify(loop):

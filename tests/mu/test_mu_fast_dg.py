@@ -22,6 +22,15 @@ def _matrix(rng, structure):
     return rng.standard_normal((n, m)) + 1j * rng.standard_normal((n, m))
 
 
+def _eigenvalue_rounding(m: np.ndarray, sc) -> float:
+    """16 n eps ||D_R^-1/2 A D_R^-1/2||_2 for the D-G pencil A = M^* D_L M + j(G M - M^* G^H) against D_R."""
+    gm = sc.g @ m
+    a = m.conj().T @ sc.d_left @ m + 1j * (gm - gm.conj().T)
+    w, v = np.linalg.eigh(0.5 * (sc.d_right + sc.d_right.conj().T))
+    half = v @ np.diag(w ** -0.5) @ v.conj().T
+    return 16 * a.shape[0] * np.finfo(float).eps * np.linalg.norm(half @ a @ half, 2)
+
+
 @pytest.mark.parametrize("blk", [[[-2, 0], [2, 0], [2, 1], [-1, 0]], [[-1, 0], [1, 0], [2, 1], [-1, 0], [1, 1]]])
 def test_gradient_matches_central_differences(blk):
     """General (repeated scalars) and vectorised diagonal (1x1 and full blocks only) objectives."""
@@ -35,7 +44,11 @@ def test_gradient_matches_central_differences(blk):
     numeric = np.array([(layout.value_and_gradient(x + h * e, m, 0.05)[0]
                          - layout.value_and_gradient(x - h * e, m, 0.05)[0]) / (2 * h) for e in np.eye(layout.size)])
     assert np.abs(numeric - grad).max() <= 1e-6 * max(1.0, np.abs(grad).max())
-    assert value >= certified_upper(m, layout.scalings(x)) ** 2  # log-sum-exp >= lambda_max
+    # log-sum-exp >= lambda_max in exact arithmetic, with equality to rounding when one eigenvalue
+    # dominates; both sides come from backward-stable generalised Hermitian eigensolves of the same
+    # pencil, each within about n * eps * ||D_R^-1/2 A D_R^-1/2|| of the true eigenvalue
+    # (Golub & Van Loan, Matrix Computations, 4th ed., section 8.7), so allow twice that, times 8.
+    assert value >= certified_upper(m, layout.scalings(x)) ** 2 - _eigenvalue_rounding(m, layout.scalings(x))
     if layout.diagonal:  # the vectorised objective equals the general one
         layout.diagonal = False
         general = layout.value_and_gradient(x, m, 0.05)
