@@ -1,8 +1,8 @@
 """``robust_pi_heading.h`` / ``robust_pi_heading.c``: the firmware heading PI as C99 (DESIGN "Export").
 
 The controller is the study's incremental PI (eq. 8) in the firmware model's order of operations
-(``robust_pi.model.firmware.heading_pi``): e = yaw_meas - setpoint; value += Kp (e - e_prev) +
-Ki T_c e; clamp to +-heading_limit; correction = -value. Two variants: single-precision float
+(``robust_pi.model.heading_law``): e = wrap(yaw_meas - setpoint) in (-pi, pi]; e_prev = e on the
+first call; value += Kp (e - e_prev) + Ki T_c e; clamp to +-heading_limit; correction = -value. Two variants: single-precision float
 (``c_float``) and int32 Q16.16 with int64 products (``c_fixed``, no floating point at all). Both
 use nothing from the C library but <stdint.h> (fixed point only), allocate nothing, and carry a
 provenance comment: gains file name and SHA-256, scenario name and SHA-256, the certificate file
@@ -23,6 +23,9 @@ HEADER_NAME = "robust_pi_heading.h"
 SOURCE_NAME = "robust_pi_heading.c"
 
 FLOAT_ERROR = """Numerics: IEEE single precision, unit roundoff u = 2^-24, constants rounded once (hex literals).
+ * The heading error is wrapped to (-PI, PI]; when the wrap acts it adds at most
+ * (|x|/2pi + 1) |2pi - TWO_PI| + u (|x| + 3 pi) to |e_k|, x = yaw - setpoint (an angle that close
+ * to +-pi may land at either end).
  * Versus exact arithmetic on the same float inputs (no FMA contraction, FLT_EVAL_METHOD 0) one
  * update adds at most u [Kp (|e_k| + |e_{k-1}| + 5 |e_k - e_{k-1}|) + 5 Ki*Tc |e_k| + 2 |value_{k-1}|]
  * (first order in u) plus |LIMIT - limit| to the error of value; the clamp is 1-Lipschitz, so the
@@ -33,8 +36,9 @@ FIXED_ERROR = """Numerics: int32 Q16.16 everywhere (inputs yaw_meas_q16, setpoin
  * clamp; no floating point. Each constant c is stored as round(c * 2^16): |c - c_q| <= 2^-17 (stated
  * per constant below). Versus exact arithmetic on the same Q16.16 inputs one update adds at most
  * |Kp - Kp_q| |e_k - e_{k-1}| + |KiT - KiT_q| |e_k| + 2^-17 + |LIMIT - LIMIT_q| rad/s to the error of
- * value (the clamp is 1-Lipschitz), and the errors of successive updates add. |e| saturates at
- * (2^30 - 1)/2^16 rad, which keeps every int64 intermediate below 2^63."""
+ * value (the clamp is 1-Lipschitz), and the errors of successive updates add. The error is wrapped
+ * modulo TWO_PI_Q = round(2 pi 2^16) to (PI_Q - TWO_PI_Q, PI_Q]: n turns away from the exact wrap by
+ * at most n |2 pi - TWO_PI_Q / 2^16| < n 2.6e-6 rad; |e| <= PI_Q keeps every int64 below 2^51."""
 
 
 class Variant(str, Enum):

@@ -1,10 +1,11 @@
-"""robust-pi/gains@1 for fixed gains, and gains.csv (one row per cell; one cell when fixed).
+"""robust-pi/gains@1 for fixed gains or a schedule table, and gains.csv (one row per cell).
 
 Deterministic: no timestamps; floats as Python reprs (shortest round-trip); keys sorted by
 ``dumps_json``. Fields (CONTRACT.md "Gain table"): kind "fixed", kp (1/s), ki (1/s^2),
 control_period (s), form "incremental" (value_k = value_{k−1} + Kp Δe_k + Ki T e_k, yaw-rate
 correction = −value), mu_peak (μ upper bound on the design grid) and margin (1/β of the certificate; absent when
-nothing was certified) for the single cell, provenance, certificate file name.
+nothing was certified) for the single cell, provenance, certificate file name. A schedule
+(kind "scheduled", ``schedule_document``) has the format of ``robust_pi.export.schedule``.
 """
 
 from __future__ import annotations
@@ -37,8 +38,41 @@ def gains_document(*, kp: float, ki: float, period: float, mu_peak: float, certi
     return doc
 
 
+def schedule_document(*, e_breakpoints, de_breakpoints, kp, ki, period: float, mu_peak=None, margin=None,
+                      provenance: dict | None = None, certificate: str | None = None) -> dict:
+    """A kind "scheduled" gains@1 document: node gains kp[i][j], ki[i][j] at (|e_y| = e_breakpoints[i] rad,
+    |Δe_y| = de_breakpoints[j] rad per period); optional per-node mu_peak and margin (same shape)."""
+    doc = {
+        "schema": SCHEMA, "kind": "scheduled", "control_period": float(period), "form": "incremental",
+        "interpolation": "bilinear-clamped", "units": {"kp": "1/s", "ki": "1/s^2", "e_y": "rad", "de_y": "rad"},
+        "axes": {"e_y": [float(x) for x in e_breakpoints], "de_y": [float(x) for x in de_breakpoints]},
+        "kp": _rows(kp), "ki": _rows(ki),
+        "provenance": {"tool_version": TOOL_VERSION, **(provenance or {})},
+    }
+    for key, grid in (("mu_peak", mu_peak), ("margin", margin)):
+        if grid is not None:
+            doc[key] = _rows(grid)
+    if certificate is not None:
+        doc["certificate"] = certificate
+    return doc
+
+
+def _rows(grid) -> list[list[float]]:
+    return [[float(x) for x in row] for row in grid]
+
+
 def gains_csv(doc: dict) -> str:
-    """One row per cell (a fixed table has one cell, with empty schedule coordinates)."""
-    margin = repr(doc["margin"]) if "margin" in doc else ""
-    return ("cell,e_y,de_y,kp,ki,control_period,mu_peak,margin\n"
-            f"0,,,{doc['kp']!r},{doc['ki']!r},{doc['control_period']!r},{doc['mu_peak']!r},{margin}\n")
+    """One row per cell: a fixed PI is one row without schedule coordinates; a schedule has one row per
+    grid node (cell = i * len(de_y) + j at |e_y| = axes.e_y[i] rad, |Δe_y| = axes.de_y[j] rad/period)."""
+    if doc["kind"] != "scheduled":
+        margin = repr(doc["margin"]) if "margin" in doc else ""
+        return ("kp,ki,control_period,mu_peak,margin\n"
+                f"{doc['kp']!r},{doc['ki']!r},{doc['control_period']!r},{doc['mu_peak']!r},{margin}\n")
+    e_bp, de_bp = doc["axes"]["e_y"], doc["axes"]["de_y"]
+    lines = ["cell,e_y,de_y,kp,ki,control_period,mu_peak,margin"]
+    for i, e in enumerate(e_bp):
+        for j, de in enumerate(de_bp):
+            extra = [repr(doc[k][i][j]) if k in doc else "" for k in ("mu_peak", "margin")]
+            lines.append(",".join([str(i * len(de_bp) + j), repr(e), repr(de), repr(doc["kp"][i][j]),
+                                   repr(doc["ki"][i][j]), repr(doc["control_period"]), *extra]))
+    return "\n".join(lines) + "\n"

@@ -1,6 +1,8 @@
 r"""The firmware loops as the STM32 runs them at the control period T_c (ZOH outputs).
 
-Heading loop (study eq. 8, COMMON.md), incremental PI on e_k = Yaw_k - PreYaw_k:
+Heading loop (study eq. 8, COMMON.md), incremental PI on the wrapped error
+e_k = wrap(Yaw_k - PreYaw_k) in (-pi, pi], with e_{-1} = e_0 (no proportional kick on the first
+call); the law itself, fixed or gain-scheduled, is ``robust_pi.model.heading_law``:
 
     value_k = clamp(value_{k-1} + Kp (e_k - e_{k-1}) + Ki T_c e_k, +-value_max),
 
@@ -36,16 +38,7 @@ from numba import njit
 
 from robust_pi.model.engine import layout as L
 from robust_pi.model.engine.physics import RS, XS, YS
-
-
-@njit(cache=True)
-def clamp(v, lim):
-    """v clipped to [-lim, lim] and whether it was clipped."""
-    if v > lim:
-        return lim, True
-    if v < -lim:
-        return -lim, True
-    return v, False
+from robust_pi.model.heading_law import clamp, error_and_increment, pi_increment, scheduled_step, wrap_angle
 
 
 @njit(cache=True)
@@ -59,11 +52,22 @@ def wheel_targets(par, vx, vy, wz, out):
 @njit(cache=True)
 def heading_pi(fw, yaw_meas, setpoint, par):
     """One heading-PI update on the firmware state; returns (u = -value, clipped)."""
-    e = yaw_meas - setpoint
-    v = fw[L.FVAL] + par[L.HKP] * (e - fw[L.FEPREV]) + par[L.HKI] * par[L.TC] * e
-    v, clipped = clamp(v, par[L.HCLAMP])
+    e, de = error_and_increment(yaw_meas, setpoint, fw[L.FEPREV], fw[L.FHSTART] != 0.0)
+    v, clipped = pi_increment(fw[L.FVAL], e, de, par[L.HKP], par[L.HKI], par[L.TC], par[L.HCLAMP])
     fw[L.FVAL] = v
     fw[L.FEPREV] = e
+    fw[L.FHSTART] = 1.0
+    return -v, clipped
+
+
+@njit(cache=True)
+def heading_scheduled(fw, yaw_meas, setpoint, par, e_bp, de_bp, kp_table, ki_table):
+    """One gain-scheduled heading-PI update (heading_law.scheduled_step); returns (u = -value, clipped)."""
+    v, e, clipped = scheduled_step(fw[L.FVAL], fw[L.FEPREV], fw[L.FHSTART] != 0.0, yaw_meas, setpoint,
+                                   e_bp, de_bp, kp_table, ki_table, par[L.TC], par[L.HCLAMP])
+    fw[L.FVAL] = v
+    fw[L.FEPREV] = e
+    fw[L.FHSTART] = 1.0
     return -v, clipped
 
 
@@ -87,7 +91,7 @@ def lti_step(s, x, tmp, u):
 @njit(cache=True)
 def heading_ss(fw, yaw_meas, setpoint, par, s, x, tmp):
     """One update of a state-space heading controller K(z) in the incremental form (module docstring)."""
-    e = yaw_meas - setpoint
+    e = wrap_angle(yaw_meas - setpoint)
     y = lti_step(s, x, tmp, e)
     v = fw[L.FVAL] + (y - fw[L.FKPREV])
     fw[L.FKPREV] = y

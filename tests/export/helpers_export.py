@@ -12,8 +12,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from robust_pi.export.c_fixed import wrap_q
+from robust_pi.export.c_float import INV_TWO_PI_F, PI_F, TWO_PI_F
 from robust_pi.model.engine import layout as L
 from robust_pi.model.firmware import heading_pi
+from robust_pi.model.heading_law import wrap_angle
 
 CFLAGS = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-O2", "-ffp-contract=off"]
 U32 = 2.0 ** -24     # float unit roundoff
@@ -95,6 +98,16 @@ def heading_sequence(seed: int, n: int = 2000, scale: float = 1.0) -> tuple[np.n
     return setpoint + scale * r, setpoint
 
 
+def wrap_sequence(seed: int, n: int = 2000, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """As ``heading_sequence`` around the ±180° seam: set headings near ±pi, and the yaw reported wrapped
+    to (−pi, pi] as an IMU does, so it crosses ±180° back and forth (raw yaw − setpoint near ±2 pi)."""
+    yaw, setpoint = heading_sequence(seed, n, scale)
+    rng = np.random.default_rng(seed + 1000)
+    seam = np.repeat(rng.choice([np.pi - 0.02, -np.pi + 0.03, 3.0, -3.1], n // 200 + 1), 200)[:n]
+    offset = seam - setpoint
+    return np.array([wrap_angle(float(y)) for y in yaw + offset]), setpoint + offset
+
+
 def reference(yaw, setpoint, *, kp, ki, tc, limit):
     """The firmware model's heading PI (numba ``heading_pi``) from zero state: (corrections, clipped)."""
     fw = np.zeros(L.NFW)
@@ -106,13 +119,28 @@ def reference(yaw, setpoint, *, kp, ki, tc, limit):
     return out, clipped
 
 
+def wrap_float32(x):
+    """numpy float32 transcription of the generated rpi_wrap."""
+    f = np.float32
+    pi, two_pi, inv = f(PI_F), f(TWO_PI_F), f(INV_TWO_PI_F)
+    if x > pi or x <= -pi:
+        x = f(x - f(float(int(f(x * inv)))) * two_pi)
+        if x > pi:
+            x = f(x - two_pi)
+        elif x <= -pi:
+            x = f(x + two_pi)
+    return x
+
+
 def emulate_float(yaw, setpoint, *, kp32, kit32, limit32):
     """numpy float32 transcription of the generated float C (same operation order, no FMA)."""
     f = np.float32
-    value, e_prev, out = f(0.0), f(0.0), []
+    value, e_prev, out, started = f(0.0), f(0.0), [], False
     for y, s in zip(yaw, setpoint):
-        e = f(y) - f(s)
-        v = value + f(kp32) * (e - e_prev) + f(kit32) * e
+        e = wrap_float32(f(f(y) - f(s)))
+        de = f(e - e_prev) if started else f(0.0)
+        started = True
+        v = value + f(kp32) * de + f(kit32) * e
         v = min(max(v, f(-limit32)), f(limit32))
         value, e_prev = f(v), e
         out.append(-float(v))
@@ -123,22 +151,24 @@ def emulate_fixed(yaw_q, setpoint_q, *, kp_q, kit_q, limit_q):
     """Python-integer transcription of the generated Q16.16 C."""
     def rnd(x):
         return (x + (1 << 15)) >> 16 if x >= 0 else -((-x + (1 << 15)) >> 16)
-    e_max = 2 ** 30 - 1
-    value, e_prev, out = 0, 0, []
+    value, e_prev, out, started = 0, 0, [], False
     for y, s in zip(yaw_q, setpoint_q):
-        e = max(-e_max, min(e_max, int(y) - int(s)))
-        v = max(-limit_q, min(limit_q, value + rnd(kp_q * (e - e_prev) + kit_q * e)))
+        e = wrap_q(int(y) - int(s))
+        de = e - e_prev if started else 0
+        started = True
+        v = max(-limit_q, min(limit_q, value + rnd(kp_q * de + kit_q * e)))
         value, e_prev = v, e
         out.append(-v)
     return out
 
 
 def accumulated_bound(yaw, setpoint, ref, local):
-    """B_k = B_{k-1} + local(e_k, e_{k-1}, |value_{k-1}| + B_{k-1}): the clamp is 1-Lipschitz, errors add."""
-    e = np.asarray(yaw, float) - np.asarray(setpoint, float)
-    bounds, b, e_prev, v_prev = [], 0.0, 0.0, 0.0
+    """B_k = B_{k-1} + local(|e_k|, |e_{k-1}|, |Δe_k|, |value_{k-1}| + B_{k-1}, k) on the wrapped error with
+    e_{-1} = e_0: the clamp is 1-Lipschitz, errors add."""
+    e = np.array([wrap_angle(float(y - s)) for y, s in zip(np.asarray(yaw, float), np.asarray(setpoint, float))])
+    bounds, b, e_prev, v_prev = [], 0.0, e[0], 0.0
     for k in range(len(e)):
-        b += local(abs(e[k]), abs(e_prev), abs(e[k] - e_prev), abs(v_prev) + b)
+        b += local(abs(e[k]), abs(e_prev), abs(e[k] - e_prev), abs(v_prev) + b, k)
         bounds.append(b)
         e_prev, v_prev = e[k], -ref[k]
     return np.array(bounds)

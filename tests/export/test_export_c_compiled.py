@@ -15,13 +15,17 @@ import pytest
 
 from helpers_export import (FIXED_HARNESS, FLOAT_HARNESS, HALF_LSB, U32, U64, accumulated_bound, build_harness,
                             compiler, emulate_fixed, emulate_float, heading_sequence, reference, run_harness,
-                            write_gains)
+                            wrap_sequence, write_gains)
 from robust_pi.cli.main import run
 from robust_pi.export.c_fixed import fixed_constants
+from robust_pi.export.c_fixed import wrap_error as fixed_wrap_error
 from robust_pi.export.c_float import float_constants
+from robust_pi.export.c_float import wrap_error as float_wrap_error
 from robust_pi.export.c_inputs import read_export_spec
 
-CASES = [({"kp": 28.57, "ki": 204.1}, 11), ({"kp": 6.0, "ki": 4.0}, 12), ({"kp": 1.9, "ki": 0.7}, 13)]
+CASES = [({"kp": 28.57, "ki": 204.1}, 11, heading_sequence), ({"kp": 6.0, "ki": 4.0}, 12, heading_sequence),
+         ({"kp": 1.9, "ki": 0.7}, 13, heading_sequence), ({"kp": 28.57, "ki": 204.1}, 14, wrap_sequence),
+         ({"kp": 6.0, "ki": 4.0}, 15, wrap_sequence)]
 
 
 def _export(tmp_path, gains: dict, *fixed):
@@ -35,12 +39,12 @@ def _clipped_fraction_ok(clipped):
     assert 0.05 < clipped.mean() < 0.95, f"sequence saturates {clipped.mean():.0%} of the time"
 
 
-@pytest.mark.parametrize("gains, seed", CASES)
-def test_export_float_matches_reference(tmp_path, gains, seed):
+@pytest.mark.parametrize("gains, seed, sequence", CASES)
+def test_export_float_matches_reference(tmp_path, gains, seed, sequence):
     spec, out = _export(tmp_path, gains)
     binary = build_harness(out, FLOAT_HARNESS)
     c = float_constants(spec)
-    yaw, sp = (np.array([np.float32(x) for x in seq], dtype=float) for seq in heading_sequence(seed, scale=28.57 / gains["kp"]))
+    yaw, sp = (np.array([np.float32(x) for x in seq], dtype=float) for seq in sequence(seed, scale=28.57 / gains["kp"]))
     got = np.array([float.fromhex(t) for t in run_harness(binary, [f"{a.hex()} {b.hex()}" for a, b in zip(yaw, sp)])])
     assert got.shape == yaw.shape
     emulated = emulate_float(yaw, sp, kp32=c["KP"], kit32=c["KI_T"], limit32=c["LIMIT"])
@@ -49,22 +53,25 @@ def test_export_float_matches_reference(tmp_path, gains, seed):
     _clipped_fraction_ok(clipped)
     kp, kit, dl = spec.kp, spec.ki_t, abs(c["LIMIT"] - spec.heading_limit)
 
-    def local(a, b, d, v):   # c_float docstring; (1 + 1e-6) covers the O(u^2) terms, 4 U64 the float64 reference
+    w = [float_wrap_error(y - s) for y, s in zip(yaw, sp)]
+
+    def local(a, b, d, v, k):   # c_float docstring; (1 + 1e-6) covers the O(u^2) terms, 4 U64 the float64 reference
         return ((1 + 1e-6) * U32 * (kp * (a + b + 5 * d) + 5 * kit * a + 2 * v) + dl
-                + 4 * U64 * (v + kp * (a + b + d) + kit * a))
+                + 4 * U64 * (v + kp * (a + b + d) + kit * a) + kp * (w[k] + w[k - 1]) + kit * w[k])
     bound = accumulated_bound(yaw, sp, ref, local)
     err = np.abs(got - ref)
     print(f"max err {np.max(err):.3g}, final bound {bound[-1]:.3g}, clipped {clipped.mean():.0%}")
     assert np.all(err <= bound), f"max excess {np.max(err - bound):.3g}"
-    assert bound[-1] < 2e-2 * spec.heading_limit     # the bound says something at this length
+    # the bound says something at this length (around the seam, fl(2 pi) != 2 pi enters every wrapped step)
+    assert bound[-1] < (5e-2 if sequence is wrap_sequence else 2e-2) * spec.heading_limit
 
 
-@pytest.mark.parametrize("gains, seed", CASES)
-def test_export_fixed_point_matches_reference(tmp_path, gains, seed):
+@pytest.mark.parametrize("gains, seed, sequence", CASES)
+def test_export_fixed_point_matches_reference(tmp_path, gains, seed, sequence):
     spec, out = _export(tmp_path, gains, "--fixed-point")
     binary = build_harness(out, FIXED_HARNESS)
     c = fixed_constants(spec)
-    yaw_f, sp_f = heading_sequence(seed, scale=28.57 / gains["kp"])
+    yaw_f, sp_f = sequence(seed, scale=28.57 / gains["kp"])
     yaw_q, sp_q = (np.round(x * 65536).astype(np.int64) for x in (yaw_f, sp_f))
     got_q = [int(t) for t in run_harness(binary, [f"{a} {b}" for a, b in zip(yaw_q, sp_q)])]
     assert got_q == emulate_fixed(yaw_q, sp_q, kp_q=c["KP"].q, kit_q=c["KI_T"].q, limit_q=c["LIMIT"].q)
@@ -75,8 +82,11 @@ def test_export_fixed_point_matches_reference(tmp_path, gains, seed):
     assert max(dkp, dki, dl) <= HALF_LSB
     kp, kit = spec.kp, spec.ki_t
 
-    def local(a, b, d, v):   # c_fixed docstring, plus 4 U64 for the float64 reference's own rounding
-        return dkp * d + dki * a + HALF_LSB + dl + 4 * U64 * (v + kp * d + kit * a)
+    w = [fixed_wrap_error(y - s) for y, s in zip(yaw, sp)]
+
+    def local(a, b, d, v, k):   # c_fixed docstring, plus 4 U64 for the float64 reference's own rounding
+        return (dkp * d + dki * a + HALF_LSB + dl + 4 * U64 * (v + kp * d + kit * a)
+                + kp * (w[k] + w[k - 1]) + kit * w[k])
     bound = accumulated_bound(yaw, sp, ref, local)
     err = np.abs(np.array(got_q) / 65536.0 - ref)
     print(f"max err {np.max(err):.3g}, final bound {bound[-1]:.3g}, clipped {clipped.mean():.0%}")

@@ -105,11 +105,12 @@ def test_encoder_counts_and_speed_quantum():
 
 
 def test_heading_pi_is_the_incremental_form_with_clamp():
-    """value_k = value_{k-1} + Kp (e_k - e_{k-1}) + Ki T e_k; u = -value; clamp on value."""
+    """value_k = value_{k-1} + Kp (e_k - e_{k-1}) + Ki T e_k with e_{-1} = e_0 (no kick on the first call);
+    u = -value; clamp on value."""
     _, par = _row(firmware=FirmwareParams(heading_kp=2.0, heading_ki=10.0, heading_clamp=0.3))
     fw = np.zeros(L.NFW)
     errs = [0.01, 0.02, 0.02, -0.01]
-    value, e_prev = 0.0, 0.0
+    value, e_prev = 0.0, errs[0]
     for e in errs:
         u, clipped = heading_pi(fw, e, 0.0, par)
         value += 2.0 * (e - e_prev) + 10.0 * 0.005 * e

@@ -27,9 +27,10 @@ NHOLD = 10
 
 # firmware state: heading value, heading e_prev, pwm value 0..3, speed e_prev 0..3,
 # encoder counts_prev 0..3, integrated yaw, gyro bias drift (random-walk part), previous linear
-# output of a state-space heading controller (firmware.heading_ss)
-FVAL, FEPREV, FPWM0, FWEPREV0, FCNT0, FYAW, FBIAS, FKPREV = 0, 1, 2, 6, 10, 14, 15, 16
-NFW = 17
+# output of a state-space heading controller (firmware.heading_ss), heading loop started (0 before
+# its first call: e_prev is then taken from the first measurement)
+FVAL, FEPREV, FPWM0, FWEPREV0, FCNT0, FYAW, FBIAS, FKPREV, FHSTART = 0, 1, 2, 6, 10, 14, 15, 16, 17
+NFW = 18
 
 # LTI stage state rows (lti.py): heading filter state / scratch, heading controller state / scratch
 LFX, LFT, LKX, LKT = 0, 1, 2, 3
