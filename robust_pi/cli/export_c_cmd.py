@@ -1,6 +1,6 @@
-"""``robust-pi export-c G --out DIR``: C header and source of the firmware heading PI (CONTRACT.md).
+"""``robust-pi export-c G --out DIR``: C header and source of the firmware heading PI (docs/cli.md).
 
-A thin adapter: read the fixed gains of a ``robust-pi/gains@1`` file and the scenario's clamp and
+A thin adapter: read the fixed gains or the schedule table of a ``robust-pi/gains@1`` file and the scenario's clamp and
 control period (``robust_pi.export.c_inputs``), generate ``robust_pi_heading.h`` and
 ``robust_pi_heading.c`` (``robust_pi.export.c_source``; float by default, Q16.16 with
 ``--fixed-point``) and write both at the end (``OutputSet``): bad input leaves no file.
@@ -25,7 +25,7 @@ def register(app: typer.Typer) -> None:
 
 
 def export_c(
-    gains: Annotated[Path, typer.Argument(help="robust-pi/gains@1 JSON with fixed kp, ki (kind 'fixed').")],
+    gains: Annotated[Path, typer.Argument(help="robust-pi/gains@1 JSON: fixed kp, ki (kind 'fixed') or a schedule table (kind 'scheduled').")],
     out: Annotated[Path, typer.Option(help="Output directory for robust_pi_heading.h and robust_pi_heading.c.")],
     fixed_point: Annotated[bool, typer.Option("--fixed-point", help="int32 Q16.16 with int64 products instead of float.")] = False,
     scenario: Annotated[Optional[Path], typer.Option(help="Scenario TOML giving the clamp and control period (default: the shipped mecanum-heading-v1).")] = None,
@@ -51,11 +51,17 @@ def export_c(
         raise BadInputError(f"cannot write the outputs ({exc.strerror}: {exc.filename})", source=str(out),
                             key="--out") from None
     result = {"schema": RESULT_SCHEMA, "variant": generated.variant.value, "files": sorted(generated.files),
-              "kp": spec.kp, "ki": spec.ki, "control_period": spec.control_period,
+              "kind": "fixed" if spec.schedule is None else "scheduled", "control_period": spec.control_period,
               "heading_limit": spec.heading_limit, "gains_sha256": spec.gains_sha256,
               "scenario": spec.scenario_name, "scenario_sha256": spec.scenario_sha256}
+    if spec.schedule is None:
+        result.update(kp=spec.kp, ki=spec.ki)
+        gains_text = f"Kp = {spec.kp:.6g} 1/s, Ki = {spec.ki:.6g} 1/s^2"
+    else:
+        result["shape"] = list(spec.schedule.shape)
+        gains_text = f"schedule {spec.schedule.shape[0]} x {spec.schedule.shape[1]} nodes"
     if json_output:
         typer.echo(dumps_json(result), nl=False)
     elif not quiet:
-        typer.echo(f"wrote {', '.join(str(p) for p in written)} ({generated.variant.value}; Kp = {spec.kp:.6g} 1/s, "
-                   f"Ki = {spec.ki:.6g} 1/s^2, Tc = {spec.control_period:g} s, clamp {spec.heading_limit:g} rad/s)")
+        typer.echo(f"wrote {', '.join(str(p) for p in written)} ({generated.variant.value}; {gains_text}, "
+                   f"Tc = {spec.control_period:g} s, clamp {spec.heading_limit:g} rad/s)")

@@ -76,7 +76,7 @@ def test_export_quantisation_is_round_to_nearest_within_half_lsb():
 
 
 BAD = [
-    ({"kind": "scheduled", "axes": {}}, None, "kind"),
+    ({"kind": "scheduled", "axes": {}}, None, "axes.e_y"),
     ({"kind": "table"}, None, "kind"),
     ({"schema": "robust-pi/controller@1"}, None, "schema"),
     ({"control_period": 0.01}, None, "control_period"),
@@ -120,7 +120,7 @@ def test_export_spec_reads_the_scenario_clamp_and_period(tmp_path):
     assert spec.heading_limit == scenario.firmware.heading_limit.value
     assert spec.ki_t == 204.1 * scenario.firmware.control_period.value
     with pytest.raises(BadInputError, match="kind"):
-        read_export_spec(write_gains(tmp_path, {"kind": "scheduled"}, name="s.json"))
+        read_export_spec(write_gains(tmp_path, {"kind": "table"}, name="s.json"))
     assert set(generate_c(spec).files) == set(NAMES)
 
 
