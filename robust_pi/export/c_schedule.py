@@ -21,10 +21,13 @@ reciprocal R_i = round(2^32 / w_i) of the quantised spacing w_i (LSB) are within
 ε_i = 2^-16 + w_i / 2^33 of (x − b_i)/w_i (no division at run time); each interpolation
 a + round(t (b − a) / 2^16) rounds once (h). With D^q the neighbour differences of the quantised table:
 
-    |K_q − K_exact| <= h (S_e + S_de) + h + err_2,
-    err_1 = ε_de D^q_de + h,  err_2 = err_1 + ε_e (D^q_e + 2 err_1) + h
+    |K_q − K_exact| <= σ_e + σ_de + h + err_2,
+    err_1 = ε_de D^q_de + h,  err_2 = err_1 + ε_e (D^q_e + 2 err_1) + h,
+    σ = max_i slope_i max(|b_i − b^q_i|, |b_{i+1} − b^q_{i+1}|)  per axis (<= h S)
 
-(knots quantised to within h; node gains to within h, a convex combination keeps that). Both
+(quantising the knots moves them by the stated amounts: on interval i the interpolant is evaluated
+at a point moved by at most the larger knot error of its ends, and its slope there is slope_i =
+max over the other axis of |ΔK| / w_i; node gains are within h, a convex combination keeps that). Both
 bounds enter the value error of one update as δKp |Δe_k| + δKiT |e_k| on top of the fixed-gain
 terms (``c_float``, ``c_fixed``); errors of successive updates add (the clamp is 1-Lipschitz).
 """
@@ -77,12 +80,21 @@ def weight_error(widths_q) -> float:
     return 2.0 ** -16 + max(widths_q) / 2.0 ** 33 if len(widths_q) else 0.0
 
 
-def fixed_gain_error(exact: TableStats, quantised: TableStats, *, eps_e: float, eps_de: float) -> float:
-    """Bound on |K_q − K_exact| (module docstring); ``quantised`` holds D^q (in real units)."""
+def knot_shift(table: np.ndarray, bp: np.ndarray, bp_q: np.ndarray, axis: int) -> float:
+    """σ of one axis (module docstring): the interpolant's change when its knots move from bp to bp_q."""
+    if bp.size == 1:
+        return 0.0
+    slopes = np.max(np.abs(np.diff(table, axis=axis)), axis=1 - axis) / np.diff(bp)
+    moved = np.abs(bp - bp_q)
+    return float(np.max(slopes * np.maximum(moved[:-1], moved[1:])))
+
+
+def fixed_gain_error(quantised: TableStats, *, sigma: float, eps_e: float, eps_de: float) -> float:
+    """Bound on |K_q − K_exact| (module docstring); ``quantised`` holds D^q (in real units), sigma = σ_e + σ_de."""
     h = HALF_LSB
     err1 = eps_de * quantised.d_de + h
     err2 = err1 + eps_e * (quantised.d_e + 2 * err1) + h
-    return h * (exact.s_e + exact.s_de) + h + err2
+    return sigma + h + err2
 
 
 # ---------------------------------------------------------------- constants
@@ -176,8 +188,10 @@ def gain_error_bounds(spec: ExportSpec, *, fixed_point: bool, de: float = 0.0, d
         eps_de = weight_error([b - a for a, b in zip(q.de_bp, q.de_bp[1:])])
         e_q, de_q = np.array(q.e_bp) / ONE, np.array(q.de_bp) / ONE
         for name, grid_q in (("kp", q.kp), ("ki_t", q.ki_t)):
-            out[name] = fixed_gain_error(table_stats(exact[name], t.e_breakpoints, t.de_breakpoints),
-                                         table_stats(np.array(grid_q) / ONE, e_q, de_q), eps_e=eps_e, eps_de=eps_de)
+            sigma = (knot_shift(exact[name], t.e_breakpoints, e_q, 0)
+                     + knot_shift(exact[name], t.de_breakpoints, de_q, 1))
+            out[name] = fixed_gain_error(table_stats(np.array(grid_q) / ONE, e_q, de_q), sigma=sigma,
+                                         eps_e=eps_e, eps_de=eps_de)
     else:
         for name, grid in exact.items():
             out[name] = float_gain_error(table_stats(grid, t.e_breakpoints, t.de_breakpoints),
