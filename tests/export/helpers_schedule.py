@@ -6,6 +6,7 @@ with the sequence compiled in (for targets without a standard input)."""
 from __future__ import annotations
 
 import json
+import struct
 from pathlib import Path
 
 import numpy as np
@@ -117,11 +118,19 @@ def schedule_sequence(seed: int, n: int = 2400, around_pi: bool = False) -> tupl
 
 
 def embedded_harness(inputs: list[tuple[str, str]], *, fixed_point: bool) -> str:
-    """A harness with the recorded sequence as a C array, printing one output per line (no stdin needed)."""
-    ctype, fmt, cast = (("int32_t", "%ld", "(long)") if fixed_point else ("float", "%a", "(double)"))
+    """A harness with the recorded sequence as a C array, printing one output per line (no stdin needed):
+    Q16.16 as a decimal integer, float as the hex of its IEEE bits (newlib's printf has no %a)."""
+    ctype = "int32_t" if fixed_point else "float"
+    if fixed_point:
+        emit = 'printf("%ld\\n", (long)robust_pi_heading_update(&state, seq[k][0], seq[k][1]));'
+    else:
+        emit = ('float u = robust_pi_heading_update(&state, seq[k][0], seq[k][1]);\n'
+                '        uint32_t bits;\n        memcpy(&bits, &u, sizeof bits);\n'
+                '        printf("%08lx\\n", (unsigned long)bits);')
     rows = ",\n    ".join(f"{{{a}, {b}}}" for a, b in inputs)
     return f"""#include <stdio.h>
 #include <stdint.h>
+#include <string.h>
 #include "robust_pi_heading.h"
 static const {ctype} seq[{len(inputs)}][2] = {{
     {rows}
@@ -132,8 +141,13 @@ int main(void)
     unsigned k;
     robust_pi_heading_init(&state);
     for (k = 0; k < sizeof seq / sizeof seq[0]; k++) {{
-        printf("{fmt}\\n", {cast}robust_pi_heading_update(&state, seq[k][0], seq[k][1]));
+        {emit}
     }}
     return 0;
 }}
 """
+
+
+def float_bits(lines: list[str]) -> np.ndarray:
+    """The harness's float outputs from their IEEE bit patterns."""
+    return np.array([struct.unpack("<f", struct.pack("<I", int(t, 16)))[0] for t in lines], dtype=float)
