@@ -22,6 +22,7 @@ class Integration:
     speed_ki: float          #: counts/rad
     pwm_limit: float         #: counts
     pwm_levels: float        #: counts (full scale)
+    encoder_cpr: float       #: counts per wheel revolution
 
 
 def integration_of(scenario) -> Integration:
@@ -30,7 +31,8 @@ def integration_of(scenario) -> Integration:
                        wheel_radius=float(scenario.robot.wheel_radius.nominal),
                        speed_kp=float(scenario.firmware.speed_kp.value), speed_ki=float(scenario.firmware.speed_ki.value),
                        pwm_limit=float(scenario.firmware.pwm_limit.value),
-                       pwm_levels=float(scenario.firmware.pwm_levels.value))
+                       pwm_levels=float(scenario.firmware.pwm_levels.value),
+                       encoder_cpr=float(scenario.sensors.encoder_cpr.value))
 
 
 def example_comment(it: Integration, *, period: float, fixed_point: bool) -> str:
@@ -39,7 +41,8 @@ def example_comment(it: Integration, *, period: float, fixed_point: bool) -> str
     if fixed_point:
         call = ("    int32_t u_q = robust_pi_heading_update(&heading, yaw_q16, setpoint_q16);   (rad/s, Q16.16)\n"
                 " *     float u = (float)u_q / 65536.0f;   (or stay in Q16.16 through J)")
-        inputs = "yaw_q16 = (int32_t)(yaw_rad * 65536), any multiple of 2 pi is fine (the error is wrapped)"
+        inputs = ("yaw_q16 = yaw_rad * 65536 rounded to int32 (|yaw| < 32768 rad; any number of turns is fine,\n"
+                  " *    the error is wrapped), setpoint_q16 likewise")
     else:
         call = "    float u = robust_pi_heading_update(&heading, yaw_rad, setpoint_rad);   (rad/s)"
         inputs = "yaw_rad: integrated gyro yaw or an IMU yaw in (-pi, pi], either works (the error is wrapped)"
@@ -62,7 +65,8 @@ def example_comment(it: Integration, *, period: float, fixed_point: bool) -> str
  *        w_RL = (v_x + v_y - {lever!r} * w_z) / {it.wheel_radius!r};
  *        w_RR = (v_x - v_y + {lever!r} * w_z) / {it.wheel_radius!r};     (rad/s wheel targets)
  * 4. The wheel speed loops the certificate and the simulation assume, per wheel at the same Tc:
- *        e_w = w_target - w_measured (rad/s, from the encoder counts);
+ *        w_measured = 2 pi (counts - counts_prev) / ({it.encoder_cpr!r} Tc)   (rad/s, {it.encoder_cpr!r} counts/rev);
+ *        e_w = w_target - w_measured;
  *        pwm = clamp(pwm + {it.speed_kp!r} * (e_w - e_w_prev) + {it.speed_ki!r} * Tc * e_w, +-{it.pwm_limit!r});
  *        compare register = round(pwm) of {it.pwm_levels!r} full-scale counts.
  *    Kp_w = {it.speed_kp!r} counts/(rad/s), Ki_w = {it.speed_ki!r} counts/rad: other wheel gains or another

@@ -32,7 +32,8 @@ FLOAT_ERROR = """Numerics: IEEE single precision, unit roundoff u = 2^-24, const
  * Versus exact arithmetic on the same float inputs (no FMA contraction, FLT_EVAL_METHOD 0) one
  * update adds at most u [Kp (|e_k| + |e_{k-1}| + 5 |e_k - e_{k-1}|) + 5 Ki*Tc |e_k| + 2 |value_{k-1}|]
  * (first order in u) plus |LIMIT - limit| to the error of value; the clamp is 1-Lipschitz, so the
- * errors of successive updates add."""
+ * errors of successive updates add. For a gain schedule Kp, Ki*Tc are the largest node values and the
+ * interpolated gains' errors stated below add |dKp| |e_k - e_{k-1}| + |dKiT| |e_k|."""
 
 FIXED_ERROR = """Numerics: int32 Q16.16 everywhere (inputs yaw_meas_q16, setpoint_q16 in rad; output in rad/s;
  * gains Kp in 1/s and Ki*Tc per sample), int64 Q32.32 products, round half away from zero, saturating
@@ -41,7 +42,8 @@ FIXED_ERROR = """Numerics: int32 Q16.16 everywhere (inputs yaw_meas_q16, setpoin
  * |Kp - Kp_q| |e_k - e_{k-1}| + |KiT - KiT_q| |e_k| + 2^-17 + |LIMIT - LIMIT_q| rad/s to the error of
  * value (the clamp is 1-Lipschitz), and the errors of successive updates add. The error is wrapped
  * modulo TWO_PI_Q = round(2 pi 2^16) to (PI_Q - TWO_PI_Q, PI_Q]: n turns away from the exact wrap by
- * at most n |2 pi - TWO_PI_Q / 2^16| < n 2.6e-6 rad; |e| <= PI_Q keeps every int64 below 2^51."""
+ * at most n |2 pi - TWO_PI_Q / 2^16| < n 2.6e-6 rad; |e| <= PI_Q keeps every int64 below 2^51.
+ * For a gain schedule |Kp - Kp_q| and |KiT - KiT_q| are the interpolated-gain bounds stated below."""
 
 
 class Variant(str, Enum):

@@ -25,7 +25,7 @@ from robust_pi.export.gains import gains_csv
 from robust_pi.export.q16_model import Q16Schedule
 from robust_pi.export.schedule import read_schedule, schedule_from_document
 from robust_pi.model.engine import layout as L
-from robust_pi.model.firmware import heading_pi
+from robust_pi.model.firmware import heading_pi, heading_scheduled
 from robust_pi.model.heading_law import scheduled_step, wrap_angle
 
 LIMIT, TC = 3.0, 0.005
@@ -123,6 +123,11 @@ def test_fixed_pi_is_the_one_node_table_of_the_same_law():
     yaw, sp = schedule_sequence(5, n=600, around_pi=True)
     ref, _ = reference(yaw, sp, table, limit=LIMIT)
     sim = [heading_pi(fw, float(y), float(s), par)[0] for y, s in zip(yaw, sp)]
+    assert np.array_equal(ref, np.array(sim))
+    full, fw = _table(), np.zeros(L.NFW)          # the firmware model's scheduled entry point, same law
+    ref, _ = reference(yaw, sp, full, limit=LIMIT)
+    sim = [heading_scheduled(fw, float(y), float(s), par, full.e_breakpoints, full.de_breakpoints, full.kp,
+                             full.ki)[0] for y, s in zip(yaw, sp)]
     assert np.array_equal(ref, np.array(sim))
 
 
