@@ -20,8 +20,8 @@ given at the grid nodes (breakpoints b_i of |e_y| in rad, c_j of |Δe_y| in rad 
 clamped outside the grid (constant extension of the border). Bumpless on gain changes: the state is
 the output value itself and a gain change at step k multiplies only that step's increment
 (Δe_k, e_k), so value_k is continuous in the gains; a positional form u = Kp e + Ki Σ T e would jump
-by ΔKp e_k when Kp switches (Åström & Hägglund, *Advanced PID Control*, 2006, §3.5 on the velocity
-form). A fixed PI is the 1 × 1 table.
+by ΔKp e_k when Kp switches (the velocity-form argument for bumpless parameter changes, Åström &
+Hägglund, *Advanced PID Control*, ISA 2006). A fixed PI is the 1 × 1 table.
 
 All functions are numba-compiled and allocation-free so the engine's control step can call them.
 """
