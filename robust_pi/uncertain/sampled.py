@@ -33,13 +33,42 @@ def _augmented(A: np.ndarray, B: np.ndarray, t: float) -> np.ndarray:
     return aug * t
 
 
+def first_order_terms(tau: float, t: float) -> tuple[np.ndarray, np.ndarray]:
+    """(e^{A t}, int_0^t e^{A r} dr B) of ``lagged_heading_realisation(tau, 0)`` in closed form.
+
+    With e = e^{-t/tau}: x1 (the lag's output) relaxes as x1 e + u (1 - e) and x2 = int x1, so
+    e^{A t} = [[e, 0], [tau (1 - e), 1]] and int_0^t e^{A r} dr B = [1 - e, t - tau (1 - e)].
+    (-expm1 keeps 1 - e accurate for t << tau.)
+    """
+    one_minus = -np.expm1(-t / tau)
+    return (np.array([[1.0 - one_minus, 0.0], [tau * one_minus, 1.0]]),
+            np.array([one_minus, t - tau * one_minus]))
+
+
+def _first_order_response(tau: float, delay: float, Tc: float, z: np.ndarray) -> np.ndarray:
+    """G_d(z) of the module docstring for 1/(s (tau s + 1)), from ``first_order_terms`` (2 x 2 solve by hand)."""
+    m = int(np.floor(delay / Tc + 1e-12))
+    f = max(delay - m * Tc, 0.0)
+    Phi, _ = first_order_terms(tau, Tc)
+    E_a, Gamma_a = first_order_terms(tau, Tc - f)
+    _, int_f = first_order_terms(tau, f)
+    r = Gamma_a[:, None] + (E_a @ int_f)[:, None] / z[None, :]      # (2, nf)
+    a, c = Phi[0, 0], Phi[1, 0]
+    x1 = r[0] / (z - a)                                             # (z I - Phi) x = r, Phi lower triangular
+    x2 = (r[1] + c * x1) / (z - 1.0)
+    return x2 * z ** (-m)
+
+
 def sampled_responses(cases, Tc: float, omega: np.ndarray) -> np.ndarray:
-    """G_d(e^{j w Tc}) (len(cases), len(omega)) for cases (tau, tau_x, delay), batched expm."""
+    """G_d(e^{j w Tc}) (len(cases), len(omega)) for cases (tau, tau_x, delay); batched expm for tau_x > 0."""
     z = np.exp(1j * np.asarray(omega, dtype=float) * Tc)
     out = np.empty((len(cases), z.size), dtype=complex)
     groups: dict[int, list[int]] = {}
-    for i, (_, tau_x, _) in enumerate(cases):
-        groups.setdefault(2 if tau_x == 0.0 else 3, []).append(i)
+    for i, (tau, tau_x, delay) in enumerate(cases):
+        if tau_x == 0.0:
+            out[i] = _first_order_response(tau, delay, Tc, z)
+        else:
+            groups.setdefault(3, []).append(i)
     for n, members in groups.items():
         stack, parts = [], []
         for i in members:
