@@ -4,7 +4,8 @@ A formulation TOML file (``schema = "robust-pi/formulation@1"``) holds the contr
 (the study's incremental PI at the scenario's control period), the weights (W_p on the heading's
 response to the slip disturbance at the plant input, W_u on the control effort, a scale on the
 identified unmodelled-dynamics weight W_d, rate-additive at the control period), the objective kind, the frequency range, and solver
-settings. ``load_formulation`` is the single gatekeeper: unknown keys, wrong types, a non-proper
+settings, and how the uncertain plant is identified (``[identification]``: the number of random
+draws, the one place it is set). ``load_formulation`` is the single gatekeeper: unknown keys, wrong types, a non-proper
 or unstable weight, an empty frequency range, an unknown objective kind, or a schedule grid in a
 fixed-gain formulation are ``BadInputError`` naming the file and the key path.
 
@@ -81,6 +82,21 @@ class SolverSpec:
 
 
 @dataclass(frozen=True, kw_only=True)
+class IdentificationSpec:
+    """How the uncertain plant is identified on the slip plant (robust_pi.uncertain.identify).
+
+    ``runs``: seeded uniform draws of the scenario's ranges, fitted together with the nominal set
+    and the box's corners (robust_pi.uncertain.corners), each also on the low-mu patch. The one
+    place this number is set: 16 draws keep identification with corners under half a minute cold.
+    ``corners``: also fit the box's extreme plants (one-at-a-time screening + directional corners),
+    so that the set covers the scenario's corners and not only what random draws reach.
+    """
+
+    runs: int = 16
+    corners: bool = False
+
+
+@dataclass(frozen=True, kw_only=True)
 class ScheduleSpec:
     e_breakpoints: tuple[float, ...]
     de_breakpoints: tuple[float, ...]
@@ -98,6 +114,7 @@ class Formulation:
     solver: SolverSpec
     schedule: ScheduleSpec | None
     source: str
+    identification: IdentificationSpec = IdentificationSpec()
 
 
 def default_formulation_path() -> Path:
@@ -120,7 +137,7 @@ def load_formulation(path: str | Path) -> Formulation:
 def parse_formulation(doc: dict, *, source: str) -> Formulation:
     """Validate a parsed TOML document (see the module docstring)."""
     T.keys(doc, ("schema", "name", "kind", "description", "controller", "weights", "objective",
-                 "frequency", "solver", "schedule"), ("schema", "name", "kind", "controller", "weights",
+                 "frequency", "solver", "schedule", "identification"), ("schema", "name", "kind", "controller", "weights",
                  "objective", "frequency", "solver"), source, "")
     if doc["schema"] != "robust-pi/formulation@1":
         raise BadInputError(f"expected 'robust-pi/formulation@1', got {doc['schema']!r}", source=source, key="schema")
@@ -135,7 +152,17 @@ def parse_formulation(doc: dict, *, source: str) -> Formulation:
         frequency=_frequency(T.table(doc["frequency"], source, "frequency"), source),
         solver=_solver(T.table(doc["solver"], source, "solver"), source),
         schedule=schedule, source=source,
+        identification=_identification(T.table(doc.get("identification", {}), source, "identification"), source),
     )
+
+
+def _identification(t: dict, source: str) -> IdentificationSpec:
+    T.keys(t, ("runs", "corners"), (), source, "identification")
+    corners = t.get("corners", IdentificationSpec.corners)
+    if not isinstance(corners, bool):
+        raise BadInputError(f"expected true or false, got {corners!r}", source=source, key="identification.corners")
+    return IdentificationSpec(runs=T.integer(t.get("runs", IdentificationSpec.runs), source, "identification.runs",
+                                             lo=1, hi=1000), corners=corners)
 
 
 def _controller(t: dict, source: str) -> ControllerSpec:

@@ -34,6 +34,7 @@ class UncertainLoop:
     period: float
     cover: object = None    # the discrete weight's CoverProof (robust_pi.uncertain.cover), None if not given
     description: dict | None = None   # robust_pi.uncertain.summary.discrete_summary of the plant (plain data)
+    evidence: dict | None = None      # robust_pi.uncertain.summary.identification_evidence (plain data)
 
     @property
     def blocks(self) -> BlockStructure:
@@ -55,37 +56,38 @@ def close_upper(lft: control.StateSpace, delta: np.ndarray) -> control.StateSpac
     return control.ss(A + B1 @ F @ C1, B2 + B1 @ F @ D12, C2 + D21 @ F @ C1, D22 + D21 @ F @ D12, lft.dt)
 
 
-def adapt_uncertain_plant(plant, period: float, **options) -> UncertainLoop:
-    """An ``UncertainLoop`` from helper U's ``UncertainHeadingPlant`` at control period ``period``.
+def uncertain_loop(disc, *, evidence: dict | None = None) -> UncertainLoop:
+    """The ``UncertainLoop`` of a robust_pi.uncertain ``DiscreteUncertainHeadingPlant`` (period ``disc.Tc``).
 
-    Uses only U's documented API: ``discrete(Tc)`` (an object with the discrete LFT system and its
-    blocks), ``corners()`` and ``nominal()``; the corners and nominal are re-discretised here by
-    closing the discrete LFT so that every model tuning sees comes from the same realisation.
+    The Δ channels are named by ``disc.delta_names`` (one name per channel, repeated over a
+    block's channels); the corners and nominal are closed from the same discrete LFT so that every
+    model tuning sees comes from one realisation. ``evidence``: what the identified set rests on
+    (robust_pi.uncertain.summary.identification_evidence), handed on to the certificate.
     """
-    disc = plant.discrete(period, **options)
-    lft, blk, names = _lft_parts(disc)
+    from robust_pi.uncertain.summary import discrete_summary
+
+    lft = disc.lft()
+    blk = tuple(tuple(int(v) for v in b) for b in disc.blocks)
     structure = BlockStructure.from_blk([list(b) for b in blk])
     corners = tuple(close_upper(lft, _corner_delta(structure, signs)) for signs in _corner_signs(structure))
     nominal = close_upper(lft, np.zeros(structure.delta_shape))
-    return UncertainLoop(lft=lft, blk=tuple(tuple(b) for b in blk), names=tuple(names),
-                         corners=corners, nominal=nominal, period=period, cover=getattr(disc, "cover", None),
-                         description=_description(disc))
+    return UncertainLoop(lft=lft, blk=blk, names=block_names(disc.delta_names, structure),
+                         corners=corners, nominal=nominal, period=float(disc.Tc), cover=disc.cover,
+                         description=discrete_summary(disc), evidence=evidence)
 
 
-def _description(disc) -> dict | None:
-    """Plain-data description of a robust_pi.uncertain discrete plant (None for other LFT sources)."""
-    if not hasattr(disc, "pole"):
-        return None
-    from robust_pi.uncertain.summary import discrete_summary
-
-    return discrete_summary(disc)
+def adapt_uncertain_plant(plant, period: float, **options) -> UncertainLoop:
+    """``uncertain_loop`` of a continuous ``UncertainHeadingPlant`` discretised at ``period``."""
+    return uncertain_loop(plant.discrete(period, **options))
 
 
-def _lft_parts(disc):
-    """U's ``DiscreteUncertainHeadingPlant``: ``lft()`` (inputs [w_Δ; u]), ``blocks`` (BLK rows)."""
-    blk = [tuple(int(v) for v in b) for b in disc.blocks]
-    names = ("k", "pole", "unmodelled")[: len(blk)] if len(blk) == 3 else tuple(f"delta{i}" for i in range(len(blk)))
-    return disc.lft(), blk, names
+def block_names(channel_names: tuple[str, ...], structure: BlockStructure) -> tuple[str, ...]:
+    """One name per Δ block: the name of the block's first input channel."""
+    names, at = [], 0
+    for block in structure.blocks:
+        names.append(channel_names[at])
+        at += block.cols
+    return tuple(names)
 
 
 def _corner_signs(structure: BlockStructure):

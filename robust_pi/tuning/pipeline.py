@@ -18,7 +18,7 @@ from robust_pi.tuning.formulation import Formulation
 from robust_pi.tuning.freqdata import closed_loop_response, design_grid, frequency_data
 from robust_pi.tuning.genplant import GeneralisedPlant, build_generalised_plant, closed_loop
 from robust_pi.tuning.level import LEVEL_HEADROOM, LevelResult, maximise_level, scaled_weight
-from robust_pi.tuning.loop import UncertainLoop, adapt_uncertain_plant
+from robust_pi.tuning.loop import UncertainLoop, uncertain_loop
 from robust_pi.tuning.multimodel import multimodel_hinf
 from robust_pi.tuning.musyn import MusynOptions, MusynResult, structured_musyn
 from robust_pi.tuning.stability import StabilityTest
@@ -38,16 +38,6 @@ class TuneProblem:
 
 
 @dataclass(frozen=True, kw_only=True)
-class _Discretised:
-    """A continuous plant whose discretisation at ``disc.Tc`` is already known (from the disk cache)."""
-
-    disc: object
-
-    def discrete(self, Tc: float, **options):
-        return self.disc if Tc == self.disc.Tc and not options else self.disc.continuous.discrete(Tc, **options)
-
-
-@dataclass(frozen=True, kw_only=True)
 class Design:
     kp: float
     ki: float
@@ -56,26 +46,27 @@ class Design:
     musyn: MusynResult | None
 
 
-def build_problem(scenario, formulation: Formulation, *, seed: int, identification_runs: int = 16,
+def build_problem(scenario, formulation: Formulation, *, seed: int,
                   scenario_sha256: str | None = None) -> TuneProblem:
     """Identify and assemble everything the design needs (see the module docstring).
 
     With ``scenario_sha256`` the identified plant comes from / goes to the persistent disk cache
     (robust_pi.uncertain.cache: validated on load, recomputed when anything mismatches).
     """
-    from robust_pi.uncertain import identified_plant
-
-    period = float(scenario.firmware.control_period.value)
+    runs, corners = formulation.identification.runs, formulation.identification.corners
     use = None
     if scenario_sha256 is None:
-        plant = identified_plant(scenario, runs=identification_runs, seed=seed)
+        from robust_pi.uncertain.identify import identified_discrete
+
+        disc, evidence = identified_discrete(scenario, runs=runs, seed=seed, corners=corners)
     else:
         from robust_pi.uncertain.cache import identified_discrete_plant
 
-        disc, use = identified_discrete_plant(scenario, scenario_sha256=scenario_sha256, runs=identification_runs,
-                                              seed=seed)
-        plant, use = _Discretised(disc=disc), use.value
-    loop = adapt_uncertain_plant(plant, period)
+        disc, cache_use, evidence = identified_discrete_plant(scenario, scenario_sha256=scenario_sha256, runs=runs,
+                                                              seed=seed, corners=corners)
+        use = cache_use.value
+    loop = uncertain_loop(disc, evidence=evidence)
+    period = loop.period
     w = formulation.weights
     gp = build_generalised_plant(loop, w.performance, w.effort, w.uncertainty_scale)
     f = formulation.frequency

@@ -83,6 +83,7 @@ from robust_pi.errors import BadInputError, NumericalFailure
 from robust_pi.tuning.replay_linear import (RealWitness, linear_radius, physical_values, real_box_worst,
                                             real_destabiliser)
 from robust_pi.tuning.replay_realise import ParameterRealisation, realise, with_values
+from robust_pi.tuning.formulation import IdentificationSpec
 
 if TYPE_CHECKING:
     from robust_pi.model.lti import LtiStage
@@ -214,7 +215,8 @@ def simulate_metrics(scenario, values: dict, kp: float, ki: float, manoeuvre: st
 
 def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "heading-step", seed: int = 0,
                       target: ReplayTarget = ReplayTarget.WITNESS, reference: tuple[float, float] | None = None,
-                      identification_runs: int = 16, candidates: int = 31, scale: float = 1.0) -> ReplayResult:
+                      identification_runs: int = IdentificationSpec.runs, corners: bool = IdentificationSpec.corners,
+                      candidates: int = 31, scale: float = 1.0) -> ReplayResult:
     """Steps 1-5 of the module docstring on the scenario's identified uncertain plant.
 
     ``target``: WITNESS replays the full μ witness, (k*, τ*) as slip-plant parameters and Δ_c* as the
@@ -231,7 +233,7 @@ def replay_worst_case(scenario, kp: float, ki: float, *, manoeuvre: str = "headi
 
     target = ReplayTarget(target)
     period = float(scenario.firmware.control_period.value)
-    plant = identified_plant(scenario, runs=identification_runs, seed=seed)
+    plant = identified_plant(scenario, runs=identification_runs, seed=seed, corners=corners)
     witness = worst_case(plant, period, kp, ki)
     if not 1.0 <= scale <= witness.mu_lower * (1.0 + 1e-12):
         raise BadInputError(f"scale must lie in [1, mu_lower = {witness.mu_lower:.6g}] (t Delta* inside the "

@@ -48,7 +48,8 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     mu_base = grid_mu(problem, *problem.baseline, after=d.musyn.first if reuse else None)
     source = {"scenario": scenario.name, "scenario_sha256": scenario_sha256,
               "formulation": formulation.name, "formulation_sha256": sha256_file(formulation_path),
-              "performance_level": problem.level, "uncertain_plant": problem.loop.description}
+              "performance_level": problem.level, "uncertain_plant": problem.loop.description,
+              "identification_evidence": problem.loop.evidence}
     say("certifying every frequency (GKYP cover, exact check) ...")
     outcome = certify_gains(problem, d.kp, d.ki, mu_grid=mu_grid, source=source)
     goal = formulation.objective.goal

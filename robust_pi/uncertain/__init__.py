@@ -11,9 +11,9 @@ Public API (see each module's docstring for the math):
   for discrete plants ``plant.cover.sampled_data_status`` / ``sampled_data_pieces`` /
   ``fully_proven`` say where the exact sampled-data error is rigorously covered (sampled_proof.py);
   ``design_continuous_weight`` / ``design_discrete_weight`` (design.py).
-* ``identify_heading_ranges(scenario, *, runs, seed) -> IdentifiedRanges``,
+* ``identify_heading_ranges(scenario, *, runs, seed, corners) -> IdentifiedRanges``,
   ``build_uncertain_plant(scenario, ranges) -> UncertainHeadingPlant``,
-  ``identified_plant(scenario, *, runs, seed)`` (identify.py): ranges identified on the slip plant.
+  ``identified_plant(scenario, *, runs, seed, corners)`` (identify.py): ranges identified on the slip plant.
 * ``identification_document(ranges, calibrate(ranges))`` (summary.py, robust-pi/uncertain-plant@1)
   and ``load_uncertain_plant(path)`` (plant_file.py; re-proves the cover on load).
 """

@@ -59,10 +59,11 @@ def code_sha256() -> str:
     return digest.hexdigest()
 
 
-def cache_key(*, scenario_sha256: str, runs: int, seed: int, period: float) -> dict:
+def cache_key(*, scenario_sha256: str, runs: int, seed: int, period: float, corners: bool = False) -> dict:
     from robust_pi import __version__
 
-    return {"scenario_sha256": scenario_sha256, "runs": int(runs), "seed": int(seed), "period": float(period),
+    return {"scenario_sha256": scenario_sha256, "runs": int(runs), "seed": int(seed), "corners": bool(corners),
+            "period": float(period),
             "version": __version__, "code_sha256": code_sha256()}
 
 
@@ -79,17 +80,22 @@ def store(key: dict, document: dict) -> Path:
 
 
 def load(key: dict):
-    """(discrete plant, CacheUse.HIT) if a valid entry exists; (None, MISS | REJECTED) otherwise."""
+    """(discrete plant, CacheUse.HIT, evidence) if a valid entry exists; (None, MISS | REJECTED, None) otherwise.
+
+    ``evidence`` is the entry's ``identification.evidence`` (summary.identification_evidence):
+    descriptive, taken from the entry whose key matched.
+    """
     path = entry_path(key)
     if not path.exists():
-        return None, CacheUse.MISS
+        return None, CacheUse.MISS, None
     try:
         doc = json.loads(path.read_text())
         if doc.get("schema") != SCHEMA or doc.get("key") != key:
-            return None, CacheUse.REJECTED
-        return discrete_from_document(doc["plant"], str(path), key["period"]), CacheUse.HIT
+            return None, CacheUse.REJECTED, None
+        disc = discrete_from_document(doc["plant"], str(path), key["period"])
+        return disc, CacheUse.HIT, doc["plant"]["identification"]["evidence"]
     except Exception:  # noqa: BLE001 -- any failure to validate means recompute (module docstring)
-        return None, CacheUse.REJECTED
+        return None, CacheUse.REJECTED, None
 
 
 class _Mismatch(Exception):
@@ -138,8 +144,8 @@ def discrete_from_document(document: dict, source: str, period: float):
     return disc
 
 
-def identified_discrete_plant(scenario, *, scenario_sha256: str, runs: int, seed: int):
-    """(discrete plant at the scenario's control period, CacheUse): from the cache, or identified + stored.
+def identified_discrete_plant(scenario, *, scenario_sha256: str, runs: int, seed: int, corners: bool):
+    """(discrete plant at the scenario's control period, CacheUse, evidence): from the cache, or identified + stored.
 
     Cold path: identify_heading_ranges + calibrate (identify.py; the chosen weight's sampled-data
     cover proven there) and the entry written; warm path: ``load`` (validated, module docstring).
@@ -149,17 +155,18 @@ def identified_discrete_plant(scenario, *, scenario_sha256: str, runs: int, seed
     from robust_pi.uncertain.summary import identification_document
 
     period = float(scenario.firmware.control_period.value)
-    key = cache_key(scenario_sha256=scenario_sha256, runs=runs, seed=seed, period=period)
-    disc, use = load(key)
+    key = cache_key(scenario_sha256=scenario_sha256, runs=runs, seed=seed, period=period, corners=corners)
+    disc, use, evidence = load(key)
     if disc is not None:
-        return disc, use
-    ranges = identify_heading_ranges(scenario, runs=runs, seed=seed)
+        return disc, use, evidence
+    ranges = identify_heading_ranges(scenario, runs=runs, seed=seed, corners=corners)
     if abs(period - ranges.frequency.Tc) > 1e-12:
         raise BadInputError(f"ranges identified at Tc = {ranges.frequency.Tc} s, scenario has {period} s",
                             key="firmware.control_period")
     calibration = calibrate(ranges)
+    document = identification_document(ranges, calibration)
     try:
-        store(key, identification_document(ranges, calibration))
+        store(key, document)
     except OSError:
         pass  # an unwritable cache directory only costs time next run
-    return calibration.discrete, use
+    return calibration.discrete, use, json.loads(dumps_json(document["identification"]["evidence"]))

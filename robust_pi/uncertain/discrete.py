@@ -108,7 +108,8 @@ class DiscreteUncertainHeadingPlant:
 
     @property
     def delta_names(self) -> tuple[str, ...]:
-        return ("k", "pole", "pole", DELTA_NAMES[2])
+        """One name per Delta channel (w_k, w_a1, w_a2, w_c): the complex block is the rate-additive unmodelled part."""
+        return ("k", "pole", "pole", "unmodelled")
 
     def delta_for_tau(self, tau: float) -> float:
         """delta_a at which the discrete pole equals the exact ZOH pole e^{-Tc/tau}."""

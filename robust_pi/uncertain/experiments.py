@@ -12,10 +12,12 @@ range roughly doubles and more runs leave the first-order class (quantisation do
 1 rad/s it narrows (measured on mecanum-heading-v1, 16 draws). The identified set is for
 excitations of this size; smaller signals are a validation item (quantisation limit cycles).
 
-The parameter sets: ``runs`` seeded uniform draws over every range of the scenario
-(``robust_pi.scenario.sample``: mass, inertia, friction mu, motor R/Ke, V_bat, gyro scale, ...),
-plus the same draws with the front-left wheel on the scenario's lowest patch friction (the
-low-mu patch level of its manoeuvres), plus the nominal set first.
+The parameter sets (``ExperimentSet``, built by ``experiment_set``): the nominal set first, then
+the box's extreme plants (``corners``: corners.py), then ``runs`` seeded uniform draws over every
+range of the scenario (``robust_pi.scenario.sample``: mass, inertia, friction mu, motor R/Ke,
+V_bat, gyro scale, ...), then all of these again with the front-left wheel on the scenario's
+lowest patch friction (the low-mu patch level of its manoeuvres). Every set has a label
+("nominal", "corner k+ tau+ delay-", "draw 3", with " on the low-mu patch" for the copies).
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ class StepData:
     conditions: tuple[dict, ...]
     patch_mu: float | None
     options: StepOptions
+    labels: tuple[str, ...] = ()
 
 
 def lowest_patch_mu(scenario) -> float | None:
@@ -61,9 +64,47 @@ def _concat(a: ParameterDraw, b: ParameterDraw) -> ParameterDraw:
     return ParameterDraw(n=a.n + b.n, values={k: np.concatenate([a.values[k], b.values[k]]) for k in a.values})
 
 
-def run_step_experiments(scenario, *, runs: int, seed: int, options: StepOptions = StepOptions()) -> StepData:
-    """One batched engine call per branch (step / no step) over nominal + draws (+ low-mu copies)."""
-    draw, low_mu, patch_mu = _draws(scenario, runs, seed)
+@dataclass(frozen=True, kw_only=True)
+class ExperimentSet:
+    """The parameter sets of one identification (module docstring), batched; ``labels[i]`` names run i."""
+
+    draw: ParameterDraw
+    low_mu: np.ndarray          # (n,) FL wheel on the low-mu patch
+    patch_mu: float | None
+    labels: tuple[str, ...]
+
+
+LOW_MU_LABEL = " on the low-mu patch"
+
+
+def experiment_set(scenario, *, runs: int, seed: int, corners: tuple = ()) -> ExperimentSet:
+    """nominal, ``corners`` (corners.Corner), ``runs`` seeded draws; doubled onto the low-mu patch if any."""
+    draw = nominal_draw(scenario)
+    labels = ["nominal"]
+    for corner in corners:
+        draw = _concat(draw, corner.draw(scenario))
+        labels.append(f"corner {corner.name}")
+    if runs:
+        draw = _concat(draw, sample(scenario, np.random.default_rng(seed), runs))
+        labels += [f"draw {i}" for i in range(runs)]
+    patch_mu = lowest_patch_mu(scenario)
+    low_mu = np.zeros(draw.n, dtype=bool)
+    if patch_mu is not None:
+        draw = _concat(draw, draw)
+        low_mu = np.r_[low_mu, np.ones_like(low_mu)]
+        labels += [label + LOW_MU_LABEL for label in labels]
+    return ExperimentSet(draw=draw, low_mu=low_mu, patch_mu=patch_mu, labels=tuple(labels))
+
+
+def plain_set(draw: ParameterDraw, labels: tuple[str, ...]) -> ExperimentSet:
+    """Parameter sets on the scenario's uniform floor only (no low-mu copies), e.g. for screening."""
+    return ExperimentSet(draw=draw, low_mu=np.zeros(draw.n, dtype=bool), patch_mu=None, labels=tuple(labels))
+
+
+def run_step_experiments(scenario, experiments: ExperimentSet, *, seed: int,
+                         options: StepOptions = StepOptions()) -> StepData:
+    """One batched engine call per branch (step / no step) over every set of ``experiments``."""
+    draw, low_mu, patch_mu = experiments.draw, experiments.low_mu, experiments.patch_mu
     inputs = engine_inputs(scenario, kp=0.0, ki=0.0, heading_enabled=False, draw=draw)
     Tc = float(inputs.firmware.t_c)
     steps, k0 = int(round(options.duration / Tc)), int(round(options.t_step / Tc))
@@ -79,7 +120,8 @@ def run_step_experiments(scenario, *, runs: int, seed: int, options: StepOptions
 
     y = (measured(u) - measured(np.zeros(steps)))[:, k0:] / options.u_step
     conditions = tuple(dict(draw.run(i), low_mu_patch=bool(low_mu[i])) for i in range(draw.n))
-    return StepData(Tc=Tc, y=y, low_mu=low_mu, conditions=conditions, patch_mu=patch_mu, options=options)
+    return StepData(Tc=Tc, y=y, low_mu=low_mu, conditions=conditions, patch_mu=patch_mu, options=options,
+                    labels=experiments.labels)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -102,16 +144,6 @@ class FrequencyData:
     conditions: tuple[dict, ...]
 
 
-def _draws(scenario, runs: int, seed: int):
-    draw = _concat(nominal_draw(scenario), sample(scenario, np.random.default_rng(seed), runs))
-    patch_mu = lowest_patch_mu(scenario)
-    low_mu = np.zeros(draw.n, dtype=bool)
-    if patch_mu is not None:
-        draw = _concat(draw, draw)
-        low_mu = np.r_[low_mu, np.ones_like(low_mu)]
-    return draw, low_mu, patch_mu
-
-
 def _floor(mu_nominal, low_mu: np.ndarray, patch_mu: float | None) -> FloorMap:
     if patch_mu is None:
         return FloorMap()
@@ -124,7 +156,8 @@ def _repeat(draw: ParameterDraw, times: int) -> ParameterDraw:
     return ParameterDraw(n=draw.n * times, values={k: np.repeat(v, times) for k, v in draw.values.items()})
 
 
-def run_sine_experiments(scenario, *, runs: int, seed: int, options: SineOptions = SineOptions()) -> FrequencyData:
+def run_sine_experiments(scenario, experiments: ExperimentSet, *, seed: int,
+                         options: SineOptions = SineOptions()) -> FrequencyData:
     """Frequency response at w_m = 2 pi m/window from sinusoidal u (one batched engine call).
 
     u_k = A sin(w k Tc) from t_start; after ``settle`` seconds, over a window holding an integer
@@ -134,7 +167,7 @@ def run_sine_experiments(scenario, *, runs: int, seed: int, options: SineOptions
     was y_{k+1} - y_k, which is z (1 - z^-1) Y: every measured response carried a spurious one-sample
     phase lead e^{jwTc} (+58 deg at 201 rad/s), which the class-misfit weight had to absorb.
     """
-    base, low_mu, patch_mu = _draws(scenario, runs, seed)
+    base, low_mu, patch_mu = experiments.draw, experiments.low_mu, experiments.patch_mu
     nf = len(options.harmonics)
     draw, low = _repeat(base, nf), np.repeat(low_mu, nf)
     inputs = engine_inputs(scenario, kp=0.0, ki=0.0, heading_enabled=False, draw=draw)

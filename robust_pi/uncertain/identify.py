@@ -42,35 +42,31 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from robust_pi.errors import BadInputError, NumericalFailure
 from robust_pi.uncertain.cover import Envelope
 from robust_pi.uncertain.design import best_continuous_fit, crossover, design_continuous_weight
-from robust_pi.uncertain.experiments import (FrequencyData, SineOptions, StepData, StepOptions,
-                                             run_sine_experiments, run_step_experiments, step_frequency_response)
+from robust_pi.uncertain.corners import Corner, Sensitivity, directional_corners, screening_draw, sensitivities
+from robust_pi.uncertain.experiments import (ExperimentSet, FrequencyData, SineOptions, StepData, StepOptions,
+                                             experiment_set, plain_set, run_sine_experiments, run_step_experiments,
+                                             step_frequency_response)
+from robust_pi.uncertain.fits import RunFit, fit_frequency, fit_run, step_shape  # noqa: F401 (re-exported)
 from robust_pi.uncertain.heading import UncertainHeadingPlant
 from robust_pi.uncertain.membership import membership_ratios
 from robust_pi.uncertain.parameters import UncertainParameter
-from robust_pi.uncertain.sampled import sampled_response
 
-STARTS = ((0.01, 0.005), (0.03, 0.0), (0.06, 0.01))
 LOW_FREQUENCIES = (1.5, 3.0)  # rad/s, taken from the step responses
 CREEPS = (0.0, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5)
 LAGS = (0.0, 0.004, 0.008, 0.015, 0.03)
 
 
 @dataclass(frozen=True, kw_only=True)
-class RunFit:
-    k: float
-    tau: float
-    delay: float
-    residual: float
-
-
-@dataclass(frozen=True, kw_only=True)
 class IdentifiedRanges:
-    """Envelope of the per-run fits; ``nominal`` is the fit of the nominal parameter set (run 0)."""
+    """Envelope of the per-run fits; ``nominal`` is the fit of the nominal parameter set (run 0).
+
+    Run i is ``data.labels[i]``: the nominal set, the box's corners (``corners``, from the
+    one-at-a-time screening ``screening``: corners.py), the random draws, and their low-mu copies.
+    """
 
     k: tuple[float, float]
     tau: tuple[float, float]
@@ -84,98 +80,88 @@ class IdentifiedRanges:
     window: float
     data: StepData
     frequency: FrequencyData
+    runs: int = 0                     # random draws (each also on the low-mu patch)
+    seed: int = 0
+    corners: tuple[Corner, ...] = ()
+    screening: tuple[Sensitivity, ...] = ()
+    residual_limit: float = 0.1
 
 
-def step_shape(t: np.ndarray, tau: float, delay: float) -> np.ndarray:
-    """f(t - T) of the module docstring (unit gain)."""
-    s = np.maximum(t - delay, 0.0)
-    return s + tau * np.expm1(-s / tau)
+#: step-fit window, s: 7x the slowest t63 of slip-plant reference A7 (43 ms), so the fit sees the
+#: whole rise, and short enough that the speed PI's slow creep does not dominate (identify.py)
+WINDOW = 0.3
+#: a run whose step fit leaves more than 10 % RMS of its yaw-rate response unexplained is not
+#: described by the first-order class (seen only at the mu N traction limit; module docstring)
+RESIDUAL_LIMIT = 0.1
+#: a run whose frequency fit misses its measured response by more than 25 % RMS (relative, complex)
+#: is not described either: on the shipped scenarios the random draws reach 0.17 at most, while a
+#: light robot with its front-left wheel on the low-mu patch at the fast corner, sliding at the
+#: wheel's mu N limit, misses by 0.41 (the yaw-rate response then depends on the excitation)
+FREQUENCY_RESIDUAL_LIMIT = 0.25
 
 
-def fit_run(y: np.ndarray, Tc: float, window: float) -> RunFit:
-    """Least-squares (k, tau, T) of one unit-step response (module docstring)."""
-    m = int(round(window / Tc))
-    t = np.arange(m + 1) * Tc
-    rate = np.diff(y[: m + 1]) / Tc
-
-    def shape(x):
-        return np.diff(step_shape(t, *x)) / Tc
-
-    def residual(x):
-        g = shape(x)
-        return (g @ rate) / (g @ g) * g - rate
-
-    solutions = [least_squares(residual, x0, bounds=([1e-4, 0.0], [0.5, 0.05])) for x0 in STARTS]
-    best = min(solutions, key=lambda s: s.cost)
-    if not best.success:
-        raise NumericalFailure("heading identification", best.message, "check the step experiment")
-    g = shape(best.x)
-    return RunFit(k=float((g @ rate) / (g @ g)), tau=float(best.x[0]), delay=float(best.x[1]),
-                  residual=float(np.sqrt(np.mean(best.fun**2) / np.mean(rate**2))))
-
-
-def fit_frequency(G: np.ndarray, omega: np.ndarray, Tc: float, start: RunFit) -> RunFit:
-    """(k, tau, T) minimising the relative complex error of the module docstring; k by projection.
-
-    With g = G_model/|G| and h = G/|G| (complex vectors), the best real k is Re(g^H h)/(g^H g).
-    ``residual`` = RMS over f of |k G_model - G|/|G|.
-    """
-    scale = 1.0 / np.abs(G)
-    h = G * scale
-
-    def model(x):
-        return sampled_response(x[0], 0.0, x[1], Tc, omega) * scale
-
-    def gain(g):
-        return float(np.real(np.vdot(g, h)) / np.real(np.vdot(g, g)))
-
-    def residual(x):
-        g = model(x)
-        e = gain(g) * g - h
-        return np.concatenate([e.real, e.imag])
-
-    starts = [(min(max(start.tau, 2e-4), 0.49), min(max(start.delay, 0.0), 0.049))] + list(STARTS)
-    solutions = [least_squares(residual, x0, bounds=([1e-4, 0.0], [0.5, 0.05])) for x0 in starts]
-    best = min(solutions, key=lambda s: s.cost)
-    if not best.success:
-        raise NumericalFailure("heading identification (frequency fit)", best.message, "check the sine experiments")
-    g = model(best.x)
-    k = gain(g)
-    return RunFit(k=k, tau=float(best.x[0]), delay=float(best.x[1]),
-                  residual=float(np.sqrt(np.mean(np.abs(k * g - h) ** 2))))
-
-
-def measure_frequency_response(scenario, data: StepData, *, runs: int, seed: int,
+def measure_frequency_response(scenario, data: StepData, experiments: ExperimentSet, *, seed: int,
                                options: SineOptions = SineOptions()) -> FrequencyData:
     """Sinusoidal-experiment responses, with the step's low-frequency points prepended."""
-    sine = run_sine_experiments(scenario, runs=runs, seed=seed, options=options)
+    sine = run_sine_experiments(scenario, experiments, seed=seed, options=options)
     low = np.asarray(LOW_FREQUENCIES)
     G = np.concatenate([step_frequency_response(data, low), sine.G], axis=1)
     return FrequencyData(Tc=sine.Tc, omega=np.concatenate([low, sine.omega]), G=G, conditions=sine.conditions)
 
 
-def identify_heading_ranges(scenario, *, runs: int = 16, seed: int = 0, window: float = 0.3,
-                            residual_limit: float = 0.1, options: StepOptions = StepOptions()) -> IdentifiedRanges:
-    """Fit every run of ``run_step_experiments`` and return the envelope of k, tau, T.
+def identify_heading_ranges(scenario, *, runs: int, seed: int, corners: bool,
+                            options: StepOptions = StepOptions()) -> IdentifiedRanges:
+    """Fit nominal (+ the box's corners if ``corners``) + ``runs`` draws (+ low-mu copies): the envelope of k, tau, T.
 
     Deterministic in its arguments, so results are cached (the scenario is a frozen value).
     """
-    return _identify(scenario, runs, seed, window, residual_limit, options)
+    return _identify(scenario, runs, seed, corners, options)
+
+
+def screen_corners(scenario, *, seed: int, options: StepOptions = StepOptions()):
+    """(sensitivities, corners) of corners.py: one step experiment over the one-at-a-time screening set."""
+    draw, labels, paths = screening_draw(scenario)
+    if not paths:
+        return (), ()
+    data = run_step_experiments(scenario, plain_set(draw, labels), seed=seed, options=options)
+    table = sensitivities(scenario, paths, [fit_run(y, data.Tc, WINDOW) for y in data.y])
+    return table, directional_corners(table)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PlantFits:
+    """Step and frequency fits of every run of an ExperimentSet, and which the class does not describe."""
+
+    data: StepData
+    frequency: FrequencyData
+    step_fits: tuple[RunFit, ...]
+    fits: tuple[RunFit, ...]
+    outliers: tuple[int, ...]
+
+
+def fit_plants(scenario, experiments: ExperimentSet, *, seed: int, options: StepOptions = StepOptions()) -> PlantFits:
+    """Step + sine experiments over ``experiments``, both fits per run, outliers by the two residual limits."""
+    data = run_step_experiments(scenario, experiments, seed=seed, options=options)
+    for array in (data.y, data.low_mu):
+        array.setflags(write=False)
+    frequency = measure_frequency_response(scenario, data, experiments, seed=seed)
+    steps = tuple(fit_run(y, data.Tc, WINDOW) for y in data.y)
+    fits = tuple(fit_frequency(frequency.G[i], frequency.omega, data.Tc, f) for i, f in enumerate(steps))
+    outliers = tuple(i for i, (f, st) in enumerate(zip(fits, steps))
+                     if st.residual > RESIDUAL_LIMIT or f.residual > FREQUENCY_RESIDUAL_LIMIT)
+    return PlantFits(data=data, frequency=frequency, step_fits=steps, fits=fits, outliers=outliers)
 
 
 @functools.lru_cache(maxsize=8)
-def _identify(scenario, runs: int, seed: int, window: float, residual_limit: float,
-              options: StepOptions) -> IdentifiedRanges:
-    data = run_step_experiments(scenario, runs=runs, seed=seed, options=options)
-    for array in (data.y, data.low_mu):
-        array.setflags(write=False)
-    frequency = measure_frequency_response(scenario, data, runs=runs, seed=seed)
-    steps = tuple(fit_run(y, data.Tc, window) for y in data.y)
-    outliers = tuple(i for i, f in enumerate(steps) if f.residual > residual_limit)
+def _identify(scenario, runs: int, seed: int, with_corners: bool, options: StepOptions) -> IdentifiedRanges:
+    table, corners = screen_corners(scenario, seed=seed, options=options) if with_corners else ((), ())
+    measured = fit_plants(scenario, experiment_set(scenario, runs=runs, seed=seed, corners=corners), seed=seed,
+                          options=options)
+    steps, fits, outliers = measured.step_fits, measured.fits, measured.outliers
     if 0 in outliers:
-        raise NumericalFailure("heading identification", f"the nominal run's residual {steps[0].residual:.3f} exceeds "
-                               f"{residual_limit}", "the first-order class does not fit this scenario")
-    fits = tuple(fit_frequency(frequency.G[i], frequency.omega, data.Tc, f) for i, f in enumerate(steps))
+        raise NumericalFailure("heading identification", f"the nominal run's residuals (step {steps[0].residual:.3f}, "
+                               f"frequency {fits[0].residual:.3f}) exceed {RESIDUAL_LIMIT} / {FREQUENCY_RESIDUAL_LIMIT}",
+                               "the first-order class does not fit this scenario")
     inliers = [f for i, f in enumerate(fits) if i not in outliers]
 
     def span(name):
@@ -184,7 +170,8 @@ def _identify(scenario, runs: int, seed: int, window: float, residual_limit: flo
 
     return IdentifiedRanges(k=span("k"), tau=span("tau"), delay=span("delay"), nominal=fits[0], fits=fits,
                             step_fits=steps, residual_max=max(f.residual for f in steps), class_fits=not outliers,
-                            outliers=outliers, window=window, data=data, frequency=frequency)
+                            outliers=outliers, window=WINDOW, data=measured.data, frequency=measured.frequency,
+                            runs=runs, seed=seed, corners=corners, screening=table, residual_limit=RESIDUAL_LIMIT)
 
 
 def inlier_rows(ranges: IdentifiedRanges) -> np.ndarray:
@@ -241,14 +228,32 @@ def build_uncertain_plant(scenario, ranges: IdentifiedRanges, *, headroom: float
     return calibrate(ranges, headroom=headroom).plant
 
 
-def identified_plant(scenario, *, runs: int = 16, seed: int = 0) -> UncertainHeadingPlant:
+def identified_plant(scenario, *, runs: int, seed: int, corners: bool) -> UncertainHeadingPlant:
     """identify_heading_ranges + build_uncertain_plant in one call (the usual entry point).
 
     Cached per (scenario, runs, seed): the result is a frozen value and deterministic.
     """
-    return _identified_plant(scenario, runs, seed)
+    return _identified_plant(scenario, runs, seed, corners)
 
 
 @functools.lru_cache(maxsize=8)
-def _identified_plant(scenario, runs: int, seed: int) -> UncertainHeadingPlant:
-    return build_uncertain_plant(scenario, identify_heading_ranges(scenario, runs=runs, seed=seed))
+def _identified_plant(scenario, runs: int, seed: int, corners: bool) -> UncertainHeadingPlant:
+    return build_uncertain_plant(scenario, identify_heading_ranges(scenario, runs=runs, seed=seed, corners=corners))
+
+
+def identified_discrete(scenario, *, runs: int, seed: int, corners: bool) -> tuple[object, dict]:
+    """(discrete plant at the scenario's control period, identification evidence): identify + calibrate.
+
+    Cached per (scenario, runs, seed) like ``identified_plant``; the evidence is
+    summary.identification_evidence of the ranges (plain data).
+    """
+    return _identified_discrete(scenario, runs, seed, corners)
+
+
+@functools.lru_cache(maxsize=8)
+def _identified_discrete(scenario, runs: int, seed: int, corners: bool):
+    from robust_pi.uncertain.summary import identification_evidence
+
+    ranges = identify_heading_ranges(scenario, runs=runs, seed=seed, corners=corners)
+    build_uncertain_plant(scenario, ranges)         # the control-period check
+    return calibrate(ranges).discrete, identification_evidence(ranges)

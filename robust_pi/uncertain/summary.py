@@ -68,6 +68,7 @@ def identification_document(ranges, calibration) -> dict:
             "window_s": ranges.window, "runs": fits, "step_runs": steps, "low_mu_patch": ranges.data.patch_mu,
             "experiment": asdict(ranges.data.options),
             "conditions": [dict(c) for c in ranges.data.conditions],
+            "evidence": identification_evidence(ranges),
         },
         "calibration": {
             "creep": calibration.plant.creep, "neglected_lag": calibration.plant.neglected_lag,
@@ -79,3 +80,37 @@ def identification_document(ranges, calibration) -> dict:
         "continuous": continuous_summary(calibration.plant),
         "discrete": discrete_summary(calibration.discrete),
     }
+
+
+def _left_out_reason(ranges, i: int) -> str:
+    step, fit = ranges.step_fits[i], ranges.fits[i]
+    from robust_pi.uncertain.identify import FREQUENCY_RESIDUAL_LIMIT
+
+    what = (f"step-fit residual {step.residual:.3f} > {ranges.residual_limit}" if step.residual > ranges.residual_limit
+            else f"frequency-fit residual {fit.residual:.3f} > {FREQUENCY_RESIDUAL_LIMIT}")
+    where = (" with the front-left wheel on the low-mu patch: the wheel slides at its mu N traction limit, a "
+             "nonlinear effect validated by simulation only" if ranges.data.low_mu[i] else
+             ": the first-order class does not describe this run; validated by simulation only")
+    return what + where
+
+
+def identification_evidence(ranges) -> dict:
+    """What the identified set rests on, as plain data for a certificate or report.
+
+    How many plants were fitted (nominal, corners, random draws, their low-mu copies), which
+    corners (corners.py: the sign pattern over (k, tau, T) and the parameter values), every fit,
+    and each plant left out of the ranges with its parameters and the reason.
+    """
+    labels = ranges.data.labels
+    fits = [{"label": labels[i] if labels else str(i), "k": f.k, "tau": f.tau, "delay": f.delay,
+             "residual": f.residual, "step_residual": s.residual, "in_set": i not in ranges.outliers}
+            for i, (f, s) in enumerate(zip(ranges.fits, ranges.step_fits))]
+    left_out = [{"label": fits[i]["label"], "parameters": dict(ranges.data.conditions[i]),
+                 "reason": _left_out_reason(ranges, i)} for i in ranges.outliers]
+    return {"plants": len(fits), "in_set": len(fits) - len(left_out), "random_draws": ranges.runs,
+            "seed": ranges.seed, "low_mu_patch": ranges.data.patch_mu,
+            "corners": [c.summary() for c in ranges.corners],
+            "screening": [{"path": s.path, "range": [s.lo, s.hi], "fit_at_lo": list(s.at_lo), "fit_at_hi": list(s.at_hi)}
+                          for s in ranges.screening],
+            "fits": fits, "left_out": left_out,
+            "ranges": {"k": list(ranges.k), "tau": list(ranges.tau), "delay": list(ranges.delay)}}

@@ -79,3 +79,19 @@ def test_schedule_grid_is_accepted_only_for_the_scheduled_kind(tmp_path):
     assert f.schedule.e_breakpoints == (0.0, 0.05, 0.2)
     assert run(["tune", "--formulation", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     assert not (tmp_path / "o").exists()
+
+
+def test_identification_section_sets_runs_and_corners(tmp_path):
+    f = load_formulation(DEFAULT)
+    assert (f.identification.runs, f.identification.corners) == (16, False)
+    covering = load_formulation(REPO / "formulations" / "robust-pi-covering-v1.toml")
+    assert (covering.identification.runs, covering.identification.corners) == (16, True)
+    assert covering.objective.performance == "maximise"
+    path = _variant(tmp_path, "[solver]", "[identification]\ncorners = \"yes\"\n\n[solver]")
+    with pytest.raises(BadInputError, match="true or false") as info:
+        load_formulation(path)
+    assert info.value.key == "identification.corners"
+    path = _variant(tmp_path, "[solver]", "[identification]\nruns = 0\n\n[solver]")
+    with pytest.raises(BadInputError) as info:
+        load_formulation(path)
+    assert info.value.key == "identification.runs"

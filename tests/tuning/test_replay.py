@@ -52,7 +52,7 @@ def _loop_response(scenario, omega):
     from robust_pi.tuning.loop import adapt_uncertain_plant
     from robust_pi.uncertain import identified_plant
 
-    loop = adapt_uncertain_plant(identified_plant(scenario, runs=16, seed=0), T)
+    loop = adapt_uncertain_plant(identified_plant(scenario, runs=16, seed=0, corners=False), T)
     M = lower_lft(loop.lft, pi_controller(KP, KI, T), n_meas=1, n_ctrl=1)
     z = np.exp(1j * omega * T)
     return np.asarray(M.C) @ np.linalg.solve(z * np.eye(M.nstates) - np.asarray(M.A), np.asarray(M.B)) + M.D

@@ -30,7 +30,7 @@ def plant_doc():
                                   delay_lo=0.005, delay_hi=0.009, neglected_lag=0.004, creep=0.05,
                                   weight=weight, cover=proof)
     disc = plant.discrete(TC, prove_sampled=False)
-    doc = {"schema": "robust-pi/uncertain-plant@1", "identification": {}, "calibration": {},
+    doc = {"schema": "robust-pi/uncertain-plant@1", "identification": {"evidence": {"plants": 1}}, "calibration": {},
            "continuous": continuous_summary(plant), "discrete": discrete_summary(disc)}
     return disc, doc
 
@@ -48,10 +48,10 @@ def test_cache_dir_follows_the_environment(key, tmp_path):
 
 def test_roundtrip_is_a_validated_hit(key, plant_doc):
     disc, doc = plant_doc
-    assert load(key) == (None, CacheUse.MISS)
+    assert load(key) == (None, CacheUse.MISS, None)
     store(key, doc)
-    loaded, use = load(key)
-    assert use is CacheUse.HIT
+    loaded, use, evidence = load(key)
+    assert use is CacheUse.HIT and evidence == {"plants": 1}
     assert loaded.weight == disc.weight and loaded.delay_samples == disc.delay_samples
     assert loaded.cover.status is disc.cover.status and loaded.cover.proven
     a, b = loaded.lft(), disc.lft()
@@ -63,7 +63,7 @@ def test_corrupt_entry_is_rejected(key, plant_doc):
     store(key, plant_doc[1])
     path = entry_path(key)
     path.write_text(path.read_text()[:-40])
-    assert load(key) == (None, CacheUse.REJECTED)
+    assert load(key) == (None, CacheUse.REJECTED, None)
 
 
 def test_entry_for_another_key_is_rejected(key, plant_doc):
@@ -71,7 +71,7 @@ def test_entry_for_another_key_is_rejected(key, plant_doc):
     doc = json.loads(path.read_text())
     doc["key"]["version"] = "0.0.0-other"
     path.write_text(json.dumps(doc))
-    assert load(key) == (None, CacheUse.REJECTED)
+    assert load(key) == (None, CacheUse.REJECTED, None)
 
 
 @pytest.mark.parametrize("edit", ["weight", "status", "margin", "refuted"])
@@ -88,7 +88,7 @@ def test_tampered_entry_is_rejected(key, plant_doc, edit):
     else:
         d["cover"]["sampled_data_status"] = "refuted"
     path.write_text(json.dumps(doc))
-    assert load(key) == (None, CacheUse.REJECTED)
+    assert load(key) == (None, CacheUse.REJECTED, None)
 
 
 @pytest.mark.slow

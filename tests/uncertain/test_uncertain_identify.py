@@ -23,7 +23,7 @@ def scenario():
 
 @pytest.fixture(scope="module")
 def ranges(scenario):
-    return identify_heading_ranges(scenario, runs=RUNS, seed=0)
+    return identify_heading_ranges(scenario, runs=RUNS, seed=0, corners=True)
 
 
 @pytest.fixture(scope="module")
@@ -41,10 +41,13 @@ def test_fit_recovers_a_synthetic_model():
 
 
 def test_identified_ranges(ranges):
-    runs = 2 * (RUNS + 1)  # nominal + draws, each also with the front-left wheel on the low-mu patch
+    corners = len(ranges.corners)
+    assert 2 <= corners <= 8
+    runs = 2 * (RUNS + 1 + corners)  # nominal + corners + draws, each also with the FL wheel on the low-mu patch
     assert len(ranges.fits) == runs and ranges.data.y.shape[0] == runs
     assert ranges.data.patch_mu == pytest.approx(0.05)
-    assert ranges.data.low_mu.sum() == RUNS + 1
+    assert ranges.data.low_mu.sum() == RUNS + 1 + corners
+    assert ranges.data.labels[0] == "nominal" and ranges.data.labels[1].startswith("corner ")
     assert ranges.k[0] <= ranges.nominal.k <= ranges.k[1]
     assert 0.7 < ranges.k[0] < ranges.k[1] < 1.2            # slip efficiency x gyro scale (+-3 %)
     assert 0.001 < ranges.tau[0] < ranges.tau[1] < 0.2      # wheel-loop lag, s
@@ -57,10 +60,12 @@ def _check_outliers(ranges):
     """Runs the first-order class does not describe are few and physically explained: a wheel on the
     low-mu patch at its traction limit (A7: a validation item, not linear uncertainty)."""
     assert len(ranges.outliers) <= len(ranges.fits) // 4
-    assert all(ranges.data.low_mu[i] for i in ranges.outliers)
+    corner = [ranges.data.labels[i].startswith("corner ") for i in range(len(ranges.fits))]
+    assert all(ranges.data.low_mu[i] or corner[i] for i in ranges.outliers)   # only at the box's edges
     assert ranges.class_fits == (not ranges.outliers)
-    inliers = [f for i, f in enumerate(ranges.step_fits) if i not in ranges.outliers]
-    assert max(f.residual for f in inliers) <= 0.1
+    inliers = [i for i in range(len(ranges.fits)) if i not in ranges.outliers]
+    assert max(ranges.step_fits[i].residual for i in inliers) <= 0.1
+    assert max(ranges.fits[i].residual for i in inliers) <= 0.25
     assert len(ranges.step_fits) == len(ranges.fits)
 
 
@@ -105,7 +110,7 @@ def test_fresh_runs_lie_inside_the_uncertain_plant(scenario, calibration):
     rho <= 1 means some (k, tau) in the ranges and |Delta_c| <= 1 reproduce the measured response
     at every measured frequency (1.5 to 201 rad/s). The sine estimates carry quantisation error,
     which the calibration's 10 % headroom is there to absorb."""
-    fresh = identify_heading_ranges(scenario, runs=RUNS, seed=1)
+    fresh = identify_heading_ranges(scenario, runs=RUNS, seed=1, corners=False)
     _check_outliers(fresh)
     rows = inlier_rows(fresh)
     ratios = membership_ratios(calibration.discrete, fresh.frequency.omega, fresh.frequency.G[rows])
@@ -125,9 +130,9 @@ def test_every_shipped_scenario_identifies_and_holds_fresh_runs(name):
     from pathlib import Path
 
     scenario = load_scenario(Path(__file__).parents[2] / "scenarios" / f"{name}.toml")
-    ranges = identify_heading_ranges(scenario, runs=16, seed=0)
+    ranges = identify_heading_ranges(scenario, runs=16, seed=0, corners=True)
     calibration = calibrate(ranges)
-    fresh = identify_heading_ranges(scenario, runs=16, seed=1)
+    fresh = identify_heading_ranges(scenario, runs=16, seed=1, corners=False)
     _check_outliers(fresh)
     G = fresh.frequency.G[inlier_rows(fresh)]
     assert np.all(membership_ratios(calibration.discrete, fresh.frequency.omega, G) <= 1.0)
@@ -175,3 +180,57 @@ def test_plant_file_round_trip_and_rejections(tmp_path, ranges, calibration):
     bad["continuous"]["parameters"][0]["nominal"] = "high"
     with pytest.raises(BadInputError, match=r"continuous.parameters\[0\].nominal: expected a finite number"):
         plant_from_document(bad, "plant.json")
+
+
+#: the heavy / slow-wheel corner of mecanum-heading-v1 (mass, inertias, motor, battery, floor and
+#: gyro scale all at their slow or high-gain end): the plant random draws used to miss
+HEAVY_CORNER = {"robot.mass": 6.0, "robot.inertia": 0.10, "robot.wheel_inertia": 5e-4, "motor.back_emf": 0.25,
+                "motor.resistance": 10.0, "motor.efficiency": 0.6, "motor.battery_voltage": 10.5, "floor.mu": 0.3,
+                "floor.slip_velocity": 0.05, "sensors.gyro_scale_error": 0.03}
+
+
+def _held_out_corners(scenario, count: int, seed: int):
+    """The heavy corner and ``count`` random vertices of the whole box (every range at one end)."""
+    from types import MappingProxyType
+
+    from robust_pi.scenario import nominal_draw
+    from robust_pi.scenario.sampling import ParameterDraw
+
+    rng = np.random.default_rng(seed)
+    params = scenario.parameters()
+    base = nominal_draw(scenario)
+    rows = [dict({p: float(v[0]) for p, v in base.values.items()}, **HEAVY_CORNER)]
+    for _ in range(count):
+        rows.append({p: (q.hi if rng.random() < 0.5 else q.lo) for p, q in params.items()})
+    draw = ParameterDraw(n=len(rows), values=MappingProxyType({p: np.array([r[p] for r in rows]) for p in params}))
+    return draw, ("heavy corner",) + tuple(f"vertex {i}" for i in range(count))
+
+
+def test_held_out_corners_lie_inside_the_uncertain_plant(scenario, ranges, calibration):
+    """Box vertices that identification did not fit (the heavy corner, random vertices of all ranges),
+    measured on the nonlinear plant: every one the first-order class describes is a member of the
+    uncertain plant (rho <= 1 at every measured frequency); the heavy corner must be one of them."""
+    from robust_pi.uncertain.experiments import plain_set
+    from robust_pi.uncertain.identify import fit_plants
+
+    draw, labels = _held_out_corners(scenario, 6, seed=11)
+    held = fit_plants(scenario, plain_set(draw, labels), seed=3)
+    assert 0 not in held.outliers
+    heavy = held.fits[0]
+    assert heavy.tau > 0.08 and heavy.k > 1.05          # slow and high-gain: it is the corner it claims to be
+    rows = np.array([i for i in range(draw.n) if i not in held.outliers])
+    ratios = membership_ratios(calibration.discrete, held.frequency.omega, held.frequency.G[rows])
+    assert np.all(ratios <= 1.0), dict(zip([labels[i] for i in rows], ratios))
+
+
+def test_identification_evidence_names_every_plant_and_every_left_out_one(ranges):
+    from robust_pi.uncertain.summary import identification_evidence
+
+    evidence = identification_evidence(ranges)
+    assert evidence["plants"] == len(ranges.fits) and evidence["random_draws"] == RUNS
+    assert len(evidence["corners"]) == len(ranges.corners) and evidence["corners"][0]["values"]
+    assert [f["label"] for f in evidence["fits"]] == list(ranges.data.labels)
+    assert [e["label"] for e in evidence["left_out"]] == [ranges.data.labels[i] for i in ranges.outliers]
+    assert all("residual" in e["reason"] and e["parameters"] for e in evidence["left_out"])
+    assert evidence["in_set"] == len(ranges.fits) - len(ranges.outliers)
+    assert evidence["ranges"]["tau"][1] > 0.08          # the slow corner is in the set
