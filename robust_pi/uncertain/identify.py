@@ -1,5 +1,10 @@
 """Identification of the heading plant k e^{-sT}/(s (tau s + 1)) on the nonlinear slip plant.
 
+The runs (experiments.experiment_set): the nominal set, with ``corners`` the box's extreme plants
+(corners.py: one-at-a-time screening on the nonlinear plant, then the 8 sign-pattern corners in
+(k, tau, T)), the formulation's number of random draws, and all of them again with the front-left
+wheel on the low-mu patch. Every fit is kept and reported (summary.identification_evidence).
+
 Per run (experiments.py gives the sampled unit-step response y_j of measured yaw), the exact
 sampled response of the model to a held unit step applied at t = 0 is
 
@@ -10,10 +15,11 @@ first difference / Tc (the yaw-rate response, more sensitive to tau and T than t
 k enters linearly and is eliminated (variable projection: k = <g, r>/<g, g>); (tau, T) by
 scipy's bounded least squares from a few starts. ``residual`` = RMS(fit error)/RMS(r): the part
 of the response the class leaves unexplained (encoder quantisation and the wheel-speed PI's slow
-creep); it is reported. Runs with residual above ``residual_limit`` are *outliers*: the class does
+creep); it is reported. Runs with residual above ``RESIDUAL_LIMIT`` are *outliers*: the class does
 not describe them (seen: a heavy robot with its front-left wheel on the low-mu patch, where the
 wheel saturates at its mu N traction limit and the yaw-rate response depends on amplitude). They
-are listed (``outliers``), excluded from the ranges and the calibration, and ``class_fits`` is
+are listed (``outliers``), as are runs whose frequency fit (below) misses by more than
+``FREQUENCY_RESIDUAL_LIMIT``; they are excluded from the ranges and the calibration, and ``class_fits`` is
 False; per slip-plant.md A7 the mu N limit is a validation item for the nonlinear simulation,
 not linear uncertainty.
 
