@@ -58,7 +58,7 @@ peak_off = runs["loop off"].manoeuvres[0].per_run[0]["peak_heading_deg"]
 peak_pi = runs["traditional PI"].manoeuvres[0].per_run[0]["peak_heading_deg"]
 assert peak_pi < peak_off"""),
     ("md", "## The uncertain heading plant identified on the slip plant"),
-    ("code", """plant = identified_plant(scenario, runs=16, seed=0, corners=True)
+    ("code", """plant = identified_plant(scenario, runs=16, seed=0, corners=False)
 print(f"k in [{plant.k.lo:.3f}, {plant.k.hi:.3f}], tau in [{plant.tau.lo*1e3:.1f}, {plant.tau.hi*1e3:.1f}] ms, "
       f"delay in [{plant.delay_lo*1e3:.2f}, {plant.delay_hi*1e3:.2f}] ms")
 print("W_m(s) =", control.tf(plant.W_m))
