@@ -18,10 +18,11 @@ from robust_pi.errors import NumericalFailure
 from robust_pi.uncertain.sampled import sampled_response
 
 #: (tau, T) starts of the bounded least squares, s: a fast (10 ms), a medium (30 ms, no delay) and
-#: a slow (60 ms, 10 ms delay) wheel loop, spanning slip-plant reference A7's t63 of 12-43 ms
+#: a slow (60 ms, 10 ms delay) wheel loop, spanning the yaw-rate step t63 of 12-43 ms measured on a
+#: prototype of this plant over mass 3-6 kg and mu 0.15-0.6
 STARTS = ((0.01, 0.005), (0.03, 0.0), (0.06, 0.01))
-#: search box of (tau, T), s: tau up to 0.5 s (10x the slowest A7 t63), T up to 50 ms (10 samples
-#: at 5 ms, over 3x the reference's 15 ms total delay)
+#: search box of (tau, T), s: tau up to 0.5 s (over 10x the slowest of those t63), T up to 50 ms
+#: (10 samples at 5 ms, over 3x the 15 ms upper end of a gyro-to-MCU delay of 1 sample + DLPF + FIFO)
 LOWER, UPPER = (1e-4, 0.0), (0.5, 0.05)
 
 

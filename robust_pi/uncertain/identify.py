@@ -61,8 +61,14 @@ from robust_pi.uncertain.heading import UncertainHeadingPlant
 from robust_pi.uncertain.membership import membership_ratios
 from robust_pi.uncertain.parameters import UncertainParameter
 
-LOW_FREQUENCIES = (1.5, 3.0)  # rad/s, taken from the step responses
+#: rad/s, taken from the step responses (experiments.step_frequency_response): below the sine
+#: experiments' lowest harmonic (2 pi / 1 s = 6.3 rad/s), where the step has its energy
+LOW_FREQUENCIES = (1.5, 3.0)
+#: candidate class misfits c of the weight (cover.py), relative: from none to half the response
+#: (the largest frequency-fit residual of a kept run is FREQUENCY_RESIDUAL_LIMIT = 0.25)
 CREEPS = (0.0, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5)
+#: candidate neglected lags tau_x of the weight, s: none to 30 ms, bracketing the contact-slip
+#: pole the class neglects (up to about 8 ms at low mu) and the motor's electrical pole
 LAGS = (0.0, 0.004, 0.008, 0.015, 0.03)
 
 
@@ -93,11 +99,11 @@ class IdentifiedRanges:
     residual_limit: float = 0.1
 
 
-#: step-fit window, s: 7x the slowest t63 of slip-plant reference A7 (43 ms), so the fit sees the
+#: step-fit window, s: 7x the slowest t63 of fits.STARTS' prototype range (43 ms), so the fit sees the
 #: whole rise, and short enough that the speed PI's slow creep does not dominate (identify.py)
 WINDOW = 0.3
 #: a run whose step fit leaves more than 10 % RMS of its yaw-rate response unexplained is not
-#: described by the first-order class (seen only at the mu N traction limit; module docstring)
+#: described by the first-order class (seen at the mu N traction limit and at the fastest corners)
 RESIDUAL_LIMIT = 0.1
 #: a run whose frequency fit misses its measured response by more than 25 % RMS (relative, complex)
 #: is not described either: on the shipped scenarios the random draws reach 0.17 at most, while a
