@@ -2,7 +2,7 @@
 
 Run: ``python benchmarks/bench_dk.py [--out DIR] [--dense N]``. On the default scenario and formulation (seed 0)
 it runs the tune's design step (structured μ-synthesis of the PI), then the full-order classical
-D-K (robust_pi.tuning.dk_full) twice — from the unscaled problem (D = I) and with its first D step
+D-K (robust_pi.fullorder.iteration) twice — from the unscaled problem (D = I) and with its first D step
 taken on the tuned PI's loop — and prints, for each, the verified grid μ peak (mixed μ, real blocks
 real, ``dg_step`` 3 passes on the formulation's design grid: the same evaluation as the PI's),
 controller orders, iterations, times, and the ratio μ(tuned PI)/μ(full order) against the target
@@ -26,7 +26,7 @@ import numpy as np
 
 def main(argv: list[str]) -> None:
     from robust_pi.scenario import default_scenario_path, load_scenario
-    from robust_pi.tuning.dk_full import DkOptions, full_order_controller
+    from robust_pi.fullorder.iteration import DkOptions, full_order_controller
     from robust_pi.tuning.formulation import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
 

@@ -6,7 +6,7 @@ Two places use one (FirmwareParams, firmware.py):
 * ``heading_filter`` F(z): the yaw-rate correction u (the heading loop's output plus any external
   input) becomes u' = F(z) u before it is added to the body yaw-rate command. It models
   dynamics the slip plant has no knob for, e.g. the multiplicative factor 1 + W_d(z) Δ_c(z) of a
-  μ witness (robust_pi.tuning.replay). Absent (None) the engine runs exactly as without it.
+  μ witness (robust_pi.validation.replay). Absent (None) the engine runs exactly as without it.
 * ``heading_controller`` K(z): value = K(z) e replaces the incremental PI's C(z) = Kp + Ki T_c/(1 − z⁻¹),
   run in the same incremental form (firmware.heading_ss).
 

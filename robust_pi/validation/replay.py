@@ -80,13 +80,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
-from robust_pi.tuning.replay_linear import (RealWitness, linear_radius, physical_values, real_box_worst,
+from robust_pi.validation.replay_linear import (RealWitness, linear_radius, physical_values, real_box_worst,
                                             real_destabiliser)
-from robust_pi.tuning.replay_realise import ParameterRealisation, realise, with_values
+from robust_pi.validation.replay_realise import ParameterRealisation, realise, with_values
 
 if TYPE_CHECKING:
     from robust_pi.model.lti import LtiStage
-    from robust_pi.tuning.replay_complex import AllPassInterpolant
+    from robust_pi.validation.replay_complex import AllPassInterpolant
 
 
 class ReplayTarget(str, Enum):
@@ -198,7 +198,7 @@ def simulate_metrics(scenario, values: dict, kp: float, ki: float, manoeuvre: st
 
     from robust_pi.model.experiments import metrics, simulate
     from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
-    from robust_pi.tuning.replay_complex import tail_oscillation
+    from robust_pi.validation.replay_complex import tail_oscillation
 
     inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=with_values(scenario, 1, {p: [v] for p, v in values.items()}))
     firmware = dataclasses.replace(inputs.firmware, heading_filter=heading_filter)
@@ -278,7 +278,7 @@ def _complex_part(plant, period: float, witness: Witness):
     """(Δ_c interpolant, F = 1 + W_d Δ_c / R_a, pole distance, spectral radius): the LFT loop with the
     witness's real part and the dynamic Δ_c, closed by the PI; unscaled it must have a pole at e^{jω*T}."""
     from robust_pi.tuning.loop import adapt_uncertain_plant, close_upper
-    from robust_pi.tuning.replay_complex import (all_pass_interpolant, perturbed_loop_poles, unit_circle_distance,
+    from robust_pi.validation.replay_complex import (all_pass_interpolant, perturbed_loop_poles, unit_circle_distance,
                                                  witness_filter)
 
     interpolant = all_pass_interpolant(witness.delta_c, witness.frequency, period)

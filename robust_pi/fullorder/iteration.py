@@ -13,13 +13,13 @@
    the true, unshifted discrete plant**; nothing of a shifted design is reported. (With the old
    ε = 1e-3 the first K step's verified μ was 2.20, unshifted 1.78: the shift costs low-frequency
    performance, W_p(0) = 1000.)
-3. **K step** (``dk_hinf``): γ-suboptimal H∞ synthesis of the D-scaled shifted plant by our own
+3. **K step** (``hinf``): γ-suboptimal H∞ synthesis of the D-scaled shifted plant by our own
    bounded bisection on γ over SLICOT SB10FD (python-control ``hinfsyn``/SB10AD hung on the scaled
    plant), mapped back by Tustin (the inverse of step 1).
 4. **Verification**: closed-loop stability by eigenvalues (spectral radius < 1) and the **mixed**
    μ upper bound (real blocks real, D-G scalings, ``dg_step`` with 3 Dinkelbach passes — the same
    evaluation ``pipeline.grid_mu`` gives the structured PI) on the same frequency grid.
-5. **D step** (``dk_scale``, ``dk_fit``): per-frequency diagonal complex D of the verified closed
+5. **D step** (``scale``, ``fit``): per-frequency diagonal complex D of the verified closed
    loop, fitted per channel by stable minimum-phase F(s) of order 0..2 (log-magnitude fit),
    absorbed as diag(F) P diag(F)⁻¹. Classical D-K: no G is fitted (the real blocks are complex in
    the D and K steps; only the verification treats them as real).
@@ -43,11 +43,11 @@ import numpy as np
 
 from robust_pi.errors import NumericalFailure
 from robust_pi.tuning.dg_step import level_lmi
-from robust_pi.tuning.dk_hinf import HinfOptions, hinf_bisection
-from robust_pi.tuning.dk_scale import channels_of, d_data, fit_scalings, scaled_plant
+from robust_pi.fullorder.hinf import HinfOptions, hinf_bisection
+from robust_pi.fullorder.scale import channels_of, d_data, fit_scalings, scaled_plant
 from robust_pi.tuning.freqdata import design_grid
-from robust_pi.tuning.dk_verify import reduce_controller, verify
-from robust_pi.tuning.dk_wplane import w_frequency, w_plane  # noqa: F401  (re-exported)
+from robust_pi.fullorder.verify import reduce_controller, verify
+from robust_pi.fullorder.wplane import w_frequency, w_plane  # noqa: F401  (re-exported)
 from robust_pi.tuning.genplant import GeneralisedPlant, pi_controller
 
 

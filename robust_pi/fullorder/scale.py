@@ -8,7 +8,7 @@ if not the fullest, scaling) and d I for a full block; the performance block's d
 σ̄(D_L^{1/2} M D_R^{-1/2}) (``d_data``; no G: real blocks are complex in the D step; the
 controller is afterwards verified with mixed μ, real blocks real).
 
-With the fits F_i(s), |F_i(jν)| ≈ d_i(ν)^{1/2} (``dk_fit``), the scaled plant is
+With the fits F_i(s), |F_i(jν)| ≈ d_i(ν)^{1/2} (``fit``), the scaled plant is
 
     P_D = diag(F_z(s), I_{e}) · P · diag(F_w(s)⁻¹, I_{u})
 
@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from robust_pi.mu.blocks import Block, BlockStructure
-from robust_pi.tuning.dk_fit import MagnitudeFit, fit_magnitude
+from robust_pi.fullorder.fit import MagnitudeFit, fit_magnitude
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -10,9 +10,9 @@ import pytest
 
 from robust_pi.errors import BadInputError
 from robust_pi.scenario import default_scenario_path, load_scenario
-from robust_pi.tuning.replay import ReplayTarget, replay_worst_case
-from robust_pi.tuning.replay_linear import physical_values
-from robust_pi.tuning.replay_realise import GYRO_SCALE, step_fits, with_values
+from robust_pi.validation.replay import ReplayTarget, replay_worst_case
+from robust_pi.validation.replay_linear import physical_values
+from robust_pi.validation.replay_realise import GYRO_SCALE, step_fits, with_values
 from robust_pi.uncertain.parameters import UncertainParameter
 
 T = 0.005

@@ -16,7 +16,7 @@ import control
 import numpy as np
 
 from robust_pi.tuning.dg_step import dg_step, level_lmi
-from robust_pi.tuning.dk_wplane import w_plane
+from robust_pi.fullorder.wplane import w_plane
 from robust_pi.tuning.genplant import GeneralisedPlant, lower_lft
 
 

@@ -16,9 +16,9 @@ from robust_pi.export.controller import controller_document, read_controller, wr
 from robust_pi.io.atomic import dumps_json
 from robust_pi.mu import mu_bounds
 from robust_pi.tuning.dev_heading import dev_loop
-from robust_pi.tuning.dk_full import DkOptions, full_order_controller, w_frequency, w_plane
+from robust_pi.fullorder.iteration import DkOptions, full_order_controller, w_frequency, w_plane
 from robust_pi.tuning.dg_step import osborne
-from robust_pi.tuning.dk_hinf import HinfOptions, hinf_bisection
+from robust_pi.fullorder.hinf import HinfOptions, hinf_bisection
 from robust_pi.tuning.freqdata import design_grid
 from robust_pi.tuning.genplant import build_generalised_plant, lower_lft, pi_controller
 from robust_pi.tuning.weights import TransferWeight
@@ -137,7 +137,7 @@ def test_gamma_bisection_fails_loudly_when_no_gamma_is_admissible():
 
 
 def test_full_order_controller_raises_when_no_iterate_is_stable(monkeypatch):
-    import robust_pi.tuning.dk_full as dk
+    import robust_pi.fullorder.iteration as dk
     from robust_pi.errors import NumericalFailure
 
     monkeypatch.setattr(dk, "verify", lambda *args, **kwargs: (float("inf"), None))

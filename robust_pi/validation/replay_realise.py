@@ -1,4 +1,4 @@
-"""Step 2 of robust_pi.tuning.replay: a slip-plant parameter set that realises a target (k, τ).
+"""Step 2 of robust_pi.validation.replay: a slip-plant parameter set that realises a target (k, τ).
 
 ``candidates`` seeded uniform draws of the lag-driving parameters (LAG_PATHS) over the scenario's
 ranges, all else nominal, are identified by the same step experiment and fit as

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from robust_pi.tuning.dev_heading import dev_loop
-from robust_pi.tuning.dk_fit import fit_magnitude
-from robust_pi.tuning.dk_full import w_frequency, w_plane
-from robust_pi.tuning.dk_scale import _objective, channels_of, d_data, fit_scalings, fitted_bound, scaled_plant
+from robust_pi.fullorder.fit import fit_magnitude
+from robust_pi.fullorder.iteration import w_frequency, w_plane
+from robust_pi.fullorder.scale import _objective, channels_of, d_data, fit_scalings, fitted_bound, scaled_plant
 from robust_pi.tuning.freqdata import closed_loop_response, design_grid, frequency_data
 from robust_pi.tuning.genplant import build_generalised_plant
 from robust_pi.tuning.weights import TransferWeight

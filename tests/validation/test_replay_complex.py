@@ -11,7 +11,7 @@ import pytest
 
 from robust_pi.errors import BadInputError, NumericalFailure
 from robust_pi.tuning.genplant import pi_controller
-from robust_pi.tuning.replay_complex import (all_pass_interpolant, perturbed_loop_poles, tail_oscillation,
+from robust_pi.validation.replay_complex import (all_pass_interpolant, perturbed_loop_poles, tail_oscillation,
                                              unit_circle_distance, witness_filter)
 from robust_pi.uncertain.discrete import discrete_heading_model, zoh_coefficients
 from robust_pi.uncertain.weights import DiscreteWeight

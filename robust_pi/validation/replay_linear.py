@@ -1,4 +1,4 @@
-"""The linear side of robust_pi.tuning.replay: normalised Δ → (k, τ), closed-loop spectral radii of
+"""The linear side of robust_pi.validation.replay: normalised Δ → (k, τ), closed-loop spectral radii of
 the exact ZOH model, the real-parameter worst plant of the identified box and a real destabiliser on
 its ray (steps 2, 3 and 5 of replay's module docstring).
 """
@@ -29,7 +29,7 @@ def linear_radius(k: float, tau: float, delay_samples: int, period: float, kp: f
     the plant input through F(z) = ``heading_filter`` when given."""
     import control
 
-    from robust_pi.tuning.replay_complex import perturbed_loop_poles
+    from robust_pi.validation.replay_complex import perturbed_loop_poles
     from robust_pi.tuning.stability import StabilityTest
     from robust_pi.uncertain.discrete import discrete_heading_model, zoh_coefficients
 
