@@ -27,7 +27,7 @@ import numpy as np
 def main(argv: list[str]) -> None:
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.fullorder.iteration import DkOptions, full_order_controller
-    from robust_pi.tuning.formulation import default_formulation_path, load_formulation
+    from robust_pi.formulation.loader import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
 
     scenario_path = default_scenario_path()

@@ -32,7 +32,7 @@ def main(full_order: bool = True) -> None:
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.tuning.certify_gains import certify_gains
     from robust_pi.fullorder.iteration import full_order_dk
-    from robust_pi.tuning.formulation import default_formulation_path, load_formulation
+    from robust_pi.formulation.loader import default_formulation_path, load_formulation
     from robust_pi.tuning.multimodel import multimodel_hinf
     from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
     from robust_pi.tuning.report import plots

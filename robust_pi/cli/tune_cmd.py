@@ -34,7 +34,7 @@ def tune(
     """Tune fixed Kp, Ki of the incremental heading PI and certify robust performance."""
     single_threaded_blas()
     from robust_pi.scenario import default_scenario_path, load_scenario
-    from robust_pi.tuning.formulation import default_formulation_path, load_formulation
+    from robust_pi.formulation.loader import default_formulation_path, load_formulation
     from robust_pi.tuning.run import run_tune
 
     scenario_path = scenario or default_scenario_path()

@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from robust_pi.tuning.formulation import Formulation
+from robust_pi.formulation.loader import Formulation
 from robust_pi.tuning.freqdata import closed_loop_response, design_grid, frequency_data
 from robust_pi.tuning.genplant import GeneralisedPlant, build_generalised_plant, closed_loop
 from robust_pi.tuning.level import LEVEL_HEADROOM, LevelResult, maximise_level, scaled_weight

@@ -10,13 +10,13 @@ import pytest
 
 from robust_pi.errors import BadInputError
 from robust_pi.tuning.dev_heading import dev_loop
-from robust_pi.tuning.formulation import load_formulation, parse_formulation
+from robust_pi.formulation.loader import load_formulation, parse_formulation
 from robust_pi.tuning.freqdata import closed_loop_response, design_grid, frequency_data
 from robust_pi.tuning.genplant import build_generalised_plant
 from robust_pi.tuning.level import maximise_level, scaled_weight
 from robust_pi.tuning.pipeline import TuneProblem, with_performance_level
 from robust_pi.tuning.stability import StabilityTest
-from robust_pi.tuning.formulation import default_formulation_path
+from robust_pi.formulation.loader import default_formulation_path
 
 
 def _monotone_design(critical: float, calls: list):

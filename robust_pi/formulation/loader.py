@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from robust_pi.errors import BadInputError
-from robust_pi.tuning import _toml as T
+from robust_pi.io import fields as T
 from robust_pi.tuning.weights import TransferWeight, parse_weight
 
 OBJECTIVE_KINDS = ("multi-model-hinf", "robust-performance-mu")

@@ -8,7 +8,7 @@ import pytest
 
 from robust_pi.cli.main import run
 from robust_pi.errors import BadInputError
-from robust_pi.tuning.formulation import default_formulation_path, load_formulation
+from robust_pi.formulation.loader import default_formulation_path, load_formulation
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT = REPO / "formulations" / "robust-pi-v1.toml"
