@@ -81,7 +81,7 @@ def _stop_if_pointwise_infeasible(system, structure, beta: float, omega: float, 
     First a solver-free D-G bound (robust_pi.tuning.fast_dstep: BFGS on the smoothed bound, the value
     recomputed by the generalised-eigenvalue check): if it is below beta, such D, G exist and the
     LMI need not be solved. (Imported here, not at module level: tuning builds on certificate.)"""
-    from robust_pi.tuning.fast_dstep import fast_dg_step
+    from robust_pi.mu.grid_dstep import fast_dg_step
 
     M = frequency_response(system.A, system.B, system.C, system.D, omega, dt)
     if fast_dg_step(M[None], structure).upper[0] < beta:

@@ -17,7 +17,7 @@
    bounded bisection on γ over SLICOT SB10FD (python-control ``hinfsyn``/SB10AD hung on the scaled
    plant), mapped back by Tustin (the inverse of step 1).
 4. **Verification**: closed-loop stability by eigenvalues (spectral radius < 1) and the **mixed**
-   μ upper bound (real blocks real, D-G scalings, ``dg_step`` with 3 Dinkelbach passes — the same
+   μ upper bound (real blocks real, D-G scalings, ``mu.grid_lmi.dg_step`` with 3 Dinkelbach passes — the same
    evaluation ``pipeline.grid_mu`` gives the structured PI) on the same frequency grid.
 5. **D step** (``scale``, ``fit``): per-frequency diagonal complex D of the verified closed
    loop, fitted per channel by stable minimum-phase F(s) of order 0..2 (log-magnitude fit),
@@ -42,7 +42,7 @@ import control
 import numpy as np
 
 from robust_pi.errors import NumericalFailure
-from robust_pi.tuning.dg_step import level_lmi
+from robust_pi.mu.grid_lmi import level_lmi
 from robust_pi.fullorder.hinf import HinfOptions, hinf_bisection
 from robust_pi.fullorder.scale import channels_of, d_data, fit_scalings, scaled_plant
 from robust_pi.tuning.freqdata import design_grid

@@ -2,7 +2,7 @@
 
 ``verify``: closed-loop stability by eigenvalues (spectral radius < 1) of F_l(G, K) and the mixed
 μ upper bound of the robust-performance channels on a frequency grid (real blocks real; D-G
-scalings of ``dg_step`` with 3 Dinkelbach passes, the evaluation ``pipeline.grid_mu`` gives the
+scalings of ``mu.grid_lmi.dg_step`` with 3 Dinkelbach passes, the evaluation ``pipeline.grid_mu`` gives the
 structured PI). ``reduce_controller``: balanced truncation (Moore 1981; Zhou, Doyle & Glover
 1996, ch. 7) of the controller's w-plane image — the bilinear map keeps the Hankel singular
 values — re-verified on the true plant like any other controller.
@@ -15,7 +15,7 @@ import warnings
 import control
 import numpy as np
 
-from robust_pi.tuning.dg_step import dg_step, level_lmi
+from robust_pi.mu.grid_lmi import dg_step, level_lmi
 from robust_pi.fullorder.wplane import w_plane
 from robust_pi.tuning.genplant import GeneralisedPlant, lower_lft
 

@@ -8,8 +8,8 @@ subset of complex ones), so the optimiser needs no care for soundness: it is re-
 
 Algorithm: Osborne balancing of the block-norm matrix (start), then BFGS on the parameters of F
 (compiled in numba, jit_bound.py / jit_general.py, where it minimises
-lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) = sigma^2 over the same parameters; scipy with
-``compiled=False``, which is the reference the compiled path is tested against).
+lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) = sigma^2 over the same parameters; the numpy BFGS of
+batched_bfgs.py with ``compiled=False``, which is the reference the compiled path is tested against).
 Gradient at a simple top singular value sigma with singular vectors u, v of S = F_L M F_R^{-1}:
 d sigma = sigma * Re tr(F_i^{-1} (u_i u_i^* - v_i v_i^*) dF_i) per block (u_i on M's rows of
 block i, v_i on its columns); for f_i = exp(x_i): d sigma / d x_i = sigma (|u_i|^2 - |v_i|^2).
@@ -20,8 +20,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize
 
+from robust_pi.mu.batched_bfgs import batched_bfgs
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.jit_bound import (COMPLEX_TEMPERATURES, compiled_complex_d, compiled_general, diagonal_layout,
                                    general_layout, osborne_d2)
@@ -45,7 +45,7 @@ def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tupl
     """Best D found by Osborne balancing then BFGS (optionally warm-started from ``start``);
     ``optimise=False`` stops after balancing (still a valid, usually looser, bound).
     ``compiled``: the BFGS runs in numba (jit_bound.py; jit_general.py with repeated scalars);
-    False forces the scipy reference path. Either way ``upper`` is certified_upper on M."""
+    False forces the numpy reference path (batched_bfgs.py). Either way ``upper`` is certified_upper on M."""
     layout = _Layout(structure)
     diagonal = diagonal_layout(structure) if compiled and optimise and layout.size > 1 else None
     if diagonal is not None:
@@ -64,9 +64,8 @@ def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tupl
     if layout.size > 1 and optimise:
         x = _compiled_general(m, structure, x0, max_iter) if compiled else None
         if x is None:
-            result = scipy.optimize.minimize(_value_and_gradient, x0, args=(m, layout), jac=True, method="BFGS",
-                                             options={"maxiter": max_iter, "gtol": 1e-9})
-            x = result.x
+            x = batched_bfgs(lambda X, rows: _rows_value_and_gradient(X, m, layout), x0[None],
+                             max_iter=max_iter, gtol=1e-9)[0][0]
         x = x if _value_and_gradient(x, m, layout)[0] <= _value_and_gradient(x0, m, layout)[0] else x0
     else:
         x = x0
@@ -86,7 +85,7 @@ def _compiled_general(m: np.ndarray, structure: BlockStructure, x0: np.ndarray, 
     if x is None or not np.all(np.isfinite(x)):
         return None
     d_right = factors_to_scalings(structure, _Layout(structure).unpack(x)).d_right
-    return x if well_conditioned(d_right) else None  # D towards singular: leave it to the scipy path
+    return x if well_conditioned(d_right) else None  # D towards singular: leave it to the numpy path
 
 
 def osborne_factors(m: np.ndarray, structure: BlockStructure, sweeps: int = 20) -> tuple[np.ndarray, ...]:
@@ -134,6 +133,12 @@ class _Layout:
 
     def full(self, factors: tuple[np.ndarray, ...], side: str) -> np.ndarray:
         return self.structure.block_diag(list(factors), side)  # F_i itself (not Hermitian in general)
+
+
+def _rows_value_and_gradient(X: np.ndarray, m: np.ndarray, layout: _Layout) -> tuple[np.ndarray, np.ndarray]:
+    """``_value_and_gradient`` of every row of X (the batched_bfgs calling convention)."""
+    values, grads = zip(*(_value_and_gradient(x, m, layout) for x in X))
+    return np.array(values), np.array(grads)
 
 
 def _value_and_gradient(x: np.ndarray, m: np.ndarray, layout: _Layout) -> tuple[float, np.ndarray]:

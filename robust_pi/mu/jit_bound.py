@@ -141,7 +141,7 @@ def mapped_back(layout: DiagonalLayout, d: np.ndarray, g: np.ndarray, d0: np.nda
 
 
 def general_layout(structure: BlockStructure, with_g: bool = True) -> tuple:
-    """The layout tuple of jit_general.general_objective, in fast_dg.FastDG's parameter order
+    """The layout tuple of jit_general.general_objective, in smoothed_dg.SmoothedDG's parameter order
     (all D parameters block by block, then the G parameters of the real blocks)."""
     return _cached_general(tuple(tuple(r) for r in structure.to_blk()), with_g)
 

@@ -1,6 +1,6 @@
 """Compiled (numba) smoothed D-G objective for any structure, repeated scalars included.
 
-The objective and packing of fast_dg.FastDG (its docstring gives the math): per block, D_i =
+The objective and packing of smoothed_dg.SmoothedDG (its docstring gives the math): per block, D_i =
 exp(2 a_i) I for 1x1 scalars and full blocks, D_i = F_i^* F_i (F_i complex k x k, entries
 Re then Im, row-major) for k x k repeated scalars; G_i Hermitian k x k on real blocks (diagonal,
 then the real and imaginary parts of the strict upper triangle, row-major). With
@@ -50,7 +50,7 @@ def _hermitian(x, offset, k):
 
 @njit(cache=True)
 def general_objective(x, m, lay, t):
-    """(f_t(x), gradient); t <= 0: lambda_max and its eigenvector gradient (fast_dg.FastDG)."""
+    """(f_t(x), gradient); t <= 0: lambda_max and its eigenvector gradient (smoothed_dg.SmoothedDG)."""
     real, ksize, r0, r1, c0, c1, d_off, g_off, nb = lay
     nr, nc = m.shape
     d_left = np.zeros((nr, nr), dtype=np.complex128)

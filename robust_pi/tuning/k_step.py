@@ -1,6 +1,6 @@
 """The K step of D-K iteration: PI gains minimising the peak scaled bound for frozen scalings.
 
-f(θ) = max_k β_k(θ; D_k, G_k), θ = (log Kp, log Ki), with β_k from ``dg_step.scaled_bound`` evaluated for
+f(θ) = max_k β_k(θ; D_k, G_k), θ = (log Kp, log Ki), with β_k from ``mu.grid.scaled_bound`` evaluated for
 the closed loop M(e^{jω_k T}; Kp, Ki) of ``freqdata`` (batched over the grid). Stability is a
 hard constraint: f = +∞ outside the gain box and wherever the nominal or a corner closed loop has
 a pole on or outside the unit circle (a frequency-domain bound alone says nothing about an
@@ -26,7 +26,7 @@ import numpy as np
 import scipy.optimize
 
 from robust_pi.synthesis.bfgs import BfgsOptions, minimise
-from robust_pi.tuning.dg_step import GridScalings, scaled_bound
+from robust_pi.mu.grid import GridScalings, scaled_bound
 from robust_pi.tuning.freqdata import FrequencyData, closed_loop_response
 from robust_pi.tuning.k_gradient import LoopGradient
 

@@ -2,14 +2,14 @@
 
 The robust-performance μ upper bound at grid frequency ω_k for D-G scalings (D_k, G_k)
 is β_k(θ) = sqrt λ_max(M_k* D_L M_k + j(G M_k − M_k* G*), D_R) with
-M_k = M(e^{jω_k T}; θ) (Fan, Tits & Doyle 1991; ``dg_step.scaled_bound``). D-K iteration (math.md
+M_k = M(e^{jω_k T}; θ) (Fan, Tits & Doyle 1991; ``mu.grid.scaled_bound``). D-K iteration (math.md
 "Structured μ-synthesis"; MATLAB musyn with tunable blocks does the same):
 
 * D/G step: for fixed θ, at each ω_k, the D-G scalings minimising the bound, warm-started from
   the previous iterate's. ``d_step="fast"`` (default): batched BFGS on the smoothed generalised
-  eigenvalue (``fast_dstep``, no conic solver; the first step from Osborne scalings with the
-  ``fast_dstep.TEMPERATURES``, later ones warm with ``later_temperatures``). ``d_step="lmi"``: the
-  convex LMI of ``dg_step`` (cvxpy + Clarabel) at a per-frequency level refined by Dinkelbach passes
+  eigenvalue (``mu.grid_dstep``, no conic solver; the first step from Osborne scalings with the
+  ``mu.grid_dstep.TEMPERATURES``, later ones warm with ``later_temperatures``). ``d_step="lmi"``: the
+  convex LMI of ``mu.grid_lmi.dg_step`` (cvxpy + Clarabel) at a per-frequency level refined by Dinkelbach passes
   (2 in the first step, ``later_passes`` after). Either way the bound reported is the verified one
   (generalised-eigenvalue check of the returned scalings);
 * K step: for frozen scalings, minimise max_k β_k(θ) over θ = log(Kp, Ki) inside the
@@ -35,8 +35,9 @@ from typing import TYPE_CHECKING, Callable, Literal
 import numpy as np
 
 from robust_pi.errors import NumericalFailure
-from robust_pi.tuning.dg_step import GridScalings, dg_step, level_lmi
-from robust_pi.tuning.fast_dstep import TEMPERATURES, fast_dg_step
+from robust_pi.mu.grid import GridScalings
+from robust_pi.mu.grid_lmi import dg_step, level_lmi
+from robust_pi.mu.grid_dstep import TEMPERATURES, fast_dg_step
 from robust_pi.tuning.freqdata import FrequencyData, closed_loop_response, frequency_data
 from robust_pi.tuning.k_gradient import LoopGradient
 from robust_pi.tuning.k_step import KStepMethod, k_step

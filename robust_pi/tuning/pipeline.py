@@ -128,15 +128,15 @@ def grid_mu(problem: TuneProblem, kp: float, ki: float, *, performance: bool = T
             after=None, method: str = "fast") -> np.ndarray:
     """Upper bounds of μ on the design grid for given gains (a fresh D/G step).
 
-    ``method="fast"`` (default): ``fast_dstep.fast_dg_step`` (batched BFGS, no conic solver) from
+    ``method="fast"`` (default): ``mu.grid_dstep.fast_dg_step`` (batched BFGS, no conic solver) from
     Osborne scalings, or from ``after`` (the scalings of an earlier D step on nearby matrices, e.g.
     ``MusynResult.first``), whichever proves the lower bound per frequency. ``method="lmi"``: the
-    cvxpy/Clarabel LMI of ``dg_step`` with 3 Dinkelbach passes (``after``: the scalings of an earlier
+    cvxpy/Clarabel LMI of ``mu.grid_lmi.dg_step`` with 3 Dinkelbach passes (``after``: the scalings of an earlier
     2-pass ``dg_step`` on the same matrices; then only the third pass is run, same numbers).
     Either way each bound is the generalised-eigenvalue check of the returned scalings.
     """
-    from robust_pi.tuning.dg_step import dg_step, level_lmi
-    from robust_pi.tuning.fast_dstep import fast_dg_step
+    from robust_pi.mu.grid_lmi import dg_step, level_lmi
+    from robust_pi.mu.grid_dstep import fast_dg_step
 
     fd = frequency_data(problem.gp.system, problem.omega, problem.gp.period)
     Ms = closed_loop_response(fd, kp, ki)

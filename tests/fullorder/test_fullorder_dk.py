@@ -17,7 +17,7 @@ from robust_pi.io.atomic import dumps_json
 from robust_pi.mu import mu_bounds
 from robust_pi.tuning.dev_heading import dev_loop
 from robust_pi.fullorder.iteration import DkOptions, full_order_controller, w_frequency, w_plane
-from robust_pi.tuning.dg_step import osborne
+from robust_pi.mu.grid import osborne
 from robust_pi.fullorder.hinf import HinfOptions, hinf_bisection
 from robust_pi.tuning.freqdata import design_grid
 from robust_pi.tuning.genplant import build_generalised_plant, lower_lft, pi_controller
@@ -85,7 +85,7 @@ def test_exported_controller_closes_a_stable_loop_and_its_mu_matches(dev_dk):
     proxy = [np.linalg.svd((fl[:, None] * M) / fr[None, :], compute_uv=False)[0]   # Osborne complex bound
              for M in Ms for fl, fr in [osborne(M, structure)]]
     top = np.argsort(proxy)[-4:]                          # the peak is among the top complex-bound points
-    bounds = [mu_bounds(Ms[k], structure) for k in top]   # robust_pi.mu: independent of dg_step
+    bounds = [mu_bounds(Ms[k], structure) for k in top]   # robust_pi.mu: independent of grid_lmi
     upper = max(b.upper for b in bounds)
     lower = max(b.lower for b in bounds)
     assert lower <= r.mu_peak * (1 + 1e-6)             # no valid upper bound is below a lower bound

@@ -10,7 +10,8 @@ from robust_pi.mu.batch import mixed_bounds_batch
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.bounds import mu_bounds
 from robust_pi.mu.complex_bound import complex_upper_bound, osborne_factors
-from robust_pi.mu.fast_dg import FastDG, fast_dg_scalings
+from robust_pi.mu.fast_dg import fast_dg_scalings
+from robust_pi.mu.smoothed_dg import SmoothedDG
 from robust_pi.mu.jit_bound import diagonal_layout, general_layout
 from robust_pi.mu.jit_general import general_objective
 from robust_pi.mu.jit_kernels import smoothed_objective
@@ -38,12 +39,12 @@ def _ab13md(m, structure):
 def test_compiled_objective_equals_the_python_reference(blk):
     structure = BlockStructure.from_blk(blk)
     rng = np.random.default_rng(4)
-    m, layout, reference = _matrix(rng, structure), diagonal_layout(structure), FastDG(structure)
+    m, layout, reference = _matrix(rng, structure), diagonal_layout(structure), SmoothedDG(structure)
     for _ in range(3):
         x = 0.3 * rng.standard_normal(reference.size)
         value, grad = smoothed_objective(x, m, layout.row_block, layout.col_block, layout.g_rows, layout.g_cols,
                                          layout.blocks, 0.05)
-        ref_value, ref_grad = reference.value_and_gradient(x, m, 0.05)
+        ref_value, ref_grad = (v[0] for v in reference.value_and_gradient(x[None], m[None], 0.05))
         assert value == pytest.approx(ref_value, rel=1e-12)
         assert np.abs(grad - ref_grad).max() <= 1e-10 * np.abs(ref_grad).max()
 
@@ -160,22 +161,21 @@ REPEATED = [[-2, 0], [2, 0], [2, 1], [-1, 0]]
 
 @pytest.mark.parametrize("blk", [REPEATED, [[-3, 0], [-2, 0], [1, 1]]])
 def test_compiled_general_objective_equals_the_python_reference(blk):
-    """Repeated scalars (full Hermitian D = F^*F and G blocks): jit_general vs FastDG's general objective."""
+    """Repeated scalars (full Hermitian D = F^*F and G blocks): jit_general vs smoothed_dg.SmoothedDG."""
     structure = BlockStructure.from_blk(blk)
     rng = np.random.default_rng(61)
-    m, reference = _matrix(rng, structure), FastDG(structure)
-    reference.diagonal = False
+    m, reference = _matrix(rng, structure), SmoothedDG(structure)
     for t in (0.05, 1e-4):
-        x = reference.start() + 0.2 * rng.standard_normal(reference.size)
+        x = reference.identity() + 0.2 * rng.standard_normal(reference.size)
         value, grad = general_objective(x, m, general_layout(structure), t)
-        ref_value, ref_grad = reference.value_and_gradient(x, m, t)
+        ref_value, ref_grad = (v[0] for v in reference.value_and_gradient(x[None], m[None], t))
         assert value == pytest.approx(ref_value, rel=1e-12)
         assert np.abs(grad - ref_grad).max() <= 1e-10 * np.abs(ref_grad).max()
 
 
 @pytest.mark.parametrize("blk", [REPEATED, [[2, 0], [1, 0], [2, 2]]])
 def test_compiled_repeated_scalar_bounds_are_no_looser_than_the_python_path(blk):
-    """Complex D bound and mixed D-G bound with repeated scalars: compiled vs scipy reference,
+    """Complex D bound and mixed D-G bound with repeated scalars: compiled vs the numpy reference (batched_bfgs.py),
     both certified on M (the compiled mixed path ends at t = 1e-6, the reference at 1e-4)."""
     structure = BlockStructure.from_blk(blk)
     rng = np.random.default_rng(71)

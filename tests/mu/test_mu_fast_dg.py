@@ -6,9 +6,9 @@ import pytest
 
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.bounds import MuOptions, mu_bounds
-from robust_pi.mu.fast_dg import FastDG
 from robust_pi.mu.mixed_lower import cheap_lower_bound
 from robust_pi.mu.scalings import certified_upper, lmi_matrix, structure_violation
+from robust_pi.mu.smoothed_dg import SmoothedDG
 
 # square mixed (as in the benchmark), repeated real scalars with full D and G, non-square full block
 CASES = [[[-1, 0], [-1, 0], [1, 0], [1, 1]],
@@ -22,25 +22,41 @@ def _matrix(rng, structure):
     return rng.standard_normal((n, m)) + 1j * rng.standard_normal((n, m))
 
 
+def _one(layout, x, m, t):
+    value, grad = layout.value_and_gradient(x[None], m[None], t)
+    return value[0], grad[0]
+
+
 @pytest.mark.parametrize("blk", [[[-2, 0], [2, 0], [2, 1], [-1, 0]], [[-1, 0], [1, 0], [2, 1], [-1, 0], [1, 1]]])
 def test_gradient_matches_central_differences(blk):
-    """General (repeated scalars) and vectorised diagonal (1x1 and full blocks only) objectives."""
+    """Repeated scalars (full D = F^*F, Hermitian G) and 1x1 / full blocks (vectorised part)."""
     structure = BlockStructure.from_blk(blk)
     rng = np.random.default_rng(3)
     m = _matrix(rng, structure)
-    layout = FastDG(structure)
-    x = layout.start() + 0.2 * rng.standard_normal(layout.size)
-    value, grad = layout.value_and_gradient(x, m, 0.05)
+    layout = SmoothedDG(structure)
+    x = layout.identity() + 0.2 * rng.standard_normal(layout.size)
+    value, grad = _one(layout, x, m, 0.05)
     h = 1e-6
-    numeric = np.array([(layout.value_and_gradient(x + h * e, m, 0.05)[0]
-                         - layout.value_and_gradient(x - h * e, m, 0.05)[0]) / (2 * h) for e in np.eye(layout.size)])
+    numeric = np.array([(_one(layout, x + h * e, m, 0.05)[0] - _one(layout, x - h * e, m, 0.05)[0]) / (2 * h)
+                        for e in np.eye(layout.size)])
     assert np.abs(numeric - grad).max() <= 1e-6 * max(1.0, np.abs(grad).max())
-    assert value >= certified_upper(m, layout.scalings(x)) ** 2  # log-sum-exp >= lambda_max
-    if layout.diagonal:  # the vectorised objective equals the general one
-        layout.diagonal = False
-        general = layout.value_and_gradient(x, m, 0.05)
-        assert general[0] == pytest.approx(value, rel=1e-12)
-        assert np.abs(general[1] - grad).max() <= 1e-10 * np.abs(grad).max()
+    # log-sum-exp >= lambda_max, up to the rounding of two different eigensolvers (explicit F^-1 here,
+    # the generalised Hermitian solve in certified_upper)
+    assert value >= certified_upper(m, layout.scalings_of(x)) ** 2 * (1 - 1e-12)
+
+
+def test_a_batch_is_its_rows_one_at_a_time():
+    """The batch axis changes nothing: each row's value and gradient as if evaluated alone."""
+    structure = BlockStructure.from_blk([[-2, 0], [2, 0], [2, 1], [-1, 0]])
+    rng = np.random.default_rng(4)
+    layout = SmoothedDG(structure)
+    ms = np.stack([_matrix(rng, structure) for _ in range(3)])
+    X = layout.identity() + 0.2 * rng.standard_normal((3, layout.size))
+    values, grads = layout.value_and_gradient(X, ms, 0.05)
+    for x, m, v, g in zip(X, ms, values, grads):
+        one = _one(layout, x, m, 0.05)
+        assert one[0] == pytest.approx(v, rel=1e-12)
+        assert np.abs(one[1] - g).max() <= 1e-10 * np.abs(g).max()
 
 
 @pytest.mark.parametrize("blk", CASES)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.tuning.fast_dstep import fast_dg_step
+from robust_pi.mu.grid_dstep import fast_dg_step
 from robust_pi.tuning.freqdata import FrequencyData, closed_loop_response
 from robust_pi.tuning.k_gradient import LoopGradient
 from robust_pi.tuning.k_step import KStepMethod, k_step, peak_scaled_bound

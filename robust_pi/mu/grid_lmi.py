@@ -12,35 +12,25 @@ built once and re-solved with M as a parameter). We minimise t (trace D_R = Σm 
 t < 0 proves μ(M) < β₀; near β₀ = μ the minimiser is (close to) the optimal scaling, so each
 frequency gets its own level, refined by a Dinkelbach iteration (``dg_step``). Whatever the solver
 returns, the bound reported at each frequency is the generalised-eigenvalue check
-β² = λ_max(H, D_R) of ``scaled_bound`` for the returned scalings: a valid upper bound of μ there.
-A solve whose status is not "optimal" is never used (math.md: inaccurate is failure): that
+β² = λ_max(H, D_R) of ``grid.scaled_bound`` for the returned scalings: a valid upper bound of μ there.
+A solve whose status is not "optimal" is never used (an inaccurate solve counts as a failure): that
 frequency falls back to the Osborne-balanced D with G = 0 (a valid, looser bound) and is counted.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import warnings
 
 import numpy as np
 
 from robust_pi.mu.blocks import Block, BlockStructure
-
-
-@dataclass(frozen=True, kw_only=True)
-class GridScalings:
-    d_left: np.ndarray     # (N, Σn, Σn)
-    d_right: np.ndarray    # (N, Σm, Σm)
-    g: np.ndarray          # (N, Σm, Σn)
-    upper: np.ndarray      # (N,) verified upper bounds for the matrices they were fitted to
-    fallbacks: int         # frequencies where the LMI was not solved to "optimal" (Osborne D used)
+from robust_pi.mu.grid import GridScalings, osborne, osborne_scalings, pick, scaled_bound, verified
 
 
 #: Clarabel's defaults (1e-8) stall a digit short on these small SDPs; the tolerance affects only
 #: how tight the scalings are, since every bound is re-verified by ``scaled_bound``.
 SOLVER_OPTIONS = {"tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7, "tol_ktratio": 1e-6, "max_iter": 500,
-                  "max_threads": 1}   # single-threaded: faster on the shared 2-core machine (certificate/kyp.py)
+                  "max_threads": 1}   # single-threaded: one small SDP per frequency
 
 
 #: Each pass solves at a level slightly below the current bound: at exactly the optimum the LMI
@@ -134,23 +124,6 @@ def level_lmi(structure: BlockStructure) -> LevelLmi:
     return _LMIS[structure]
 
 
-def osborne(M: np.ndarray, structure: BlockStructure, sweeps: int = 8) -> tuple[np.ndarray, np.ndarray]:
-    """Per-block factors f (rows of block i scaled by f_i, columns by 1/f_j) that balance the
-    block-norm matrix B_ij = ‖M_ij‖ (Osborne 1960): f_i² = sqrt(Σ_j B_ji² f_j² / Σ_j B_ij² / f_j²)."""
-    rows, cols = structure.row_slices(), structure.col_slices()
-    B = np.array([[np.linalg.norm(M[r, c]) for c in cols] for r in rows]) ** 2 + 1e-300
-    f = np.ones(len(rows))
-    for _ in range(sweeps):
-        for i in range(len(f)):
-            num = sum(B[j, i] * f[j] ** 2 for j in range(len(f)) if j != i)
-            den = sum(B[i, j] / f[j] ** 2 for j in range(len(f)) if j != i)
-            if num > 0 and den > 0:
-                f[i] = (num / den) ** 0.25
-    f /= np.exp(np.mean(np.log(f)))
-    return (np.concatenate([np.full(r.stop - r.start, fi) for r, fi in zip(rows, f)]),
-            np.concatenate([np.full(c.stop - c.start, fi) for c, fi in zip(cols, f)]))
-
-
 def _herm(v: np.ndarray) -> np.ndarray:
     return 0.5 * (v + v.conj().T)
 
@@ -165,53 +138,19 @@ def dg_step(Ms: np.ndarray, lmi: LevelLmi, warm: GridScalings | None = None, *, 
     frequency, the better of the Osborne complex bound and the ``warm`` scalings (e.g. the
     previous D-K iterate's), both evaluated on these Ms."""
     N = Ms.shape[0]
-    best = _osborne_scalings(Ms, lmi.structure)
+    best = osborne_scalings(Ms, lmi.structure)
     if warm is not None:
-        best = _pick(best, GridScalings(d_left=warm.d_left, d_right=warm.d_right, g=warm.g,
-                                        upper=_verified(Ms, warm), fallbacks=0))
+        best = pick(best, GridScalings(d_left=warm.d_left, d_right=warm.d_right, g=warm.g,
+                                        upper=verified(Ms, warm), fallbacks=0))
     fallbacks = 0
     for _ in range(passes):
         dl, dr, g, ok = zip(*(lmi.solve(M, max(LEVEL_FACTOR * beta, 1e-9)) for M, beta in zip(Ms, best.upper)))
         dl, dr, g = np.array(dl), np.array(dr), np.array(g)
         upper = scaled_bound(Ms, dl, dr, g)
         fallbacks += int(N - sum(ok))
-        best = _pick(best, GridScalings(d_left=dl, d_right=dr, g=g, upper=upper, fallbacks=fallbacks))
-    return GridScalings(d_left=best.d_left, d_right=best.d_right, g=best.g, upper=_verified(Ms, best),
+        best = pick(best, GridScalings(d_left=dl, d_right=dr, g=g, upper=upper, fallbacks=fallbacks))
+    return GridScalings(d_left=best.d_left, d_right=best.d_right, g=best.g, upper=verified(Ms, best),
                         fallbacks=fallbacks)
-
-
-def _pick(a: GridScalings, b: GridScalings) -> GridScalings:
-    """Per frequency, the scalings with the lower verified bound."""
-    take = b.upper < a.upper
-    sel = lambda x, y: np.where(take[:, None, None], y, x)  # noqa: E731
-    return GridScalings(d_left=sel(a.d_left, b.d_left), d_right=sel(a.d_right, b.d_right), g=sel(a.g, b.g),
-                        upper=np.where(take, b.upper, a.upper), fallbacks=b.fallbacks)
-
-
-def _verified(Ms: np.ndarray, s: GridScalings) -> np.ndarray:
-    return scaled_bound(Ms, s.d_left, s.d_right, s.g)
-
-
-def _osborne_scalings(Ms: np.ndarray, structure: BlockStructure) -> GridScalings:
-    """The Osborne-balanced complex D-scaling with G = 0 at every frequency (valid, loose)."""
-    fs = [osborne(M, structure) for M in Ms]
-    dl = np.array([np.diag(fl**2).astype(complex) for fl, _ in fs])
-    dr = np.array([np.diag(fr**2).astype(complex) for _, fr in fs])
-    g = np.zeros((Ms.shape[0], Ms.shape[2], Ms.shape[1]), dtype=complex)
-    return GridScalings(d_left=dl, d_right=dr, g=g, upper=scaled_bound(Ms, dl, dr, g), fallbacks=0)
-
-
-def scaled_bound(Ms: np.ndarray, dl: np.ndarray, dr: np.ndarray, g: np.ndarray) -> np.ndarray:
-    """β_k = sqrt λ_max(H_k, D_R,k), H = M* D_L M + j(G M − M* G*): the bound these scalings prove
-    (+∞ where D_R is not positive definite)."""
-    gm = g @ Ms
-    H = np.conj(np.swapaxes(Ms, 1, 2)) @ dl @ Ms + 1j * (gm - np.conj(np.swapaxes(gm, 1, 2)))
-    out = np.full(Ms.shape[0], np.inf)
-    ok = np.linalg.eigvalsh(dr)[:, 0] > 0.0
-    Li = np.linalg.inv(np.linalg.cholesky(dr[ok]))
-    lam = np.linalg.eigvalsh(Li @ H[ok] @ np.conj(np.swapaxes(Li, 1, 2)))[:, -1]
-    out[ok] = np.sqrt(np.maximum(lam, 0.0))
-    return out
 
 
 def _diag(parts) -> list[list]:

@@ -6,9 +6,9 @@ G = 0), the problem is posed in the start's balanced coordinates: with D⁰_i = 
 M̂ = F_L M F_R⁻¹ / b (b the start's verified bound) has μ(M̂) = μ(M)/b (F commutes with Δ) and
 the start becomes D̂ = I, Ĝ = F_R⁻* G⁰ F_L⁻¹ / b. Scalings (D̂, Ĝ) for M̂ map back to
 D_L = F_L* D̂_L F_L, D_R = F_R* D̂_R F_R, G = b F_R* Ĝ F_L, which prove the bound b·β̂ for M
-(the pencil is congruent). ``batched_dg`` gives the smoothed objective and its gradient;
+(the pencil is congruent). ``smoothed_dg`` gives the smoothed objective and its gradient;
 ``batched_bfgs`` minimises it for decreasing temperatures (relative to β̂² ≈ 1), each
-warm-started. The bound returned per frequency is ``dg_step.scaled_bound`` of the mapped-back
+warm-started. The bound returned per frequency is ``grid.scaled_bound`` of the mapped-back
 scalings on the original M, and never worse than the start's (the better one is kept).
 """
 
@@ -17,9 +17,9 @@ from __future__ import annotations
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.tuning.batched_bfgs import batched_bfgs
-from robust_pi.tuning.batched_dg import BatchedDG
-from robust_pi.tuning.dg_step import GridScalings, _osborne_scalings, _pick, scaled_bound
+from robust_pi.mu.batched_bfgs import batched_bfgs
+from robust_pi.mu.grid import GridScalings, osborne_scalings, pick, scaled_bound
+from robust_pi.mu.smoothed_dg import SmoothedDG
 
 TEMPERATURES = (1e-2, 1e-4)
 
@@ -27,14 +27,14 @@ TEMPERATURES = (1e-2, 1e-4)
 def fast_dg_step(Ms: np.ndarray, structure: BlockStructure, warm: GridScalings | None = None, *,
                  temperatures: tuple[float, ...] = TEMPERATURES, max_iter: int = 40) -> GridScalings:
     """Scalings for each M_k in ``Ms`` (N, Σn, Σm) with verified bounds (module docstring)."""
-    start = _osborne_scalings(Ms, structure)
+    start = osborne_scalings(Ms, structure)
     if warm is not None:
-        start = _pick(start, GridScalings(d_left=warm.d_left, d_right=warm.d_right, g=warm.g,
+        start = pick(start, GridScalings(d_left=warm.d_left, d_right=warm.d_right, g=warm.g,
                                           upper=scaled_bound(Ms, warm.d_left, warm.d_right, warm.g), fallbacks=0))
     ok = np.isfinite(start.upper) & (start.upper > 0)
     if not np.any(ok):
         return start
-    layout = BatchedDG(structure)
+    layout = SmoothedDG(structure)
     f_left, f_right = _factors(start.d_right[ok], structure)
     b = start.upper[ok]
     m_hat = f_left @ Ms[ok] @ np.linalg.inv(f_right) / b[:, None, None]
@@ -50,7 +50,7 @@ def fast_dg_step(Ms: np.ndarray, structure: BlockStructure, warm: GridScalings |
     g[ok] = b[:, None, None] * (fRH @ g_h @ f_left)
     dl, dr = 0.5 * (dl + np.conj(np.swapaxes(dl, 1, 2))), 0.5 * (dr + np.conj(np.swapaxes(dr, 1, 2)))
     found = GridScalings(d_left=dl, d_right=dr, g=g, upper=scaled_bound(Ms, dl, dr, g), fallbacks=0)
-    best = _pick(start, found)
+    best = pick(start, found)
     return GridScalings(d_left=best.d_left, d_right=best.d_right, g=best.g, upper=best.upper, fallbacks=0)
 
 

@@ -1,15 +1,20 @@
-"""The smoothed mixed D-G bound of many matrices at once, with its gradient (no conic solver).
+"""The smoothed mixed D-G bound with a batch axis: many matrices at once, with its gradient (no conic solver).
+
+The one Python/numpy implementation of this objective in robust_pi: the grid D/G step
+(``grid_dstep``) evaluates a whole frequency grid per call, the single-matrix reference path of
+``fast_dg`` evaluates a batch of one; the compiled kernels (``jit_kernels.smoothed_objective``,
+``jit_general.general_objective``) are the same objective, in the same packing, tested equal to it
+(tests/mu/test_mu_compiled.py).
 
 For D ≻ 0 commuting with the structure and Hermitian G on the real blocks, β(D, G)² = λ_max of
 the Hermitian-definite pencil (A, D_R), A = M* D_L M + j(G M − M* G*) (Fan, Tits & Doyle, IEEE TAC
 36(1), 1991): any (D, G) prove μ(M) ≤ β, so whatever an optimiser returns is a valid bound once
-re-checked (``dg_step.scaled_bound``). λ_max is replaced by the log-sum-exp f_t = t log Σ_k
+re-checked (``grid.scaled_bound``, ``scalings.certified_upper``). λ_max is replaced by the log-sum-exp f_t = t log Σ_k
 exp(λ_k/t) ≥ λ_max, f_t − λ_max ≤ t log m (Nesterov, Math. Program. 103, 2005), whose gradient is
 df = Σ_k w_k x_k* (dA − λ_k dD_R) x_k (w = softmax(λ/t), X D_R-orthonormal eigenvectors, Y = M X):
 per block, dD_i ↦ S_i = Y_i W Y_i* − X_i W Λ X_i* (Y_i the block's rows, X_i its columns) and
-dG_i ↦ h_i = j(P_i − P_i*), P_i = Y_i W X_i*. The same formulas as robust_pi.mu.fast_dg (one
-matrix at a time there); here every row of a parameter array is one frequency's problem, so
-one numpy call evaluates the whole design grid.
+dG_i ↦ h_i = j(P_i − P_i*), P_i = Y_i W X_i*. Every row of a parameter array is one matrix's
+problem (e.g. one frequency's), so one numpy call evaluates a whole design grid.
 
 Parameters per block: D_i = exp(2a_i) for 1×1 scalars and full blocks, D_i = F_i* F_i (F_i complex
 k×k, 2k² reals) for k×k repeated scalars; G_i real for a 1×1 real block, Hermitian k×k (k²
@@ -24,6 +29,7 @@ import functools
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
+from robust_pi.mu.scalings import Scalings
 
 
 #: Largest condition number of a k×k factor F_i (cond D_i ≤ MAX_CONDITION²) accepted by the objective:
@@ -32,8 +38,8 @@ from robust_pi.mu.blocks import BlockStructure
 MAX_CONDITION = 1e7
 
 
-class BatchedDG:
-    """Packing of per-frequency (D, G) into rows of a real array, and the batched objective."""
+class SmoothedDG:
+    """Packing of per-matrix (D, G) into rows of a real array, and the batched objective."""
 
     def __init__(self, structure: BlockStructure):
         self.structure = structure
@@ -74,6 +80,15 @@ class BatchedDG:
             if real and g is not None:
                 X[:, g_off:g_off + k * k] = _pack_hermitian(g)
         return X
+
+    def identity(self) -> np.ndarray:
+        """One row: D = I, G = 0."""
+        return self.start([None] * len(self.parts))[0]
+
+    def scalings_of(self, x: np.ndarray) -> Scalings:
+        """The ``Scalings`` of one parameter row."""
+        dl, dr, g = self.scalings(np.asarray(x, dtype=float)[None])
+        return Scalings(d_left=dl[0], d_right=dr[0], g=g[0])
 
     def scalings(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(D_L, D_R, G) of every row."""

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.tuning.dg_step import LevelLmi, _osborne_scalings, dg_step
+from robust_pi.mu.grid import osborne_scalings
+from robust_pi.mu.grid_lmi import LevelLmi, dg_step
 
 
 def _lower_bound_complex(M, rng, samples=3000):
@@ -26,7 +27,7 @@ def test_bounds_sandwich_on_random_matrices():
     assert lmi.problem.is_dpp()
     complex_b = dg_step(Ms, LevelLmi(complex_s), passes=3).upper
     mixed_b = dg_step(Ms, lmi, passes=3).upper
-    osborne_b = _osborne_scalings(Ms, complex_s).upper
+    osborne_b = osborne_scalings(Ms, complex_s).upper
     for M, cb, mb, ob in zip(Ms, complex_b, mixed_b, osborne_b):
         assert _lower_bound_complex(M, rng) <= cb * (1 + 1e-9)    # valid upper bound
         assert cb <= ob * (1 + 1e-12)                               # never worse than the start

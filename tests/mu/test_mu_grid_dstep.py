@@ -1,4 +1,4 @@
-"""The solver-free D/G step (fast_dstep, batched_dg, batched_bfgs): exact gradients, valid bounds,
+"""The solver-free grid D/G step (grid_dstep, smoothed_dg, batched_bfgs): exact gradients, valid bounds,
 and agreement with the LMI optimum of the independent μ engine (robust_pi.mu, cvxpy + Clarabel)
 on the default tune problem's closed-loop matrices (tests/tuning/data/README.md)."""
 
@@ -11,19 +11,19 @@ import pytest
 
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.bounds import MuOptions, mu_bounds
-from robust_pi.tuning.batched_bfgs import batched_bfgs
-from robust_pi.tuning.batched_dg import BatchedDG
-from robust_pi.tuning.dg_step import _osborne_scalings, scaled_bound
-from robust_pi.tuning.fast_dstep import fast_dg_step
+from robust_pi.mu.batched_bfgs import batched_bfgs
+from robust_pi.mu.grid import osborne_scalings, scaled_bound
+from robust_pi.mu.grid_dstep import fast_dg_step
+from robust_pi.mu.smoothed_dg import SmoothedDG
 
-DATA = np.load(Path(__file__).parent / "data" / "default_loop_M.npz")
+DATA = np.load(Path(__file__).parents[1] / "tuning" / "data" / "default_loop_M.npz")
 STRUCTURE = BlockStructure.from_blk([list(map(int, b)) for b in DATA["blk"]])
 
 
 def test_gradient_matches_central_differences():
     rng = np.random.default_rng(0)
     Ms = DATA["Ms"][0, ::6]
-    layout = BatchedDG(STRUCTURE)
+    layout = SmoothedDG(STRUCTURE)
     X = 0.3 * rng.standard_normal((Ms.shape[0], layout.size))
     _, grad = layout.value_and_gradient(X, Ms, 0.1)
     h = 1e-6
@@ -38,7 +38,7 @@ def test_scalings_of_the_layout_reproduce_the_objective_at_zero_temperature_limi
     """The packed (D, G) evaluated by the independent eigenvalue check give the smoothed value's λ_max."""
     rng = np.random.default_rng(1)
     Ms = DATA["Ms"][1, ::5]
-    layout = BatchedDG(STRUCTURE)
+    layout = SmoothedDG(STRUCTURE)
     X = 0.3 * rng.standard_normal((Ms.shape[0], layout.size))
     value, _ = layout.value_and_gradient(X, Ms, 1e-9)
     assert np.allclose(np.sqrt(value), scaled_bound(Ms, *layout.scalings(X)), rtol=1e-9)
@@ -63,7 +63,7 @@ def test_batched_bfgs_solves_independent_problems_and_never_increases():
 def test_fast_bounds_are_valid_and_never_worse_than_the_start():
     Ms = DATA["Ms"][0]
     fast = fast_dg_step(Ms, STRUCTURE)
-    assert np.all(fast.upper <= _osborne_scalings(Ms, STRUCTURE).upper * (1 + 1e-12))
+    assert np.all(fast.upper <= osborne_scalings(Ms, STRUCTURE).upper * (1 + 1e-12))
     assert np.allclose(fast.upper, scaled_bound(Ms, fast.d_left, fast.d_right, fast.g), rtol=1e-12)
     warm = fast_dg_step(DATA["Ms"][1], STRUCTURE, fast)            # warm start from other gains' scalings
     assert np.all(np.isfinite(warm.upper))
@@ -96,7 +96,7 @@ def test_other_structures_give_valid_bounds_no_worse_than_osborne(blk):
     real = structure.has_real
     Ms = rng.standard_normal((3, n, m)) + (0 if real else 1j * rng.standard_normal((3, n, m)))
     fast = fast_dg_step(Ms.astype(complex), structure)
-    assert np.all(fast.upper <= _osborne_scalings(Ms.astype(complex), structure).upper * (1 + 1e-12))
+    assert np.all(fast.upper <= osborne_scalings(Ms.astype(complex), structure).upper * (1 + 1e-12))
     for M, upper in zip(Ms, fast.upper):
         lower = 0.0
         for _ in range(300):
