@@ -98,7 +98,7 @@ def _margins(loop, spec) -> dict:
 
 def _controllers(loaded, scenario_path: Path, gains, controller, say, problem):
     from robust_pi.validation.compare import pi_controller_spec, state_space_spec
-    from robust_pi.validation.gains_reader import read_gains
+    from robust_pi.export.gains_reader import read_gains
 
     period = float(loaded.firmware.control_period.value)
     specs = [pi_controller_spec("traditional", loaded.baseline.kp.value, loaded.baseline.ki.value,

@@ -21,7 +21,7 @@ from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.scenario import default_scenario_path, load_scenario
 from robust_pi.validation.executors import job_executor
-from robust_pi.validation.gains_reader import read_gains
+from robust_pi.export.gains_reader import read_gains
 from robust_pi.validation.metrics_doc import FIELDS, metrics_document
 from robust_pi.validation.plots import heading_png
 from robust_pi.validation.runner import run_validation

@@ -1,7 +1,7 @@
 """What ``robust-pi export-c`` needs: fixed heading-PI gains, the scenario's clamp and period, provenance.
 
 The gains come from a ``robust-pi/gains@1`` document of kind ``"fixed"`` (CONTRACT.md "Gain
-table"; validated by ``robust_pi.validation.gains_reader.read_gains``, the same reader
+table"; validated by ``robust_pi.export.gains_reader.read_gains``, the same reader
 ``simulate`` uses). A schedule, or any other kind, is refused naming the key ``kind`` before any
 other check: the exported firmware runs the study's fixed-gain incremental PI (eq. 8). The heading
 clamp and the control period T_c come from the scenario (``firmware.heading_limit``,
@@ -11,16 +11,16 @@ clamp and the control period T_c come from the scenario (``firmware.heading_limi
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 from robust_pi import __version__ as TOOL_VERSION
 from robust_pi.errors import BadInputError
+from robust_pi.io.digest import sha256_file
 from robust_pi.io.jsonio import check_schema, load_json
 from robust_pi.scenario import default_scenario_path, load_scenario
-from robust_pi.validation.gains_reader import read_gains
+from robust_pi.export.gains_reader import read_gains
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -70,7 +70,7 @@ def read_export_spec(gains_path: str | Path, scenario_path: str | Path | None = 
     provenance = document.get("provenance", {})
     return ExportSpec(
         kp=gains.kp, ki=gains.ki, control_period=period, heading_limit=limit,
-        gains_source=source, gains_name=Path(gains_path).name, gains_sha256=hashlib.sha256(Path(gains_path).read_bytes()).hexdigest(),
+        gains_source=source, gains_name=Path(gains_path).name, gains_sha256=sha256_file(gains_path),
         scenario_name=scenario.name, scenario_sha256=scenario.sha256, scenario_source=str(scenario_file),
         certificate=document.get("certificate"),
         margin=float(document["margin"]) if "margin" in document else None,

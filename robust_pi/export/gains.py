@@ -9,16 +9,10 @@ nothing was certified) for the single cell, provenance, certificate file name.
 
 from __future__ import annotations
 
-import hashlib
-from pathlib import Path
-
 from robust_pi import __version__ as TOOL_VERSION
+from robust_pi.io.digest import sha256_file
 
 SCHEMA = "robust-pi/gains@1"
-
-
-def sha256_file(path: str | Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def gains_document(*, kp: float, ki: float, period: float, mu_peak: float, certified_beta: float | None,

@@ -19,11 +19,12 @@ Any other key, at any level, is an error naming the file and key (exit 2). A sch
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
 from robust_pi.errors import BadInputError
+from robust_pi.io import fields
+from robust_pi.io.fields import Where
 from robust_pi.io.jsonio import check_keys, check_schema, load_json
 
 TOP_KEYS = ("schema", "kind", "kp", "ki", "control_period", "form", "units", "mu_peak", "margin", "certificate",
@@ -60,12 +61,8 @@ def read_gains(path: str | Path, *, control_period: float) -> FixedGains:
 
 
 def _number(document: dict, key: str, source: str, *, positive: bool) -> float:
-    value = document[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise BadInputError(f"expected a finite number, got {value!r}", source=source, key=key)
-    if value < 0 or (positive and value == 0):
-        raise BadInputError(f"must be {'> 0' if positive else '>= 0'}, got {value}", source=source, key=key)
-    return float(value)
+    where = Where(source=source, path=key)
+    return fields.positive(document[key], where) if positive else fields.non_negative(document[key], where)
 
 
 def _optional_fields(document: dict, source: str) -> None:

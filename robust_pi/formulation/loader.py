@@ -121,72 +121,72 @@ def parse_formulation(doc: dict, *, source: str) -> Formulation:
     """Validate a parsed TOML document (see the module docstring)."""
     T.keys(doc, ("schema", "name", "kind", "description", "controller", "weights", "objective",
                  "frequency", "solver", "schedule"), ("schema", "name", "kind", "controller", "weights",
-                 "objective", "frequency", "solver"), source, "")
+                 "objective", "frequency", "solver"), T.at(source, ""))
     if doc["schema"] != "robust-pi/formulation@1":
         raise BadInputError(f"expected 'robust-pi/formulation@1', got {doc['schema']!r}", source=source, key="schema")
-    kind = T.choice(doc["kind"], KINDS, source, "kind")
+    kind = T.choice(doc["kind"], KINDS, T.at(source, "kind"))
     schedule = _schedule(doc.get("schedule"), kind, source)
     return Formulation(
-        name=T.string(doc["name"], source, "name"), kind=kind,
-        description=T.string(doc.get("description", ""), source, "description"),
-        controller=_controller(T.table(doc["controller"], source, "controller"), source),
-        weights=_weights(T.table(doc["weights"], source, "weights"), source),
-        objective=_objective(T.table(doc["objective"], source, "objective"), source),
-        frequency=_frequency(T.table(doc["frequency"], source, "frequency"), source),
-        solver=_solver(T.table(doc["solver"], source, "solver"), source),
+        name=T.string(doc["name"], T.at(source, "name")), kind=kind,
+        description=T.string(doc.get("description", ""), T.at(source, "description"), empty=True),
+        controller=_controller(T.table(doc["controller"], T.at(source, "controller")), source),
+        weights=_weights(T.table(doc["weights"], T.at(source, "weights")), source),
+        objective=_objective(T.table(doc["objective"], T.at(source, "objective")), source),
+        frequency=_frequency(T.table(doc["frequency"], T.at(source, "frequency")), source),
+        solver=_solver(T.table(doc["solver"], T.at(source, "solver")), source),
         schedule=schedule, source=source,
     )
 
 
 def _controller(t: dict, source: str) -> ControllerSpec:
-    T.keys(t, ("structure", "kp_range", "ki_range"), ("structure", "kp_range", "ki_range"), source, "controller")
+    T.keys(t, ("structure", "kp_range", "ki_range"), ("structure", "kp_range", "ki_range"), T.at(source, "controller"))
     return ControllerSpec(
-        structure=T.choice(t["structure"], ("incremental-pi",), source, "controller.structure"),
-        kp_range=T.positive_range(t["kp_range"], source, "controller.kp_range"),
-        ki_range=T.positive_range(t["ki_range"], source, "controller.ki_range"),
+        structure=T.choice(t["structure"], ("incremental-pi",), T.at(source, "controller.structure")),
+        kp_range=T.positive_range(t["kp_range"], T.at(source, "controller.kp_range")),
+        ki_range=T.positive_range(t["ki_range"], T.at(source, "controller.ki_range")),
     )
 
 
 def _weights(t: dict, source: str) -> WeightSpec:
-    T.keys(t, ("performance", "effort", "uncertainty_scale"), ("performance", "effort"), source, "weights")
+    T.keys(t, ("performance", "effort", "uncertainty_scale"), ("performance", "effort"), T.at(source, "weights"))
     return WeightSpec(
         performance=parse_weight(t["performance"], source=source, key="weights.performance"),
         effort=parse_weight(t["effort"], source=source, key="weights.effort"),
-        uncertainty_scale=T.positive(t.get("uncertainty_scale", 1.0), source, "weights.uncertainty_scale"),
+        uncertainty_scale=T.positive(t.get("uncertainty_scale", 1.0), T.at(source, "weights.uncertainty_scale")),
     )
 
 
 def _objective(t: dict, source: str) -> ObjectiveSpec:
-    T.keys(t, ("kind", "goal", "performance", "level_range", "level_steps"), ("kind",), source, "objective")
-    kind = T.choice(t["kind"], OBJECTIVE_KINDS, source, "objective.kind")
-    performance = T.choice(t.get("performance", "fixed"), PERFORMANCE_MODES, source, "objective.performance")
+    T.keys(t, ("kind", "goal", "performance", "level_range", "level_steps"), ("kind",), T.at(source, "objective"))
+    kind = T.choice(t["kind"], OBJECTIVE_KINDS, T.at(source, "objective.kind"))
+    performance = T.choice(t.get("performance", "fixed"), PERFORMANCE_MODES, T.at(source, "objective.performance"))
     if performance == "maximise" and kind != "robust-performance-mu":
         raise BadInputError("performance = 'maximise' needs objective kind 'robust-performance-mu'",
                             source=source, key="objective.performance")
-    level_range = T.positive_range(t.get("level_range", [1.0, 64.0]), source, "objective.level_range")
-    return ObjectiveSpec(kind=kind, goal=T.positive(t.get("goal", 1.0), source, "objective.goal"),
+    level_range = T.positive_range(t.get("level_range", [1.0, 64.0]), T.at(source, "objective.level_range"))
+    return ObjectiveSpec(kind=kind, goal=T.positive(t.get("goal", 1.0), T.at(source, "objective.goal")),
                          performance=performance, level_range=level_range,
-                         level_steps=T.integer(t.get("level_steps", 5), source, "objective.level_steps", lo=1, hi=20))
+                         level_steps=T.integer(t.get("level_steps", 5), T.at(source, "objective.level_steps"), lo=1, hi=20))
 
 
 def _frequency(t: dict, source: str) -> FrequencySpec:
-    T.keys(t, ("min", "max", "points"), ("min", "max", "points"), source, "frequency")
-    lo, hi = T.positive(t["min"], source, "frequency.min"), T.positive(t["max"], source, "frequency.max")
+    T.keys(t, ("min", "max", "points"), ("min", "max", "points"), T.at(source, "frequency"))
+    lo, hi = T.positive(t["min"], T.at(source, "frequency.min")), T.positive(t["max"], T.at(source, "frequency.max"))
     if not lo < hi:
         raise BadInputError(f"empty frequency range: min = {lo} rad/s is not below max = {hi} rad/s",
                             source=source, key="frequency")
-    return FrequencySpec(lo=lo, hi=hi, points=T.integer(t["points"], source, "frequency.points", lo=8, hi=2000))
+    return FrequencySpec(lo=lo, hi=hi, points=T.integer(t["points"], T.at(source, "frequency.points"), lo=8, hi=2000))
 
 
 def _solver(t: dict, source: str) -> SolverSpec:
     names = ("restarts", "seed", "dk_iterations", "tolerance", "certificate_eps")
-    T.keys(t, names, names, source, "solver")
+    T.keys(t, names, names, T.at(source, "solver"))
     return SolverSpec(
-        restarts=T.integer(t["restarts"], source, "solver.restarts", lo=0, hi=100),
-        seed=T.integer(t["seed"], source, "solver.seed", lo=0, hi=2**32 - 1),
-        dk_iterations=T.integer(t["dk_iterations"], source, "solver.dk_iterations", lo=1, hi=50),
-        tolerance=T.fraction(t["tolerance"], source, "solver.tolerance"),
-        certificate_eps=T.fraction(t["certificate_eps"], source, "solver.certificate_eps"),
+        restarts=T.integer(t["restarts"], T.at(source, "solver.restarts"), lo=0, hi=100),
+        seed=T.integer(t["seed"], T.at(source, "solver.seed"), lo=0, hi=2**32 - 1),
+        dk_iterations=T.integer(t["dk_iterations"], T.at(source, "solver.dk_iterations"), lo=1, hi=50),
+        tolerance=T.fraction(t["tolerance"], T.at(source, "solver.tolerance")),
+        certificate_eps=T.fraction(t["certificate_eps"], T.at(source, "solver.certificate_eps")),
     )
 
 
@@ -198,7 +198,7 @@ def _schedule(value: object, kind: str, source: str) -> ScheduleSpec | None:
         return None
     if value is None:
         raise BadInputError("a 'scheduled' formulation needs a schedule grid", source=source, key="schedule")
-    t = T.table(value, source, "schedule")
-    T.keys(t, ("e_breakpoints", "de_breakpoints"), ("e_breakpoints", "de_breakpoints"), source, "schedule")
-    return ScheduleSpec(e_breakpoints=T.breakpoints(t["e_breakpoints"], source, "schedule.e_breakpoints"),
-                        de_breakpoints=T.breakpoints(t["de_breakpoints"], source, "schedule.de_breakpoints"))
+    t = T.table(value, T.at(source, "schedule"))
+    T.keys(t, ("e_breakpoints", "de_breakpoints"), ("e_breakpoints", "de_breakpoints"), T.at(source, "schedule"))
+    return ScheduleSpec(e_breakpoints=T.breakpoints(t["e_breakpoints"], T.at(source, "schedule.e_breakpoints")),
+                        de_breakpoints=T.breakpoints(t["de_breakpoints"], T.at(source, "schedule.de_breakpoints")))

@@ -15,6 +15,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from robust_pi.errors import BadInputError
+from robust_pi.io.fields import Where, keys
 
 
 def load_json(path: str | Path) -> dict:
@@ -46,14 +47,8 @@ def check_schema(document: dict, kind: str, versions: Iterable[int], source: str
 
 
 def check_keys(mapping: dict, allowed: Iterable[str], required: Iterable[str], source: str, path: str = "") -> None:
-    """Unknown keys and missing required keys are errors naming the key path."""
-    allowed_set = set(allowed)
-    for key in mapping:
-        if key not in allowed_set:
-            raise BadInputError(f"unknown key; allowed: {sorted(allowed_set)}", source=source, key=_join(path, key))
-    for key in required:
-        if key not in mapping:
-            raise BadInputError("missing required key", source=source, key=_join(path, key))
+    """Unknown keys and missing required keys are errors naming the key path (``fields.keys``)."""
+    keys(mapping, allowed, required, Where(source=source, path=path))
 
 
 def real_matrix(value: Any, source: str, key: str, *, allow_empty: bool = False) -> np.ndarray:

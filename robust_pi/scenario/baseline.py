@@ -29,7 +29,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robust_pi.scenario.fields import Limits, Setting, Where, keys, setting, string, table
+from robust_pi.io.fields import Where, keys, string, table
+from robust_pi.scenario.fields import Limits, Setting, setting
 
 RULE = "SIMC"
 

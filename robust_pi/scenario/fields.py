@@ -1,8 +1,6 @@
-"""The gatekeeper's small readers: typed values out of parsed TOML, every error naming its key.
-
-A scenario file is parsed once by ``tomllib`` into nested dicts; these readers turn that into
-typed values and raise ``BadInputError(message, source=file, key=path)`` on the first problem, so
-the user sees e.g. ``scenarios/x.toml: robot.mass.nominal: must be > 0 kg, got -4.0``.
+"""The scenario's physical readers, on top of robust_pi.io.fields (the one typed field reader and
+its key-path convention): errors name the file and key path, e.g.
+``scenarios/x.toml: robot.mass.nominal: must be > 0 kg, got -4.0``.
 
 Two shapes carry physical numbers:
 
@@ -16,26 +14,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Iterable
+from typing import Any
 
-from robust_pi.errors import BadInputError
+from robust_pi.io.fields import Where, integer, keys, number, numbers, string, table
 from robust_pi.scenario.units import si_factor, spellings_of
-
-
-@dataclass(frozen=True, kw_only=True)
-class Where:
-    """A position in a file: the file name and the dotted key path."""
-
-    source: str
-    path: str = ""
-
-    def at(self, key: str | int) -> "Where":
-        if isinstance(key, int):
-            return Where(source=self.source, path=f"{self.path}[{key}]")
-        return Where(source=self.source, path=f"{self.path}.{key}" if self.path else key)
-
-    def error(self, message: str) -> BadInputError:
-        return BadInputError(message, source=self.source, key=self.path or None)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -75,59 +57,6 @@ class Setting:
 
     value: float
     unit: str
-
-
-def table(value: Any, where: Where) -> dict:
-    if not isinstance(value, dict):
-        raise where.error(f"expected a table, got {_kind(value)}")
-    return value
-
-
-def keys(mapping: dict, allowed: Iterable[str], required: Iterable[str], where: Where) -> None:
-    """Unknown keys and missing required keys are errors naming the key path."""
-    allowed = set(allowed)
-    for key in mapping:
-        if key not in allowed:
-            raise where.at(key).error(f"unknown key; allowed here: {sorted(allowed)}")
-    for key in required:
-        if key not in mapping:
-            raise where.at(key).error("missing required key")
-
-
-def number(value: Any, where: Where) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise where.error(f"expected a number, got {_kind(value)}")
-    if not math.isfinite(value):
-        raise where.error(f"expected a finite number, got {value}")
-    return float(value)
-
-
-def integer(value: Any, where: Where) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise where.error(f"expected an integer, got {_kind(value)}")
-    return value
-
-
-def string(value: Any, where: Where) -> str:
-    if not isinstance(value, str) or not value.strip():
-        raise where.error(f"expected a non-empty string, got {_kind(value)}")
-    return value
-
-
-def numbers(value: Any, where: Where, *, length: int | None = None) -> list[float]:
-    if not isinstance(value, list):
-        raise where.error(f"expected a list of numbers, got {_kind(value)}")
-    if length is not None and len(value) != length:
-        raise where.error(f"expected {length} numbers, got {len(value)}")
-    return [number(item, where.at(i)) for i, item in enumerate(value)]
-
-
-def interval(value: Any, where: Where) -> tuple[float, float]:
-    """A pair [lo, hi] with lo <= hi."""
-    lo, hi = numbers(value, where, length=2)
-    if lo > hi:
-        raise where.error(f"lower end {lo:g} exceeds upper end {hi:g}")
-    return lo, hi
 
 
 def unit_factor(value: Any, where: Where, si_unit: str) -> float:
@@ -171,9 +100,3 @@ def _physical(x: float, limits: Limits, where: Where) -> None:
     problem = limits.violation(x)
     if problem:
         raise where.error(problem)
-
-
-def _kind(value: Any) -> str:
-    if isinstance(value, str):
-        return f"a string ({value!r})"
-    return {bool: "a boolean", dict: "a table", list: "a list"}.get(type(value), type(value).__name__)

@@ -7,14 +7,14 @@ period longer than a manoeuvre) is a ``BadInputError`` naming the file and the k
 
 from __future__ import annotations
 
-import hashlib
 import re
 import tomllib
 from pathlib import Path
 
 from robust_pi.errors import BadInputError
+from robust_pi.io.digest import sha256_bytes
 from robust_pi.scenario.baseline import read_baseline
-from robust_pi.scenario.fields import Where, keys, string, table
+from robust_pi.io.fields import Where, keys, string, table
 from robust_pi.scenario.manoeuvres import read_manoeuvre
 from robust_pi.scenario.scenario import SCHEMA, Scenario
 from robust_pi.scenario.sections import (Firmware, Floor, Motor, Robot, Sensors, check_firmware, check_robot,
@@ -29,7 +29,7 @@ def load_scenario(path: str | Path) -> Scenario:
     """Load and validate a scenario file (see ``robust_pi.scenario.scenario`` for the layout)."""
     source = str(path)
     raw = _read_bytes(Path(path), source)
-    return parse_scenario(_parse_toml(raw, source), source, sha256=hashlib.sha256(raw).hexdigest())
+    return parse_scenario(_parse_toml(raw, source), source, sha256=sha256_bytes(raw))
 
 
 def parse_scenario(document: dict, source: str, *, sha256: str = "") -> Scenario:

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robust_pi.scenario.fields import (Limits, Where, interval, keys, number, numbers, setting, string, table,
-                                       unit_factor)
+from robust_pi.io.fields import Where, interval, keys, number, numbers, string, table
+from robust_pi.scenario.fields import Limits, setting, unit_factor
 
 WHEELS = ("FL", "FR", "RL", "RR")
 _CURVE_UNITS = {"vx": "m/s", "vy": "m/s", "heading": "rad"}

@@ -12,7 +12,8 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
-from robust_pi.scenario.fields import Limits, Quantity, Setting, Where, keys, quantity, setting, string, table
+from robust_pi.io.fields import Where, keys, string, table
+from robust_pi.scenario.fields import Limits, Quantity, Setting, quantity, setting
 
 POS = math.inf
 

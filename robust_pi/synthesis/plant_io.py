@@ -8,10 +8,10 @@ naming the file and the key.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 from robust_pi.errors import BadInputError
+from robust_pi.io.fields import Where, kind_of, positive, string
 from robust_pi.io.jsonio import check_keys, check_schema, load_json, real_matrix
 from robust_pi.synthesis.plant import MATRICES, PartitionedPlant, check_dimensions
 
@@ -38,14 +38,18 @@ def load_plant(path: str | Path) -> PartitionedPlant:
 
 
 def _sample_time(value, source: str) -> float | None:
+    """null (continuous) or the sample time in seconds (> 0)."""
+    where = Where(source=source, path="dt")
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
-        raise BadInputError(f"expected null or a positive number of seconds, got {value!r}", source=source, key="dt")
-    return float(value)
+    try:
+        return positive(value, where)
+    except BadInputError:
+        raise where.error(f"expected null or a positive number of seconds, got {value!r}") from None
 
 
 def _names(value, source: str, key: str) -> tuple[str, ...]:
-    if not isinstance(value, list) or not all(isinstance(item, str) for item in value):
-        raise BadInputError("expected a list of strings", source=source, key=key)
-    return tuple(value)
+    where = Where(source=source, path=key)
+    if not isinstance(value, list):
+        raise where.error(f"expected a list of strings, got {kind_of(value)}")
+    return tuple(string(item, where.at(i), empty=True) for i, item in enumerate(value))

@@ -8,7 +8,7 @@ import pytest
 
 from robust_pi.cli.main import run
 from robust_pi.errors import BadInputError
-from robust_pi.validation.gains_reader import read_gains
+from robust_pi.export.gains_reader import read_gains
 
 FULL = {"schema": "robust-pi/gains@1", "kind": "fixed", "kp": 6.0, "ki": 4.0, "control_period": 0.005,
         "form": "incremental", "units": {"kp": "1/s", "ki": "1/s^2"}, "mu_peak": 0.9, "margin": 1.1,
@@ -36,7 +36,7 @@ def test_minimal_document_is_accepted(tmp_path):
 BAD = [
     ({"colour": "red"}, "colour", "unknown key"),
     ({"provenance": {**FULL["provenance"], "author": "x"}}, "provenance.author", "unknown key"),
-    ({"kp": "6"}, "kp", "expected a finite number"),
+    ({"kp": "6"}, "kp", "expected a number, got a string"),
     ({"kp": 0.0}, "kp", "must be > 0"),
     ({"ki": -1.0}, "ki", "must be >= 0"),
     ({"kind": "scheduled"}, "kind", "fixed gains"),
