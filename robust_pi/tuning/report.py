@@ -7,31 +7,80 @@ import io
 import control
 import numpy as np
 
+from robust_pi.tuning.cover_words import cover_sentence
+from robust_pi.tuning.outcome import TuneOutcome
 
-def report_markdown(*, scenario: str, formulation: str, kp: float, ki: float, baseline, mu_grid: float,
-                    mu_baseline: float, beta: float | None, goal: float, tried, history) -> str:
-    met = beta is not None and beta <= goal
+
+CACHE_WORDS = {
+    None: "identified now (disk cache not used).",
+    "hit": "loaded from the disk cache (robust_pi.uncertain.cache; key, continuous and discrete envelope covers "
+           "re-proven, sampled-data cover claim taken from the entry).",
+    "miss": "identified now (no disk cache entry; one was written).",
+    "rejected": "identified now (the disk cache entry failed validation and was overwritten).",
+}
+
+
+def report_markdown(o: TuneOutcome) -> str:
+    """report.md of a tune run, every line from the outcome ``o``."""
+    beta = o.beta
     claim = (f"**Proven for every frequency** (GKYP cover, exact rational check): μ(M(e^(jωT))) < {beta:.4g} for all ω, "
              f"i.e. robust stability and ‖[W_p y; W_u u]/d‖∞ < {beta:.4g} for every plant in the identified uncertainty "
              f"set scaled by 1/{beta:.4g} (margin {1 / beta:.4g}). "
              + ("This is robust performance for the full set (margin ≥ 1)." if beta <= 1.0 else
                 "The margin is below 1: robust performance for the full identified set is NOT proven.")
              if beta is not None else "**No certificate**: no level could be certified (see the attempts below).")
-    why = ("no level could be certified" if beta is None else
-           f"the certified level {beta:.4g} is {100 * (beta / goal - 1):+.1f} % vs the goal")
-    verdict = (f"Goal met: robust-performance μ < {beta:.4g} ≤ goal {goal:g}, certified for every frequency" if met else
-               f"Goal NOT met: robust-performance μ goal {goal:g}; {why} (grid μ upper bound {mu_grid:.4g}, "
-               f"{100 * (mu_grid / goal - 1):+.1f} % vs the goal).")
-    lines = [f"# robust-pi tune: {scenario} / {formulation}", "", f"**{verdict}**", "", claim, "",
+    lines = [f"# robust-pi tune: {o.scenario} / {o.formulation}", "", f"**{o.verdict}**", "", claim, "",
              "| controller | Kp (1/s) | Ki (1/s²) | peak μ upper bound (design grid) |", "|---|---|---|---|",
-             f"| robust (tuned) | {kp:.6g} | {ki:.6g} | {mu_grid:.4g} |",
-             f"| traditional (scenario baseline) | {baseline[0]:.6g} | {baseline[1]:.6g} | {mu_baseline:.4g} |", "",
-             "D-K history (verified grid peak after each D/G step): " + ", ".join(f"{h:.4g}" for h in history), "",
-             "Certification attempts: " + "; ".join(f"β = {b:.4g}: {how}" for b, how in tried), "",
+             f"| robust (tuned) | {o.kp:.6g} | {o.ki:.6g} | {o.mu_grid:.4g} |",
+             f"| traditional (scenario baseline) | {o.baseline[0]:.6g} | {o.baseline[1]:.6g} | {o.mu_baseline:.4g} |", "",
+             "D-K history (verified grid peak after each D/G step): " + ", ".join(f"{h:.4g}" for h in o.history), "",
+             "Certification attempts: " + "; ".join(f"β = {b:.4g}: {how}" for b, how in o.tried), "",
              "The μ values in the table are upper bounds at the design-grid frequencies only; the certificate "
              "(certificate.json, `robust-pi check certificate.json`) is the every-frequency statement.", "",
              "![mu](plots/mu.png)", "", "![sensitivity](plots/sensitivity.png)", "", "![step](plots/step.png)", ""]
-    return "\n".join(lines)
+    report = "\n".join(lines)
+    report += f"\nIdentified uncertain plant: {CACHE_WORDS[o.plant_cache]}\n"
+    if o.level is not None:
+        report += f"\n{level_sentence(o.level)}\n"
+    report += "\n" + margins_table(o.margins) + "\n"
+    if o.k_steps is not None:
+        report += f"\n{k_step_sentence(o.k_steps)}\n"
+        report += "\nD-K runs (start Kp, Ki → verified grid peak; the lowest is kept): " + "; ".join(
+            f"({kp:.4g}, {ki:.4g}) → {mu:.4g}" for (kp, ki), mu in o.dk_runs) + "\n"
+    return report + f"\n{cover_sentence(o.cover)}\n"
+
+
+def margins_table(margins) -> str:
+    """Classical margins of both PIs on the corners of the identified (k, τ) box (margins.py)."""
+    rows = ["Loop margins on the 4 corners of the identified (k, τ) box (exact ZOH, nominal delay, Δ_c = 0; "
+            "evidence next to the certificate, not part of it):", "",
+            "| controller | all corners stable | worst peak \\|S\\| | worst phase margin (deg) |", "|---|---|---|---|"]
+    for name, m in margins:
+        peak = f"{m.peak_sensitivity:.2f}" if m.stable else "—"
+        pm = f"{m.phase_margin_deg:.1f}" if m.stable and np.isfinite(m.phase_margin_deg) else "—"
+        rows.append(f"| {name} | {'yes' if m.stable else 'NO'} | {peak} | {pm} |")
+    return "\n".join(rows)
+
+
+def level_sentence(level) -> str:
+    """What the performance-level search found (robust_pi.tuning.level)."""
+    steps = ", ".join(f"α = {a:.3g} → μ {m:.4f}" for a, m in level.tried)
+    if not level.feasible:
+        return (f"Performance level: even α = {level.level:.3g} × W_p missed the grid target μ ≤ {level.target:.4f} "
+                f"(tried: {steps}); the gains are the D-K result at that level.")
+    return (f"Performance level: the loop is designed and certified with α* = {level.level:.3g} × W_p, the largest "
+            f"level D-K found with grid μ ≤ {level.target:.4f} (goal / 1.04, room for the every-frequency "
+            f"certificate); D-K is local, so α* is a lower bound of the best level. Tried: {steps}. The μ of the "
+            f"traditional PI in the table is for the same α* × W_p.")
+
+
+def k_step_sentence(methods) -> str:
+    """How the D-K K steps were solved (CasADi gradient + nonsmooth BFGS, or the Nelder–Mead fallback)."""
+    counts = {m.value: sum(1 for x in methods if x == m) for m in dict.fromkeys(methods)}
+    if not counts:
+        return "D-K: no K step was run."
+    return "D-K K steps: " + ", ".join(f"{n} × {name}" for name, n in counts.items()) + \
+        " (casadi-bfgs: CasADi gradient + nonsmooth BFGS; nelder-mead-fallback: BFGS made no progress)."
 
 
 def plots(problem, kp: float, ki: float, omega, mu_tuned, mu_base) -> dict[str, bytes]:
