@@ -21,6 +21,7 @@ import control
 import numpy as np
 
 from robust_pi.errors import BadInputError
+from robust_pi.io.fields import Where, keys, kind_of, numbers
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -50,13 +51,12 @@ class TransferWeight:
 
 def parse_weight(value: object, *, source: str, key: str) -> TransferWeight:
     """Read ``{num = [...], den = [...]}`` and check it is a proper, stable weight."""
+    where = Where(source=source, path=key)
     if not isinstance(value, dict):
-        raise BadInputError("expected a table {num = [...], den = [...]}", source=source, key=key)
-    extra = sorted(set(value) - {"num", "den"})
-    if extra:
-        raise BadInputError(f"unknown key {extra[0]!r}; allowed: ['den', 'num']", source=source, key=key)
-    num = _coefficients(value.get("num"), source=source, key=f"{key}.num")
-    den = _coefficients(value.get("den"), source=source, key=f"{key}.den")
+        raise where.error(f"expected a table {{num = [...], den = [...]}}, got {kind_of(value)}")
+    keys(value, ("num", "den"), ("num", "den"), where)
+    num = _coefficients(value["num"], where.at("num"))
+    den = _coefficients(value["den"], where.at("den"))
     if len(num) > len(den):
         raise BadInputError(
             f"non-proper weight: numerator degree {len(num) - 1} exceeds denominator degree {len(den) - 1}",
@@ -73,18 +73,13 @@ def parse_weight(value: object, *, source: str, key: str) -> TransferWeight:
     return TransferWeight(num=num, den=den)
 
 
-def _coefficients(value: object, *, source: str, key: str) -> tuple[float, ...]:
+def _coefficients(value: object, where: Where) -> tuple[float, ...]:
     """Polynomial coefficients, highest power first, leading zeros removed, not all zero."""
-    if value is None:
-        raise BadInputError("missing required key", source=source, key=key)
     if not isinstance(value, list) or not value:
-        raise BadInputError("expected a non-empty list of numbers", source=source, key=key)
-    for i, entry in enumerate(value):
-        if isinstance(entry, bool) or not isinstance(entry, (int, float)) or not np.isfinite(entry):
-            raise BadInputError(f"entry [{i}] is {entry!r}, expected a finite number", source=source, key=key)
-    coefficients = [float(c) for c in value]
+        raise where.error("expected a non-empty list of numbers")
+    coefficients = numbers(value, where)
     while coefficients and coefficients[0] == 0.0:
         coefficients.pop(0)
     if not coefficients:
-        raise BadInputError("all coefficients are zero", source=source, key=key)
+        raise where.error("all coefficients are zero")
     return tuple(coefficients)

@@ -23,7 +23,9 @@ def test_tustin_weight_matches_the_continuous_one_at_warped_frequencies():
     ({"num": [1.0, 0.0], "den": [1.0]}, "non-proper"),
     ({"num": [1.0], "den": [1.0, 0.0]}, "unstable"),
     ({"num": [1.0], "den": [0.0, 0.0]}, "all coefficients are zero"),
-    ({"num": ["a"], "den": [1.0]}, "expected a finite number"),
+    ({"num": ["a"], "den": [1.0]}, r"weights\.performance\.num\[0\]: expected a number, got a string"),
+    ({"num": [float("nan")], "den": [1.0]}, r"weights\.performance\.num\[0\]: expected a finite number"),
+    ({"num": [1.0], "den": [1.0], "gain": 2.0}, r"weights\.performance\.gain: unknown key"),
     ({"num": [1.0]}, "missing required key"),
 ])
 def test_bad_weights(value, match):
