@@ -28,7 +28,7 @@ import numpy as np
 
 
 def main(full_order: bool = True) -> None:
-    from robust_pi.export.gains import sha256_file
+    from robust_pi.io.digest import sha256_file
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.tuning.certify_gains import certify_gains
     from robust_pi.fullorder.iteration import full_order_dk

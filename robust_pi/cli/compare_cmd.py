@@ -72,7 +72,7 @@ def compare(
 
 def _problem(loaded, scenario_path: Path, say):
     """The tuning problem of ``robust-pi tune``'s defaults (identified plant from the disk cache when valid)."""
-    from robust_pi.export.gains import sha256_file
+    from robust_pi.io.digest import sha256_file
     from robust_pi.formulation.loader import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import build_problem
 
