@@ -46,7 +46,7 @@ def test_low_frequency_peak_is_certified_and_rechecked_exactly():
 
 def test_level_below_the_grid_bound_is_refused():
     """At 0.9 × the grid peak no cover exists: the fast D/G bound there is within 1e-3 of the D-G LMI
-    optimum (test_tune_fast_dstep.py), so no constant D, G satisfy the frequency-wise inequality at the
+    optimum (tests/mu/test_mu_grid_dstep.py), so no constant D, G satisfy the frequency-wise inequality at the
     peak frequency at this level, and the search must end with a negative verdict (not a certificate)."""
     blocks = [list(map(int, b)) for b in DATA["blk"]]
     with pytest.raises(NegativeVerdict):
