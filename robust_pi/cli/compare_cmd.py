@@ -72,8 +72,8 @@ def compare(
 
 def _problem(loaded, scenario_path: Path, say):
     """The tuning problem of ``robust-pi tune``'s defaults (identified plant from the disk cache when valid)."""
-    from robust_pi.export.gains import sha256_file
-    from robust_pi.tuning.formulation import default_formulation_path, load_formulation
+    from robust_pi.io.digest import sha256_file
+    from robust_pi.formulation.loader import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import build_problem
 
     say("identified uncertain plant (for the margins; disk cache when valid) ...")
@@ -98,7 +98,7 @@ def _margins(loop, spec) -> dict:
 
 def _controllers(loaded, scenario_path: Path, gains, controller, say, problem):
     from robust_pi.validation.compare import pi_controller_spec, state_space_spec
-    from robust_pi.validation.gains_reader import read_gains
+    from robust_pi.export.gains_reader import read_gains
 
     period = float(loaded.firmware.control_period.value)
     specs = [pi_controller_spec("traditional", loaded.baseline.kp.value, loaded.baseline.ki.value,

@@ -11,18 +11,18 @@ clamp and the control period T_c come from the scenario (``firmware.heading_limi
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 from robust_pi import __version__ as TOOL_VERSION
 from robust_pi.errors import BadInputError
+from robust_pi.io.digest import sha256_file
 from robust_pi.io.jsonio import check_schema, load_json
 from robust_pi.export.c_example import Integration, integration_of
 from robust_pi.export.schedule import KIND as SCHEDULED, ScheduleTable, read_schedule
 from robust_pi.scenario import default_scenario_path, load_scenario
-from robust_pi.validation.gains_reader import read_gains
+from robust_pi.export.gains_reader import read_gains
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -78,7 +78,7 @@ def read_export_spec(gains_path: str | Path, scenario_path: str | Path | None = 
     return ExportSpec(
         kp=gains.kp if gains else None, ki=gains.ki if gains else None, schedule=table,
         control_period=period, heading_limit=limit, integration=integration_of(scenario),
-        gains_source=source, gains_name=Path(gains_path).name, gains_sha256=hashlib.sha256(Path(gains_path).read_bytes()).hexdigest(),
+        gains_source=source, gains_name=Path(gains_path).name, gains_sha256=sha256_file(gains_path),
         scenario_name=scenario.name, scenario_sha256=scenario.sha256, scenario_source=str(scenario_file),
         certificate=document.get("certificate"),
         margin=_scalar(document, "margin"), mu_peak=_scalar(document, "mu_peak"),
