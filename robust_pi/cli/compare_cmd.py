@@ -7,7 +7,8 @@ identified plant from the disk cache; robust_pi.tuning.pipeline) — not certifi
 tune`` writes the certificate; ``full-order-dk`` = the robust-pi/controller@1
 file of ``--controller``; ``scheduled`` is listed as not available with the reason. Writes
 DIR/metrics.json (robust-pi/comparison@1), DIR/report.md and DIR/plots/heading.png all at the end
-(OutputSet). Exit 1 (after writing) when a run of a compared controller was flagged unstable.
+(OutputSet). Exit 1 (after writing) when a run of a compared controller was flagged unstable or in
+sustained oscillation (robust_pi.model.metrics).
 """
 
 from __future__ import annotations
@@ -66,7 +67,7 @@ def compare(
         typer.echo(dumps_json(document), nl=False)
     else:
         say(f"wrote {out}/metrics.json, report.md, plots/heading.png")
-    if result.any_unstable():
+    if result.any_unstable() or result.any_oscillating():
         raise typer.Exit(1)
 
 

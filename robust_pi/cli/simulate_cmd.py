@@ -3,7 +3,8 @@
 A thin adapter: load the scenario (default: the packaged one), take the scenario's baseline PI
 or a ``robust-pi/gains@1`` file, run the manoeuvres (``robust_pi.validation.runner``), and write
 DIR/metrics.json, DIR/traces.csv, DIR/plots/heading.png (and DIR/runs.csv with ``--runs`` > 1)
-all at the end. Exit 1 (after writing) when a run was flagged unstable (robust_pi.model.metrics).
+all at the end. Exit 1 (after writing) when a run was flagged unstable or in sustained oscillation
+(robust_pi.model.metrics): both are "not robust".
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.scenario import default_scenario_path, load_scenario
 from robust_pi.validation.executors import job_executor
 from robust_pi.validation.gains_reader import read_gains
-from robust_pi.validation.metrics_doc import FIELDS, metrics_document
+from robust_pi.validation.metrics_doc import FIELDS, cell_text, metrics_document
 from robust_pi.validation.plots import heading_png
 from robust_pi.validation.runner import run_validation
 from robust_pi.validation.tables import runs_csv, traces_csv
@@ -49,8 +50,10 @@ def simulate(
     """Validate heading-PI gains on the nonlinear wheel-slip plant.
 
     Writes DIR/metrics.json (robust-pi/metrics@1), DIR/traces.csv, DIR/plots/heading.png and, with
-    --runs > 1, DIR/runs.csv. Exit 1 (outputs still written) if a run was flagged unstable: it
-    diverged or its heading deviation did not decay.
+    --runs > 1, DIR/runs.csv. Exit 1 (outputs still written) if a run was flagged unstable (it
+    diverged or its heading deviation did not decay) or oscillating (its loop error is in a
+    sustained oscillation above the sensor floor, a limit cycle). A settling time that was not
+    reached is "not settled" (null in metrics.json).
     """
     loaded = load_scenario(scenario if scenario is not None else default_scenario_path())
     period = loaded.firmware.control_period.value
@@ -69,7 +72,7 @@ def simulate(
         typer.echo(dumps_json(document), nl=False)
     elif not quiet:
         _summary(document, loaded.name, kp, ki, out)
-    if any(m["unstable_runs"] for m in document["manoeuvres"].values()):
+    if any(m["unstable_runs"] or m["oscillating_runs"] for m in document["manoeuvres"].values()):
         raise typer.Exit(1)
 
 
@@ -110,7 +113,7 @@ class _progress:
 
 _HEADERS = {"peak_heading_deg": "peak deg", "final_heading_deg": "final deg", "settling_time_s": "settle s",
             "iae_deg_s": "IAE deg*s", "lateral_drift_m": "drift m", "saturated_steps": "sat steps",
-            "unstable_runs": "unstable"}
+            "unstable_runs": "unstable", "oscillating_runs": "oscillating"}
 
 
 def _summary(document: dict, scenario: str, kp: float, ki: float, out: Path) -> None:
@@ -119,9 +122,10 @@ def _summary(document: dict, scenario: str, kp: float, ki: float, out: Path) -> 
     console.print(f"{scenario}: Kp = {kp:.4g} 1/s, Ki = {ki:.4g} 1/s^2 (worst over runs)", soft_wrap=True)
     table = Table()
     table.add_column("manoeuvre", no_wrap=True)
-    for column in (*FIELDS, "unstable_runs"):
+    columns = (*FIELDS, "unstable_runs", "oscillating_runs")
+    for column in columns:
         table.add_column(_HEADERS[column], justify="right", no_wrap=True)
     for name, m in document["manoeuvres"].items():
-        table.add_row(name, *(("unbounded" if m[k] is None else f"{m[k]:.3g}") for k in (*FIELDS, "unstable_runs")))
+        table.add_row(name, *(cell_text(k, m[k]) for k in columns))
     console.print(table)
     console.print(f"wrote {out}/metrics.json, traces.csv, plots/heading.png", soft_wrap=True)

@@ -4,9 +4,13 @@ With dev_k = psi_true(t_k) - psi_ref(t_k) (true heading minus setpoint, degrees;
 heading, since gyro bias makes the measured one lie), on the control grid t_k = k T_c:
 
 * ``peak_heading_deg`` = max_k |dev_k|;  ``final_heading_deg`` = dev at the last sample (signed);
-* ``settling_time_s``: band = max(2 % of the peak, 0.5 deg); the time of the first sample after
-  the last one with |dev| > band (0 if |dev| never leaves the band; the duration if the last
-  sample is still outside: not settled);
+* ``settling_time_s``: on the *loop error* e_k = psi_meas,k - psi_ref,k, the error the heading PI
+  sees (latency-delayed gyro yaw minus setpoint; the gyro bias makes the true heading drift by
+  design, so the true deviation of a biased run never settles). Band = max(2 % of max |e|,
+  0.5 deg); t_s = the time of the first sample after the last one with |e| > band (0 if |e| never
+  leaves the band). The run has *not settled* (``math.inf``; null in metrics.json, "not settled"
+  in tables) when it stays inside the band for less than the last 10 % of the run
+  (T - t_s < T / 10, T the duration): entering the band at the very end is no evidence;
 * ``iae_deg_s`` = sum_k |dev_k| T_c (rectangle rule);
 * ``lateral_drift_m``: the reference path p_ref = int R(psi_ref) [v_x,cmd, v_y,cmd] dt (same rule,
   periods before the last sample); e = p - p_ref at the last sample; the component of e across the reference's net displacement d
@@ -14,24 +18,35 @@ heading, since gyro bias makes the measured one lie), on the control grid t_k = 
 * ``saturated_steps``: samples where a speed PI or the heading PI clipped;
 * ``unstable``: the run stopped on a non-finite state, or over the last 10 % of the samples
   max |dev| > max(10 deg, peak / 2) (the deviation has not decayed: divergence or a large limit
-  cycle). This is a simulation verdict, not a proof of instability.
+  cycle). This is a simulation verdict, not a proof of instability;
+* ``oscillating``: the loop error is in sustained oscillation over the last part of the run (a
+  limit cycle; rule and thresholds in ``robust_pi.model.oscillation``). A verdict of its own:
+  a run can be oscillating and not unstable (a small limit cycle) or both.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from robust_pi.model.oscillation import is_oscillating
 
 BAND_FRACTION, BAND_FLOOR_DEG = 0.02, 0.5
 TAIL_FRACTION, TAIL_FLOOR_DEG = 0.10, 10.0
 
 
-def settling_time(dev_abs: np.ndarray, t: np.ndarray, t_c: float) -> float:
-    """Settling time of one run's |dev| (degrees) with the band of the module docstring."""
-    band = max(BAND_FRACTION * float(np.max(dev_abs)), BAND_FLOOR_DEG)
-    outside = np.flatnonzero(dev_abs > band)
+def settling_time(error_abs: np.ndarray, t: np.ndarray, t_c: float) -> float:
+    """Settling time of one run's |loop error| (degrees), band and dwell of the module docstring;
+    ``math.inf`` when not settled (a non-finite error never settles)."""
+    if not np.all(np.isfinite(error_abs)):
+        return math.inf
+    band = max(BAND_FRACTION * float(np.max(error_abs)), BAND_FLOOR_DEG)
+    outside = np.flatnonzero(error_abs > band)
     if outside.size == 0:
         return 0.0
-    return float(t[outside[-1]] + t_c)
+    settled_at, duration = float(t[outside[-1]] + t_c), float(t[-1] + t_c)
+    return settled_at if duration - settled_at >= TAIL_FRACTION * duration - 1e-9 * t_c else math.inf
 
 
 def lateral_drift(traj, j: int, t_c: float) -> float:
@@ -50,6 +65,7 @@ def lateral_drift(traj, j: int, t_c: float) -> float:
 def run_metrics(traj, j: int, t_c: float) -> dict:
     """Metrics of run j of a Trajectory."""
     dev = np.degrees(traj.psi_true[j] - traj.heading_setpoint)
+    loop_error = np.degrees(traj.psi_measured[j] - traj.heading_setpoint)
     finite = bool(np.all(np.isfinite(dev))) and traj.status[j] == 0
     dev_abs = np.abs(np.nan_to_num(dev, nan=np.inf))
     peak = float(np.max(dev_abs))
@@ -57,9 +73,10 @@ def run_metrics(traj, j: int, t_c: float) -> dict:
     diverged = bool(np.max(tail) > max(TAIL_FLOOR_DEG, 0.5 * peak))
     sat = traj.pwm_saturated[j] | traj.heading_saturated[j]
     return {"peak_heading_deg": peak, "final_heading_deg": float(dev[-1]),
-            "settling_time_s": settling_time(dev_abs, traj.t, t_c),
+            "settling_time_s": settling_time(np.abs(loop_error), traj.t, t_c),
             "iae_deg_s": float(np.sum(dev_abs) * t_c), "lateral_drift_m": lateral_drift(traj, j, t_c),
-            "saturated_steps": int(np.sum(sat)), "unstable": (not finite) or diverged}
+            "saturated_steps": int(np.sum(sat)), "unstable": (not finite) or diverged,
+            "oscillating": is_oscillating(loop_error)}
 
 
 def heading_metrics(traj, manoeuvre) -> list[dict]:

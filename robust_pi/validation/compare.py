@@ -58,6 +58,9 @@ class Comparison:
     def any_unstable(self) -> bool:
         return any(r["unstable"] for run in self.results.values() for m in run.manoeuvres for r in m.per_run)
 
+    def any_oscillating(self) -> bool:
+        return any(r["oscillating"] for run in self.results.values() for m in run.manoeuvres for r in m.per_run)
+
 
 def pi_controller_spec(name: str, kp: float, ki: float, source: str) -> ControllerSpec:
     return ControllerSpec(name=name, kind=ControllerKind.PI, kp=float(kp), ki=float(ki), source=source)

@@ -19,11 +19,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from robust_pi.validation.compare import Comparison, ControllerKind  # noqa: E402
-from robust_pi.validation.metrics_doc import FIELDS, worst_run  # noqa: E402
+from robust_pi.validation.metrics_doc import FIELDS, cell_text, worst_run  # noqa: E402
 
 UNITS = {"peak_heading_deg": "peak [deg]", "final_heading_deg": "final [deg]", "settling_time_s": "settling [s]",
          "iae_deg_s": "IAE [deg s]", "lateral_drift_m": "drift [m]", "saturated_steps": "saturated steps",
-         "unstable_runs": "unstable runs"}
+         "unstable_runs": "unstable runs", "oscillating_runs": "oscillating runs"}
 
 
 def _controller_line(spec) -> str:
@@ -70,15 +70,18 @@ def report_markdown(c: Comparison, document: dict) -> str:
     lines += [f"- **{name}**: not run: {reason}" for name, reason in c.unavailable.items()]
     names = [s.name for s in c.controllers]
     lines += _margin_lines(document, names)
-    columns = (*FIELDS, "unstable_runs")
+    columns = (*FIELDS, "unstable_runs", "oscillating_runs")
     for manoeuvre in next(iter(document["controllers"].values()))["manoeuvres"]:
         lines += ["", f"## {manoeuvre}", "", "| controller | " + " | ".join(UNITS[k] for k in columns) + " |",
                   "|---|" + "---:|" * len(columns)]
         for name in names:
             m = document["controllers"][name]["manoeuvres"][manoeuvre]
-            lines.append(f"| {name} | " + " | ".join(_cell(m[k]) for k in columns) + " |")
+            lines.append(f"| {name} | " + " | ".join(cell_text(k, m[k], 4) for k in columns) + " |")
     if c.any_unstable():
         lines += ["", "**Some runs were flagged unstable** (diverged, or the heading deviation did not decay)."]
+    if c.any_oscillating():
+        lines += ["", "**Some runs were flagged oscillating** (the loop error is in a sustained oscillation above "
+                  "the sensor floor: a limit cycle)."]
     return "\n".join(lines) + "\n"
 
 

@@ -5,11 +5,15 @@ Per manoeuvre, each figure is the worst over the runs:
 * ``peak_heading_deg``, ``settling_time_s``, ``iae_deg_s``, ``lateral_drift_m``,
   ``saturated_steps``: the maximum over runs;
 * ``final_heading_deg``: the signed value of largest magnitude;
-* ``runs``: the number of runs; ``unstable_runs``: how many the engine flagged unstable.
+* ``runs``: the number of runs; ``unstable_runs``: how many the engine flagged unstable;
+  ``oscillating_runs`` (a key added to the contract's list): how many are in sustained
+  oscillation (a limit cycle, ``robust_pi.model.oscillation``). A manoeuvre is robust only if
+  both counts are 0.
 
-A figure that is not finite in some run (the run diverged) is reported as ``null``: its worst
-case is unbounded, and ``unstable_runs`` > 0 says why. Per-run definitions:
-``robust_pi.model.metrics``.
+A figure that is not finite in some run is reported as ``null``: for ``settling_time_s`` the run
+has not settled (shown as "not settled" in tables, never as the manoeuvre's length); for the
+others the run diverged, its worst case is unbounded, and ``unstable_runs`` > 0 says why.
+Per-run definitions: ``robust_pi.model.metrics``.
 """
 
 from __future__ import annotations
@@ -39,7 +43,16 @@ def worst_over_runs(per_run: tuple[dict, ...]) -> dict:
     worst["saturated_steps"] = None if worst["saturated_steps"] is None else int(worst["saturated_steps"])
     worst["runs"] = len(per_run)
     worst["unstable_runs"] = sum(bool(r["unstable"]) for r in per_run)
+    worst["oscillating_runs"] = sum(bool(r["oscillating"]) for r in per_run)
     return worst
+
+
+def cell_text(key: str, value, digits: int = 3) -> str:
+    """A worst-over-runs figure as table text: null is "not settled" for the settling time and
+    "unbounded" for the others."""
+    if value is None:
+        return "not settled" if key == "settling_time_s" else "unbounded"
+    return str(value) if isinstance(value, int) else f"{value:.{digits}g}"
 
 
 def metrics_document(run: ValidationRun) -> dict:
@@ -55,8 +68,8 @@ def comparison_document(runs: dict[str, ValidationRun]) -> dict:
 
 
 def worst_run(per_run: tuple[dict, ...]) -> int:
-    """Index of the run with the largest peak heading deviation (unstable runs first)."""
-    return max(range(len(per_run)), key=lambda i: (bool(per_run[i]["unstable"]),
+    """Index of the run with the largest peak heading deviation (unstable runs first, then oscillating)."""
+    return max(range(len(per_run)), key=lambda i: (bool(per_run[i]["unstable"]), bool(per_run[i]["oscillating"]),
                                                    _finite_or_inf(per_run[i]["peak_heading_deg"])))
 
 

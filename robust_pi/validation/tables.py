@@ -4,8 +4,9 @@
 manoeuvre: the nominal run (``--runs 1``) or the worst run by peak heading deviation (``--runs``
 > 1; its index is in column ``run``). Angles in degrees, speeds in SI, duty as a fraction.
 
-``runs.csv``: one row per (manoeuvre, run): the per-run metrics and the run's parameter values
-(SI; header ``path [unit]``). Numbers are printed with 10 significant digits, so the files are
+``runs.csv``: one row per (manoeuvre, run): the per-run metrics, the ``unstable`` and
+``oscillating`` verdicts (0/1) and the run's parameter values (SI; header ``path [unit]``); a run
+that has not settled has ``not settled`` in ``settling_time_s``. Numbers are printed with 10 significant digits, so the files are
 deterministic for a given seed.
 """
 
@@ -31,6 +32,10 @@ def _fmt(value) -> str:
     if isinstance(value, (int, np.integer)):
         return str(int(value))
     return f"{float(value):.10g}"
+
+
+def _settling(value: float):
+    return value if np.isfinite(value) else "not settled"
 
 
 def _csv(header, rows) -> str:
@@ -62,10 +67,13 @@ def traces_csv(run: ValidationRun) -> str:
 
 def runs_csv(run: ValidationRun) -> str:
     parameters = run.scenario.parameters()
-    header = ("manoeuvre", "run", *FIELDS, "unstable", *(f"{p} [{q.unit}]" for p, q in parameters.items()))
+    header = ("manoeuvre", "run", *FIELDS, "unstable", "oscillating",
+              *(f"{p} [{q.unit}]" for p, q in parameters.items()))
     rows = []
     for m in run.manoeuvres:
         for j, r in enumerate(m.per_run):
             values = run.draw.run(j)
-            rows.append((m.name, j, *(r[k] for k in FIELDS), bool(r["unstable"]), *(values[p] for p in parameters)))
+            figures = (_settling(r[k]) if k == "settling_time_s" else r[k] for k in FIELDS)
+            rows.append((m.name, j, *figures, bool(r["unstable"]), bool(r["oscillating"]),
+                         *(values[p] for p in parameters)))
     return _csv(header, rows)

@@ -14,7 +14,7 @@ from robust_pi.scenario import load_scenario
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT = ROOT / "scenarios" / "mecanum-heading-v1.toml"
 FIELDS = {"peak_heading_deg", "final_heading_deg", "settling_time_s", "iae_deg_s", "lateral_drift_m",
-          "saturated_steps", "runs", "unstable_runs"}
+          "saturated_steps", "runs", "unstable_runs", "oscillating_runs"}
 
 
 def _metrics(out: Path) -> dict:

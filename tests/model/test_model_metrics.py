@@ -47,7 +47,7 @@ def test_peak_final_iae_and_settling_of_a_decaying_deviation():
 def test_unsettled_and_diverging_runs():
     growing = np.linspace(0.0, 30.0, STEPS)
     m = metrics(_traj(growing), SPEC)[0]
-    assert m["settling_time_s"] == pytest.approx(STEPS * T_C) and m["unstable"]
+    assert m["settling_time_s"] == math.inf and m["unstable"]
     stopped = np.zeros(STEPS)
     stopped[150:] = np.nan
     assert metrics(_traj(stopped, status=1), SPEC)[0]["unstable"]
