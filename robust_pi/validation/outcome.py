@@ -1,0 +1,182 @@
+r"""The outcome of heading-PI gain sets on a scenario: a short Monte Carlo of the slip manoeuvres.
+
+For each named gain set (Kp, Ki) the scenario's outcome manoeuvres — every manoeuvre with a slip
+event (a floor patch, an unloaded wheel or a weak motor) and the heading step — are run on the
+nonlinear slip plant (robust_pi.model.experiments) in four cases:
+
+* ``draws +0``: ``runs`` parameter sets drawn uniformly from the scenario's ranges
+  (``numpy.random.default_rng(seed)``) at the scenario's yaw latency L (only the launch and the
+  heading step: the figures are read there);
+* ``draws +x``: the same parameter sets at L + x samples (x = ``extra_latency``, 1 by default);
+* ``corner +0`` and ``corner +x``: the heavy / slow-wheel corner (robust_pi.validation.corner) at L
+  and L + x.
+
+Figures: the worst ``split-friction-launch`` peak heading deviation and the worst ``heading-step``
+IAE over the draws at L (robust_pi.model.metrics; ``inf`` when a run diverged). Verdict: the gain
+set is *robust* when no run of any case is unstable or in sustained oscillation (a limit cycle,
+robust_pi.model.oscillation); each offending run is listed as a ``Failure``. This is a simulation
+verdict on finitely many runs, not a proof.
+
+Every gain set sees the same parameter sets, latencies and gyro noise (one engine batch per
+manoeuvre and gain set, seeded with ``seed``), so the figures differ only by the gains.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from types import MappingProxyType
+
+import numpy as np
+
+from robust_pi.errors import BadInputError
+from robust_pi.model.experiments import simulate
+from robust_pi.model.metrics import heading_metrics
+from robust_pi.scenario import ParameterDraw, sample
+from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
+from robust_pi.validation.corner import HEAVY_SLOW_WHEEL, Corner
+
+LAUNCH, TURN = "split-friction-launch", "heading-step"
+DRAWS = "draws"
+
+
+@dataclass(frozen=True, kw_only=True)
+class OutcomeOptions:
+    runs: int = 16            #: parameter draws
+    seed: int = 0             #: of the draw and of the gyro noise
+    extra_latency: int = 1    #: samples of yaw latency added in the "+x" cases
+    corner: Corner = HEAVY_SLOW_WHEEL
+
+
+@dataclass(frozen=True, kw_only=True)
+class Case:
+    """Which parameters (``DRAWS`` or a corner's name) at which added yaw latency (samples)."""
+
+    parameters: str
+    extra_latency: int
+
+    @property
+    def label(self) -> str:
+        return f"{self.parameters} +{self.extra_latency}"
+
+
+@dataclass(frozen=True, kw_only=True)
+class Failure:
+    """A run of ``manoeuvre`` in ``case`` (run index within the case) that was unstable or oscillating."""
+
+    manoeuvre: str
+    case: Case
+    run: int
+    verdict: str              #: "unstable" or "oscillating"
+
+
+@dataclass(frozen=True, kw_only=True)
+class ControllerOutcome:
+    name: str
+    kp: float
+    ki: float
+    launch_peak_deg: float          #: worst split-friction-launch peak over the draws at latency L
+    heading_step_iae_deg_s: float   #: worst heading-step IAE over the draws at latency L
+    failures: tuple[Failure, ...]
+
+    @property
+    def robust(self) -> bool:
+        return not self.failures
+
+
+@dataclass(frozen=True, kw_only=True)
+class Outcome:
+    scenario: str
+    latency: int                    #: the scenario's yaw latency L, samples
+    options: OutcomeOptions
+    corner_values: dict             #: the corner's parameters that differ from nominal (SI)
+    manoeuvres: tuple[str, ...]
+    controllers: tuple[ControllerOutcome, ...]
+
+    def controller(self, name: str) -> ControllerOutcome:
+        return next(c for c in self.controllers if c.name == name)
+
+
+def outcome_manoeuvres(scenario) -> tuple[str, ...]:
+    """The slip manoeuvres (a patch, unload or weak motor) and the heading step, in file order."""
+    names = tuple(m.name for m in scenario.manoeuvres
+                  if m.patches or m.unloads or m.weak_motors or m.name == TURN)
+    for needed in (LAUNCH, TURN):
+        if needed not in names:
+            raise BadInputError(f"the outcome needs the manoeuvre {needed!r}; this scenario has "
+                                f"{list(scenario.manoeuvre_names)}", source=scenario.source, key="manoeuvres")
+    return names
+
+
+def cases(manoeuvre: str, options: OutcomeOptions) -> tuple[Case, ...]:
+    x, corner = options.extra_latency, options.corner.name
+    first = (Case(parameters=DRAWS, extra_latency=0),) if manoeuvre in (LAUNCH, TURN) else ()
+    return (*first, Case(parameters=DRAWS, extra_latency=x), Case(parameters=corner, extra_latency=0),
+            Case(parameters=corner, extra_latency=x))
+
+
+def _case_draw(scenario, case: Case, draws: ParameterDraw, options: OutcomeOptions) -> ParameterDraw:
+    return draws if case.parameters == DRAWS else options.corner.draw(scenario, 1)
+
+
+def _joined(parts: list[ParameterDraw]) -> ParameterDraw:
+    columns = {path: np.concatenate([p.values[path] for p in parts]) for path in parts[0].values}
+    return ParameterDraw(n=sum(p.n for p in parts), values=MappingProxyType(columns))
+
+
+def simulate_cases(scenario, kp: float, ki: float, manoeuvre: str, draws: ParameterDraw,
+                   options: OutcomeOptions) -> dict[Case, list[dict]]:
+    """Per-run metrics of every case of one manoeuvre for one gain set (one engine batch)."""
+    chosen = cases(manoeuvre, options)
+    parts = [_case_draw(scenario, c, draws, options) for c in chosen]
+    inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=_joined(parts))
+    extra = np.concatenate([np.full(p.n, c.extra_latency) for c, p in zip(chosen, parts)])
+    sensors = replace(inputs.sensors, yaw_latency_samples=np.asarray(inputs.sensors.yaw_latency_samples) + extra)
+    spec = manoeuvre_spec(scenario.manoeuvre(manoeuvre))
+    per_run = heading_metrics(simulate(inputs.plant, inputs.firmware, sensors, inputs.floor, spec,
+                                       seed=options.seed, batch=inputs.batch), spec)
+    offsets = np.cumsum([0] + [p.n for p in parts])
+    return {c: per_run[offsets[i]:offsets[i + 1]] for i, c in enumerate(chosen)}
+
+
+def _failures(manoeuvre: str, results: dict[Case, list[dict]]) -> list[Failure]:
+    found = []
+    for case, per_run in results.items():
+        for j, r in enumerate(per_run):
+            found += [Failure(manoeuvre=manoeuvre, case=case, run=j, verdict=v)
+                      for v in ("unstable", "oscillating") if r[v]]
+    return found
+
+
+def _worst(per_run: list[dict], key: str) -> float:
+    values = [r[key] for r in per_run]
+    return math.inf if not all(math.isfinite(v) for v in values) else max(values)
+
+
+def controller_outcome(scenario, name: str, kp: float, ki: float, options: OutcomeOptions,
+                       draws: ParameterDraw | None = None) -> ControllerOutcome:
+    """Figures and verdict of one gain set (module docstring)."""
+    draws = draws or sample(scenario, np.random.default_rng(options.seed), options.runs)
+    baseline = Case(parameters=DRAWS, extra_latency=0)
+    failures, figures = [], {}
+    for manoeuvre in outcome_manoeuvres(scenario):
+        results = simulate_cases(scenario, kp, ki, manoeuvre, draws, options)
+        failures += _failures(manoeuvre, results)
+        figures[manoeuvre] = results.get(baseline)
+    return ControllerOutcome(name=name, kp=float(kp), ki=float(ki),
+                             launch_peak_deg=_worst(figures[LAUNCH], "peak_heading_deg"),
+                             heading_step_iae_deg_s=_worst(figures[TURN], "iae_deg_s"), failures=tuple(failures))
+
+
+def run_outcome(scenario, gains: dict[str, tuple[float, float]],
+                options: OutcomeOptions = OutcomeOptions()) -> Outcome:
+    """The outcome of each named gain set ``gains[name] = (kp, ki)`` (1/s, 1/s^2) on ``scenario``."""
+    if options.runs < 1 or options.extra_latency < 1:
+        raise BadInputError(f"need runs >= 1 and extra_latency >= 1, got {options.runs}, {options.extra_latency}",
+                            key="OutcomeOptions")
+    draws = sample(scenario, np.random.default_rng(options.seed), options.runs)
+    controllers = tuple(controller_outcome(scenario, name, kp, ki, options, draws) for name, (kp, ki) in gains.items())
+    values = options.corner.values(scenario)
+    corner = {p: values[p] for p in options.corner.ends}
+    return Outcome(scenario=scenario.name, latency=int(scenario.sensors.yaw_latency.value), options=options,
+                   corner_values=corner, manoeuvres=outcome_manoeuvres(scenario), controllers=controllers)
