@@ -17,8 +17,12 @@ heading, since gyro bias makes the measured one lie), on the control grid t_k = 
   (|d x e| / |d|), or |e| when |d| < 1 mm (in-place manoeuvres);
 * ``saturated_steps``: samples where a speed PI or the heading PI clipped;
 * ``unstable``: the run stopped on a non-finite state, or over the last 10 % of the samples
-  max |dev| > max(10 deg, peak / 2) (the deviation has not decayed: divergence or a large limit
-  cycle). This is a simulation verdict, not a proof of instability;
+  max |dev| > max(10 deg, peak / 2) *and* that maximum is at least 0.98 times the maximum over
+  the 10 % before (the deviation is large and not decreasing: divergence, a large limit cycle, or
+  a loop that does not recover). A large deviation that is still decreasing is a slow recovery
+  (e.g. a 90 deg turn of a PI with a long integral time Kp/Ki, whose output clamp makes the turn
+  proceed with that time constant), not instability: its settling time says "not settled". This
+  is a simulation verdict, not a proof of instability;
 * ``oscillating``: the loop error is in sustained oscillation over the last part of the run (a
   limit cycle; rule and thresholds in ``robust_pi.model.oscillation``). A verdict of its own:
   a run can be oscillating and not unstable (a small limit cycle) or both.
@@ -33,7 +37,7 @@ import numpy as np
 from robust_pi.model.oscillation import is_oscillating
 
 BAND_FRACTION, BAND_FLOOR_DEG = 0.02, 0.5
-TAIL_FRACTION, TAIL_FLOOR_DEG = 0.10, 10.0
+TAIL_FRACTION, TAIL_FLOOR_DEG, RECOVERY_RATIO = 0.10, 10.0, 0.98
 
 
 def settling_time(error_abs: np.ndarray, t: np.ndarray, t_c: float) -> float:
@@ -47,6 +51,16 @@ def settling_time(error_abs: np.ndarray, t: np.ndarray, t_c: float) -> float:
         return 0.0
     settled_at, duration = float(t[outside[-1]] + t_c), float(t[-1] + t_c)
     return settled_at if duration - settled_at >= TAIL_FRACTION * duration - 1e-9 * t_c else math.inf
+
+
+def not_decaying(dev_abs: np.ndarray, peak: float) -> bool:
+    """The divergence part of ``unstable`` (module docstring) on one run's |dev| (degrees)."""
+    n = int(np.floor(TAIL_FRACTION * dev_abs.size))
+    tail, before = dev_abs[dev_abs.size - n:], dev_abs[max(dev_abs.size - 2 * n, 0):dev_abs.size - n]
+    if n == 0 or before.size == 0:
+        return False
+    tail_max = float(np.max(tail))
+    return tail_max > max(TAIL_FLOOR_DEG, 0.5 * peak) and tail_max >= RECOVERY_RATIO * float(np.max(before))
 
 
 def lateral_drift(traj, j: int, t_c: float) -> float:
@@ -69,8 +83,7 @@ def run_metrics(traj, j: int, t_c: float) -> dict:
     finite = bool(np.all(np.isfinite(dev))) and traj.status[j] == 0
     dev_abs = np.abs(np.nan_to_num(dev, nan=np.inf))
     peak = float(np.max(dev_abs))
-    tail = dev_abs[int(np.floor((1.0 - TAIL_FRACTION) * dev.size)):]
-    diverged = bool(np.max(tail) > max(TAIL_FLOOR_DEG, 0.5 * peak))
+    diverged = not_decaying(dev_abs, peak)
     sat = traj.pwm_saturated[j] | traj.heading_saturated[j]
     return {"peak_heading_deg": peak, "final_heading_deg": float(dev[-1]),
             "settling_time_s": settling_time(np.abs(loop_error), traj.t, t_c),

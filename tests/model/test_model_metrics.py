@@ -63,3 +63,12 @@ def test_lateral_drift_is_cross_track_error_against_commanded_path():
     assert m["lateral_drift_m"] == pytest.approx(0.04)
     still = metrics(_traj(np.zeros(STEPS), x=x * 0 + 0.03, y=y), SPEC)[0]
     assert still["lateral_drift_m"] == pytest.approx(math.hypot(0.03, 0.04))
+
+
+def test_a_large_but_still_decreasing_deviation_is_a_slow_recovery_not_instability():
+    t = np.arange(STEPS) * T_C
+    slow_turn = 90.0 * np.exp(-t / 5.0)        # Kp/Ki = 5 s: 60 deg still to go at the end, decreasing
+    m = metrics(_traj(slow_turn), SPEC)[0]
+    assert not m["unstable"] and m["settling_time_s"] == math.inf
+    stuck = np.full(STEPS, 89.0)               # does not recover at all
+    assert metrics(_traj(stuck), SPEC)[0]["unstable"]
