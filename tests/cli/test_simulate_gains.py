@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 
 import pytest
@@ -82,3 +83,17 @@ def test_run_that_does_not_recover_exits_1_after_writing(tmp_path):
     m = json.loads((out / "metrics.json").read_text())["manoeuvres"]["heading-step"]
     assert m["unstable_runs"] == 1 and abs(m["final_heading_deg"]) > 45.0
     assert (out / "traces.csv").exists() and (out / "plots" / "heading.png").exists()
+
+
+def test_a_limit_cycle_exits_1_and_is_counted_as_oscillating(tmp_path):
+    """Kp 200, Ki 3000: a sub-degree limit cycle on the launch. The divergence rule does not see it;
+    the oscillation rule does (oscillating_runs), the verb exits 1, and the runs.csv verdict says so."""
+    path = _write(tmp_path, {"schema": "robust-pi/gains@1", "kind": "fixed", "kp": 200.0, "ki": 3000.0})
+    out = tmp_path / "out"
+    code = run(["simulate", "--gains", str(path), "--manoeuvre", "split-friction-launch", "--runs", "4", "--seed", "2",
+                "--out", str(out), "--quiet"])
+    m = json.loads((out / "metrics.json").read_text())["manoeuvres"]["split-friction-launch"]
+    assert code == 1 and m["unstable_runs"] == 0 and m["oscillating_runs"] >= 3
+    rows = list(csv.DictReader((out / "runs.csv").read_text().splitlines()))
+    assert sum(r["oscillating"] == "1" for r in rows) == m["oscillating_runs"]
+    assert all(r["unstable"] == "0" for r in rows)
