@@ -18,7 +18,9 @@ robust_pi.model.oscillation); each offending run is listed as a ``Failure``. Thi
 verdict on finitely many runs, not a proof.
 
 Every gain set sees the same parameter sets, latencies and gyro noise (one engine batch per
-manoeuvre and gain set, seeded with ``seed``), so the figures differ only by the gains.
+manoeuvre and gain set, seeded with ``seed``), so the figures differ only by the gains. Near the
+edge of the robust set the verdict can depend on the gyro-noise realisation (a lightly damped mode
+just above or below the oscillation rule's thresholds): it is a verdict on these runs.
 """
 
 from __future__ import annotations
@@ -109,10 +111,12 @@ def outcome_manoeuvres(scenario) -> tuple[str, ...]:
 
 
 def cases(manoeuvre: str, options: OutcomeOptions) -> tuple[Case, ...]:
+    """The cases of one manoeuvre in batch order: the corner first, so that its runs get the first
+    rows of gyro noise whatever the number of draws (its verdict does not depend on ``runs``)."""
     x, corner = options.extra_latency, options.corner.name
-    first = (Case(parameters=DRAWS, extra_latency=0),) if manoeuvre in (LAUNCH, TURN) else ()
-    return (*first, Case(parameters=DRAWS, extra_latency=x), Case(parameters=corner, extra_latency=0),
-            Case(parameters=corner, extra_latency=x))
+    figures = (Case(parameters=DRAWS, extra_latency=0),) if manoeuvre in (LAUNCH, TURN) else ()
+    return (Case(parameters=corner, extra_latency=0), Case(parameters=corner, extra_latency=x), *figures,
+            Case(parameters=DRAWS, extra_latency=x))
 
 
 def _case_draw(scenario, case: Case, draws: ParameterDraw, options: OutcomeOptions) -> ParameterDraw:

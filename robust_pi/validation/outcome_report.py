@@ -58,8 +58,9 @@ def outcome_markdown(o: Outcome, heading_level: int = 2) -> str:
              f"Scenario {o.scenario}: {opts.runs} parameter draws (seed {opts.seed}) at the yaw latency of "
              f"{o.latency} sample(s) and at {o.latency + opts.extra_latency}, plus the {opts.corner.name} corner "
              f"({corner}; the rest nominal) at both latencies, on {', '.join(o.manoeuvres)}. Figures are the worst "
-             f"over the draws at {o.latency} sample(s). Robust = no run unstable or in sustained oscillation "
-             f"(a limit cycle of the loop error) in any of these cases: a simulation verdict, not a proof.", "",
+             f"over the draws at {o.latency} sample(s). Robust = no run unstable or oscillating "
+             f"(over the last half of the run the loop error keeps oscillating above 0.1° and does not decay to half: "
+             f"a limit cycle or a very lightly damped mode) in any of these cases: a simulation verdict, not a proof.", "",
              "| gain set | Kp [1/s] | Ki [1/s²] | worst launch peak [deg] | worst heading-step IAE [deg s] | robust |",
              "|---|---:|---:|---:|---:|---|"]
     for c in o.controllers:
