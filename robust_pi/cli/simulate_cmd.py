@@ -118,7 +118,7 @@ _HEADERS = {"peak_heading_deg": "peak deg", "final_heading_deg": "final deg", "s
 
 def _summary(document: dict, scenario: str, kp: float, ki: float, out: Path) -> None:
     console = Console()
-    console.width = max(console.width, 110)
+    console.width = max(console.width, 130)
     console.print(f"{scenario}: Kp = {kp:.4g} 1/s, Ki = {ki:.4g} 1/s^2 (worst over runs)", soft_wrap=True)
     table = Table()
     table.add_column("manoeuvre", no_wrap=True)
