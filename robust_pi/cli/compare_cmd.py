@@ -53,6 +53,7 @@ def compare(
     scenario_path = scenario if scenario is not None else default_scenario_path()
     loaded = load_scenario(scenario_path)
     names = (loaded.manoeuvre(manoeuvre).name,) if manoeuvre else loaded.manoeuvre_names
+    _refuse_bad_files(loaded, gains, controller)
     problem = _problem(loaded, scenario_path, say)
     specs, unavailable = _controllers(loaded, scenario_path, gains, controller, say, problem)
     with job_executor(workers=workers, scheduler=scheduler) as executor:
@@ -68,6 +69,17 @@ def compare(
         say(f"wrote {out}/metrics.json, report.md, plots/heading.png")
     if result.any_unstable():
         raise typer.Exit(1)
+
+
+def _refuse_bad_files(loaded, gains, controller) -> None:
+    """Read the --gains and --controller files first: a bad file exits 2 before any plant is identified."""
+    from robust_pi.export.controller import read_controller
+    from robust_pi.validation.gains_reader import read_gains
+
+    if controller is not None:
+        read_controller(controller)
+    if gains is not None:
+        read_gains(gains, control_period=float(loaded.firmware.control_period.value))
 
 
 def _problem(loaded, scenario_path: Path, say):

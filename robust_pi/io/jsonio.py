@@ -3,6 +3,11 @@
 Every JSON file carries ``"schema": "robust-pi/<kind>@<version>"``. A real matrix is a list of
 equal-length lists of finite numbers; a complex matrix is ``{"re": [[...]], "im": [[...]]}``
 (CONTRACT.md). Every error names the file and the key path.
+
+Python's ``json`` module accepts three things RFC 8259 does not: the literals ``NaN``,
+``Infinity`` and ``-Infinity``, numbers that overflow to infinity (``1e309``), and an object that
+names a key twice (the last value silently wins). ``load_json`` refuses all of them, naming the
+key path, so no loader ever sees a non-finite number or a value the user did not mean.
 """
 
 from __future__ import annotations
@@ -25,12 +30,39 @@ def load_json(path: str | Path) -> dict:
     except OSError as exc:
         raise BadInputError(f"cannot read file ({exc.strerror})", source=source) from None
     try:
-        document = json.loads(text)
+        document = json.loads(text, object_pairs_hook=_Object)
+        if not isinstance(document, dict):
+            raise BadInputError("expected a JSON object at the top level", source=source)
+        return _strict(document, source, "")
     except json.JSONDecodeError as exc:
         raise BadInputError(f"invalid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}", source=source) from None
-    if not isinstance(document, dict):
-        raise BadInputError("expected a JSON object at the top level", source=source)
-    return document
+    except RecursionError:
+        raise BadInputError("JSON nested too deeply", source=source) from None
+
+
+class _Object(dict):
+    """A parsed JSON object that remembers the first key it was given more than once."""
+
+    def __init__(self, pairs: list[tuple[str, Any]]):
+        super().__init__(pairs)
+        self.repeated = None
+        if len(self) < len(pairs):
+            names = [k for k, _ in pairs]
+            self.repeated = next(k for i, k in enumerate(names) if k in names[:i])
+
+
+def _strict(value: Any, source: str, path: str) -> Any:
+    """Plain dicts and lists again; a repeated key or a non-finite number is an error at its key path."""
+    if isinstance(value, _Object):
+        if value.repeated is not None:
+            raise BadInputError("key given more than once", source=source, key=_join(path, value.repeated))
+        return {k: _strict(v, source, _join(path, k)) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_strict(v, source, f"{path}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, float) and not math.isfinite(value):
+        raise BadInputError(f"{value} is not a JSON number (NaN, Infinity or a number beyond 1.8e308)",
+                            source=source, key=path or None)
+    return value
 
 
 def check_schema(document: dict, kind: str, versions: Iterable[int], source: str) -> int:
