@@ -5,7 +5,8 @@ the fixed Kp, Ki of a robust-pi/gains@1 file (e.g. hand-tuned ones), bounds μ o
 and certifies the robust-performance level for every frequency. The certificate is written
 whatever the verdict (it states the level β it proves; margin 1/β < 1 is "not robust"); exit 1
 when the formulation's goal is not proven. If no level at all can be certified, nothing is
-written and the exit code is 1 with the reason.
+written and the exit code is 1 with the reason, or 3 when every level failed numerically (a
+solver status other than optimal: that is no verdict on the gains).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from typing import Annotated, Optional
 import typer
 
 from robust_pi.cli.options import FormulationOpt, QuietProgress
+from robust_pi.errors import NumericalFailure
 from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.tuning.threads import single_threaded_blas
 
@@ -58,6 +60,8 @@ def certify(
               "gains_sha256": sha256_file(gains), "formulation": form.name,
               "formulation_sha256": sha256_file(formulation_path)}
     outcome = certify_gains(problem, fixed.kp, fixed.ki, mu_grid=mu, source=source) if mu < float("inf") else None
+    if outcome is not None and outcome.certificate is None:
+        _refuse_solver_failures(outcome.tried)
     beta = None if outcome is None else outcome.beta
     summary = {"kp": fixed.kp, "ki": fixed.ki, "mu_grid": mu if mu < float("inf") else None, "mu_certified": beta,
                "goal": form.objective.goal, "goal_met": beta is not None and beta <= form.objective.goal,
@@ -72,3 +76,13 @@ def certify(
         f"{'met' if summary['goal_met'] else 'NOT met'}")
     if not summary["goal_met"]:
         raise typer.Exit(1)
+
+
+def _refuse_solver_failures(tried: tuple[tuple[float, str], ...]) -> None:
+    """Exit 3 (nothing written) when every level tried ended in a numerical failure."""
+    prefix = "numerical failure in "
+    if tried and all(text.startswith(prefix) for _, text in tried):
+        beta, text = tried[-1]
+        raise NumericalFailure("certify (every level tried)",
+                               f"{len(tried)} levels, the last ({beta:.6g}): {text[len(prefix):]}",
+                               "check the solver installation or loosen solver.certificate_eps")

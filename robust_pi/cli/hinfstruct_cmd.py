@@ -4,7 +4,8 @@ A thin adapter over ``robust_pi.synthesis.hinfstruct``: read a ``robust-pi/plant
 (strict: bad input exits 2 with no output), tune the block, write a
 ``robust-pi/hinfstruct-result@1`` document (CONTRACT.md). Exit 1 (after writing) when no
 stabilising controller of that structure was found (the document carries the best spectral
-abscissa); exit 3 on a numerical failure (the message names the step).
+abscissa); exit 3 on a numerical failure (the message names the step), including an evaluation
+that raised inside CasADi or LAPACK (e.g. on a NaN).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from typing import Annotated, Optional
 import numpy as np
 import typer
 
+from robust_pi.errors import NumericalFailure, RobustPiError
 from robust_pi.io.atomic import atomic_write_json, dumps_json
 from robust_pi.synthesis.blocks import make_block
 from robust_pi.synthesis.plant_io import load_plant
@@ -42,7 +44,7 @@ def hinfstruct_verb(
     if not quiet:
         typer.echo(f"hinfstruct: {plant} (nx={loaded.nx}, nu={loaded.nu}, ny={loaded.ny}, dt={loaded.dt}), "
                    f"structure {structure}, {restarts + 1} starts, seed {seed}", err=True)
-    result = hinfstruct([loaded], block, seed=seed, restarts=restarts)
+    result = _synthesise(loaded, block, seed=seed, restarts=restarts)
     document = result_document(result, structure=structure, plant_path=str(plant), dt=loaded.dt)
     if out is not None:
         atomic_write_json(out, document)
@@ -52,6 +54,21 @@ def hinfstruct_verb(
         typer.echo(_summary(result), err=True)
     if result.status is not SynthesisStatus.SUCCESS:
         raise typer.Exit(1)
+
+
+def _synthesise(loaded, block, *, seed: int, restarts: int) -> HinfstructResult:
+    """``hinfstruct`` with an evaluation fault (CasADi's RuntimeError, LAPACK on NaN) as exit 3."""
+    try:
+        return hinfstruct([loaded], block, seed=seed, restarts=restarts)
+    except RobustPiError:
+        raise
+    except (RuntimeError, np.linalg.LinAlgError, FloatingPointError) as exc:
+        if isinstance(exc, (NotImplementedError, RecursionError)):
+            raise
+        lines = str(exc).strip().splitlines()
+        raise NumericalFailure("fixed-structure H-inf synthesis (closed-loop evaluation)",
+                               f"{type(exc).__name__}: {lines[0] if lines else 'no message'}",
+                               "rescale the plant or try another --seed") from None
 
 
 def result_document(result: HinfstructResult, *, structure: str, plant_path: str, dt: float | None) -> dict:
