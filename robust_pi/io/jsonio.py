@@ -23,12 +23,15 @@ from robust_pi.errors import BadInputError
 
 
 def load_json(path: str | Path) -> dict:
-    """Parse a JSON object from ``path``; syntax errors become ``BadInputError``."""
+    """Parse a JSON object from ``path``: syntax errors, text that is not UTF-8, NaN/Infinity and
+    repeated keys become ``BadInputError`` (module docstring)."""
     source = str(path)
     try:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
         raise BadInputError(f"cannot read file ({exc.strerror})", source=source) from None
+    except UnicodeDecodeError as exc:
+        raise BadInputError(f"not UTF-8 text (byte {exc.start})", source=source) from None
     try:
         document = json.loads(text, object_pairs_hook=_Object)
         if not isinstance(document, dict):
@@ -60,7 +63,7 @@ def _strict(value: Any, source: str, path: str) -> Any:
     if isinstance(value, list):
         return [_strict(v, source, f"{path}[{i}]") for i, v in enumerate(value)]
     if isinstance(value, float) and not math.isfinite(value):
-        raise BadInputError(f"{value} is not a JSON number (NaN, Infinity or a number beyond 1.8e308)",
+        raise BadInputError(f"{value} is not finite: NaN, Infinity and numbers beyond 1.8e308 are not JSON numbers",
                             source=source, key=path or None)
     return value
 

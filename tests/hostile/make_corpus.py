@@ -91,7 +91,7 @@ def once(text: str, old: str, new: str) -> bytes:
 
 NAN = float("nan")
 INF = float("inf")
-NOT_JSON_NUMBER = r"is not a JSON number"
+NOT_JSON_NUMBER = r"is not finite: NaN, Infinity and numbers beyond 1\.8e308 are not JSON numbers"
 TWICE = r"key given more than once"
 
 
@@ -247,6 +247,8 @@ def gains_cases() -> list[Case]:
     g = GAINS
     return [
         Case("gains", "empty.json", b"", None, r"invalid JSON at line 1 column 1", "empty file"),
+        Case("gains", "not-utf8.json", b'{"schema": "robust-pi/gains@1", "kind": "fixed\xe9"}\n', None,
+             r"not UTF-8 text \(byte 46\)", "Latin-1 text, not UTF-8"),
         Case("gains", "nan-kp.json", js(edit(g, ("kp",), NAN)), "kp", NOT_JSON_NUMBER, "NaN literal as Kp"),
         Case("gains", "kp-string.json", js(edit(g, ("kp",), "5.0")), "kp", r"expected a finite number",
              "Kp written as a string"),

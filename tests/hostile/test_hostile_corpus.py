@@ -70,3 +70,24 @@ def test_hostile_file_exits_2_naming_file_and_key(case, tmp_path, capsys, no_com
     assert case["key"] in message
     assert captured.out == ""
     assert list(tmp_path.iterdir()) == [] and sorted(CORPUS.rglob("*")) == before
+
+
+@pytest.mark.parametrize("text, key", [
+    ('{"x": 1e308, "y": -1e-308, "z": 5e-324}', None),        # huge and tiny finite numbers are JSON numbers
+    ('{"x": [1, NaN]}', "x[1]"), ('{"x": {"y": -Infinity}}', "x.y"), ('{"x": 1e309}', "x"),
+    ('{"a": {"b": 1, "b": 2}}', "a.b"), ('{"a": [{"b": 1}, {"c": 1, "c": 1}]}', "a[1].c"),
+])
+def test_load_json_number_and_key_policy(tmp_path, text, key):
+    """Python's json accepts NaN, Infinity, 1e309 (= inf) and repeated keys; load_json refuses them
+    at their key path. Finite magnitudes, however huge or tiny, are left to each loader's limits."""
+    from robust_pi.errors import BadInputError
+    from robust_pi.io.jsonio import load_json
+
+    path = tmp_path / "doc.json"
+    path.write_text(text, encoding="utf-8")
+    if key is None:
+        assert load_json(path) == {"x": 1e308, "y": -1e-308, "z": 5e-324}
+        return
+    with pytest.raises(BadInputError) as caught:
+        load_json(path)
+    assert caught.value.source == str(path) and caught.value.key == key

@@ -11,7 +11,9 @@ slycot's ``ab13dd`` (raises ``SlycotError``). ``tune`` and ``certify`` identify 
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import io
 import json
 
 import casadi as ca
@@ -184,29 +186,41 @@ def test_certify_with_infeasible_clarabel_writes_no_certificate(monkeypatch, tun
     assert not out.exists()
 
 
-def _claims_success(folder) -> bool:
-    """Does a tune output folder hold a certificate, or gains that state a certified level?"""
-    gains = folder / "gains.json"
-    if (folder / "certificate.json").exists():
-        return True
-    return gains.exists() and json.loads(gains.read_text()).get("margin") is not None
+@pytest.fixture(scope="module")
+def tune_with_inaccurate_clarabel(tmp_path_factory):
+    """One ``tune`` run in which every Clarabel solve is 'optimal_inaccurate': (exit code, stderr, out)."""
+    out = tmp_path_factory.mktemp("tune-fault") / "out"
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        _clarabel(monkeypatch, cp.OPTIMAL_INACCURATE)
+        errors = io.StringIO()
+        with contextlib.redirect_stderr(errors):
+            code = run(["tune", "--out", str(out), "--quiet"])
+    return code, errors.getvalue(), out
 
 
 @pytest.mark.slow
-def test_tune_with_inaccurate_clarabel_claims_no_success(monkeypatch, tmp_path, capsys):
-    _clarabel(monkeypatch, cp.OPTIMAL_INACCURATE)
-    out = tmp_path / "out"
-    code = run(["tune", "--out", str(out), "--quiet"])
-    assert code in (1, 3) and "Traceback" not in capsys.readouterr().err
-    assert not _claims_success(out)
+def test_tune_with_inaccurate_clarabel_states_no_certified_level(tune_with_inaccurate_clarabel):
+    code, err, out = tune_with_inaccurate_clarabel
+    assert code in (1, 3) and "Traceback" not in err
+    assert not (out / "certificate.json").exists()
+    if (out / "gains.json").exists():
+        assert "margin" not in json.loads((out / "gains.json").read_text())
+        assert "No certificate" in (out / "report.md").read_text()
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="robust_pi/tuning/run.py names certificate.json in gains.json even when "
+                   "no certificate was written")
+def test_tune_with_inaccurate_clarabel_names_no_missing_certificate(tune_with_inaccurate_clarabel):
+    _, _, out = tune_with_inaccurate_clarabel
+    named = json.loads((out / "gains.json").read_text()).get("certificate") if (out / "gains.json").exists() else None
+    assert named is None or (out / named).exists()
 
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="robust_pi/tuning/run.py records a numerical failure at every "
                    "certification level as 'not certified' and exits 1 (goal not met) instead of 3")
-def test_tune_with_inaccurate_clarabel_exits_3(monkeypatch, tmp_path, capsys):
-    _clarabel(monkeypatch, cp.OPTIMAL_INACCURATE)
-    out = tmp_path / "out"
-    assert run(["tune", "--out", str(out), "--quiet"]) == 3
-    _one_line_failure(capsys, "")
+def test_tune_with_inaccurate_clarabel_exits_3(tune_with_inaccurate_clarabel):
+    code, err, out = tune_with_inaccurate_clarabel
+    assert code == 3 and err.strip().startswith("robust-pi: error: numerical failure in ")
     assert not out.exists()

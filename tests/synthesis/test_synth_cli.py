@@ -50,7 +50,7 @@ def bad(tmp_path, document, name="bad.json"):
     (lambda d: d.pop("A"), "A: missing required key"),
     (lambda d: d.update(gain=2), "gain: unknown key"),
     (lambda d: d.update(B2=[[1.0]]), "B2: shape"),
-    (lambda d: d["C1"][0].__setitem__(0, 1e400), "C1: entry [0][0] is not finite"),
+    (lambda d: d["C1"][0].__setitem__(0, 1e400), "C1[0][0]: inf is not finite"),
     (lambda d: d.update(dt="fast"), "dt: expected null or a positive number"),
 ])
 def test_bad_plant_exits_2_without_output(plant_file, tmp_path, capsys, edit, needle):
