@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from robust_pi.certificate.check import check_certificate
+from robust_pi.certificate.check.certificate import check_certificate
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import dumps_json
 from robust_pi.io.jsonio import load_json

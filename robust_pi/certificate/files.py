@@ -6,7 +6,7 @@ import os
 from pathlib import Path
 
 from robust_pi.certificate.model import Certificate
-from robust_pi.certificate.schema import certificate_from_json, certificate_to_json
+from robust_pi.certificate.check.schema import certificate_from_json, certificate_to_json
 from robust_pi.io.atomic import atomic_write_json
 from robust_pi.io.jsonio import load_json
 

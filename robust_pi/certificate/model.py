@@ -60,7 +60,7 @@ class System:
 
 @dataclass(frozen=True, kw_only=True)
 class DynamicBasis:
-    """Dynamic multipliers (dynamic_exact.py): basis poles and, per block, the P_i of the KYP
+    """Dynamic multipliers (check/dynamic.py): basis poles and, per block, the P_i of the KYP
     inequality proving D_i(lambda) > 0 at every frequency."""
 
     poles: tuple[float, ...]
@@ -72,7 +72,7 @@ class Piece:
     """One KYP (interval "all") or GKYP (interval [lo, hi]) inequality and its multipliers.
 
     Matrices are complex Hermitian with dyadic-rational entries (exact in JSON). ``arc`` is the
-    stored (c_re, c_im, r) of a discrete-time arc (regions.py), None otherwise. With ``dynamic``
+    stored (c_re, c_im, r) of a discrete-time arc (check/regions.py), None otherwise. With ``dynamic``
     (every-frequency pieces only) d_blocks / g_blocks hold the X_i / Y_i of the dynamic multipliers
     and P is the Lyapunov-like matrix of the augmented system H."""
 

@@ -1,6 +1,6 @@
 """``robust-pi check CERT [--scenario S]``: verify a certificate without any solver (CONTRACT.md).
 
-A thin adapter over ``robust_pi.certificate.check.check_certificate``: prints the claim in plain
+A thin adapter over ``robust_pi.certificate.check.certificate.check_certificate``: prints the claim in plain
 words and every inequality proven or not; exit 0 only if all are proven, 1 if any is not, 2 on a
 malformed file (BadInputError from the strict reader).
 """
@@ -12,8 +12,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from robust_pi.certificate.check import check_certificate
-from robust_pi.certificate.provenance import scenario_checks
+from robust_pi.certificate.check.certificate import check_certificate
+from robust_pi.certificate.check.provenance import scenario_checks
 from robust_pi.io.atomic import dumps_json
 from robust_pi.io.jsonio import load_json
 

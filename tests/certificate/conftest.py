@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from helpers_cert import gain_grid, ss_arrays
-from robust_pi.certificate.certify import certify_all_frequencies
-from robust_pi.certificate.schema import certificate_to_json
+from robust_pi.certificate.solve.certificate import certify_all_frequencies
+from robust_pi.certificate.check.schema import certificate_to_json
 
 
 @pytest.fixture(scope="session")

@@ -12,12 +12,12 @@ import numpy as np
 import pytest
 
 from helpers_cert import gain_grid, ss_arrays
-from robust_pi.certificate.certify import certify_all_frequencies
-from robust_pi.certificate.check import check_certificate
-from robust_pi.certificate.cover import certify_cover
-from robust_pi.certificate.kyp import build_kyp_problem
+from robust_pi.certificate.solve.certificate import certify_all_frequencies
+from robust_pi.certificate.check.certificate import check_certificate
+from robust_pi.certificate.solve.cover import certify_cover
+from robust_pi.certificate.solve.kyp import build_kyp_problem
 from robust_pi.certificate.model import ALL_FREQUENCIES
-from robust_pi.certificate.schema import certificate_to_json
+from robust_pi.certificate.check.schema import certificate_to_json
 from robust_pi.errors import BadInputError, NegativeVerdict
 from robust_pi.mu.blocks import BlockStructure
 
@@ -136,8 +136,8 @@ def test_repeated_blocks_use_full_scalings_and_embeddings_agree():
     """Repeated real (2x2) and repeated complex (2x2) blocks plus a full 1x2 block: at
     1.01 x the H-infinity norm (D = I proves it, by the bounded-real lemma) a certificate exists; the
     checker's own embedding of D_L, D_R, G equals robust_pi.mu.blocks' one."""
-    from robust_pi.certificate.exact import CMat
-    from robust_pi.certificate.structure import embed_d, embed_g, parse_blk
+    from robust_pi.certificate.check.exact import CMat
+    from robust_pi.certificate.check.structure import embed_d, embed_g, parse_blk
 
     rng = np.random.default_rng(11)
     blk = [[-2, 0], [2, 0], [1, 2]]
@@ -176,14 +176,14 @@ def test_robust_performance_claim_needs_a_full_last_block(siso):
 def test_smallest_beta_search_brackets_the_peak(two_peak):
     """The H-infinity norm of the two-resonance system (grid peak ~ 10.01, a lower bound) is
     bracketed: the search certifies within 1 % above the grid peak and never below it."""
-    from robust_pi.certificate.search import certify_smallest_beta
+    from helpers_search import certify_smallest_beta
 
     peak = two_peak["peak"]
     result = certify_smallest_beta(*two_peak["abcd"], [[1, 1]], beta_lo=0.9 * peak, beta_hi=2.0 * peak,
                                    rel_tol=0.01, use_cover=False)
     beta = result.certificate.claim.beta
     assert peak <= beta <= 1.02 * peak
-    from robust_pi.certificate.search import LevelOutcome
+    from helpers_search import LevelOutcome
 
     assert all(b >= peak for b, how in result.levels if how is LevelOutcome.KYP)
     assert any(how is LevelOutcome.NOT_CERTIFIED for _, how in result.levels)
@@ -220,7 +220,7 @@ def test_cover_below_mu_stops_with_a_pointwise_verdict():
 
 def test_pointwise_slack_sign_for_a_full_block():
     """One full 1x1 block: mu = |m|, so the pointwise LMI is feasible iff beta > |m|."""
-    from robust_pi.certificate.pointwise import pointwise_slack
+    from robust_pi.certificate.solve.pointwise import pointwise_slack
 
     structure = BlockStructure.from_blk([[1, 1]])
     m = np.array([[0.6 + 0.8j]])

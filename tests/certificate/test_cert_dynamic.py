@@ -13,14 +13,13 @@ import json
 import numpy as np
 import pytest
 
-from robust_pi.certificate.check import check_certificate
-from robust_pi.certificate.dynamic_certify import certify_dynamic
-from robust_pi.certificate.dynamic_exact import augmented_system, dynamic_multiplier
-from robust_pi.certificate.dynamic_kyp import to_float
-from robust_pi.certificate.exact import CMat, to_fmpq
-from robust_pi.certificate.lmi_exact import real_cmat
-from robust_pi.certificate.schema import certificate_to_json
-from robust_pi.certificate.structure import parse_blk
+from helpers_dynamic import certify_dynamic, to_float
+from robust_pi.certificate.check.certificate import check_certificate
+from robust_pi.certificate.check.dynamic import augmented_system, dynamic_multiplier
+from robust_pi.certificate.check.exact import CMat, to_fmpq
+from robust_pi.certificate.check.kyp import real_cmat
+from robust_pi.certificate.check.schema import certificate_to_json
+from robust_pi.certificate.check.structure import parse_blk
 from robust_pi.errors import NegativeVerdict
 from robust_pi.mu.blocks import BlockStructure
 from test_cert_certify import MIXED, mixed_peak

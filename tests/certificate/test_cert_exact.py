@@ -14,9 +14,9 @@ from flint import fmpq, fmpq_mat
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robust_pi.certificate.definite import (leading_minors, ldl_pivots, prove_negative_definite, prove_positive_definite,
+from robust_pi.certificate.check.definite import (leading_minors, ldl_pivots, prove_negative_definite, prove_positive_definite,
                                             prove_positive_semidefinite)
-from robust_pi.certificate.exact import CMat, hermitian_to_real, real_to_exact, round_dyadic, round_significant, to_fmpq
+from robust_pi.certificate.check.exact import CMat, hermitian_to_real, real_to_exact, round_dyadic, round_significant, to_fmpq
 
 
 def test_float_to_rational_is_exact():

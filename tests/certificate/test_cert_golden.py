@@ -7,7 +7,7 @@ import copy
 import json
 from pathlib import Path
 
-from robust_pi.certificate.check import check_certificate
+from robust_pi.certificate.check.certificate import check_certificate
 from robust_pi.cli.main import run
 
 GOLDEN = Path(__file__).parent / "data" / "heading-dev-cert.json"

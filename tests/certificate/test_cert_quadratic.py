@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robust_pi.certificate.quadratic import prove_quadratic_stability
-from robust_pi.certificate.quadratic_lmi import common_lyapunov
+from robust_pi.certificate.check.quadratic import prove_quadratic_stability
+from robust_pi.certificate.solve.quadratic import common_lyapunov
 from robust_pi.errors import NegativeVerdict
 
 STABLE_HULL = [np.array([[-1.0, 1.0], [0.0, -1.0]]), np.array([[-1.0, 0.0], [1.0, -1.0]])]

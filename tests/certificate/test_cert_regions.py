@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from flint import fmpq
 
-from robust_pi.certificate.exact import to_fmpq
-from robust_pi.certificate.regions import arc_covers, continuous_psi, discrete_arc, discrete_psi
+from robust_pi.certificate.check.exact import to_fmpq
+from robust_pi.certificate.check.regions import arc_covers, continuous_psi, discrete_arc, discrete_psi
 
 
 def quad(psi, lam):

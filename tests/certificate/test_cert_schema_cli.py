@@ -10,7 +10,7 @@ import sys
 import pytest
 
 from robust_pi.certificate.files import read_certificate, write_certificate
-from robust_pi.certificate.schema import certificate_from_json, certificate_to_json
+from robust_pi.certificate.check.schema import certificate_from_json, certificate_to_json
 from robust_pi.cli.main import run
 from robust_pi.errors import BadInputError
 
@@ -80,7 +80,7 @@ def test_checker_imports_no_solver(siso_cert, tmp_path):
     path.write_text(json.dumps(siso_cert))
     code = (
         "import sys, json\n"
-        "from robust_pi.certificate.check import check_certificate\n"
+        "from robust_pi.certificate.check.certificate import check_certificate\n"
         "from robust_pi.cli.check_cmd import check\n"
         f"report = check_certificate(json.load(open({str(path)!r})))\n"
         "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('cvxpy', 'clarabel', 'scs', 'ecos', 'casadi', 'scipy'))\n"

@@ -13,7 +13,7 @@ import copy
 
 import numpy as np
 
-from robust_pi.certificate.check import check_certificate
+from robust_pi.certificate.check.certificate import check_certificate
 
 
 def tampered(doc, edit):
@@ -134,8 +134,8 @@ def test_discrete_arc_tampering_is_rejected(two_peak):
     import control
 
     from helpers_cert import gain_grid, ss_arrays
-    from robust_pi.certificate.certify import certify_all_frequencies
-    from robust_pi.certificate.schema import certificate_to_json
+    from robust_pi.certificate.solve.certificate import certify_all_frequencies
+    from robust_pi.certificate.check.schema import certificate_to_json
 
     dt = 0.05
     A, B, C, D = ss_arrays(control.c2d(control.ss(*two_peak["abcd"]), dt))

@@ -14,12 +14,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robust_pi.certificate.certify import certify_all_frequencies
-from robust_pi.certificate.check import check_certificate
-from robust_pi.certificate.cover import certify_cover
-from robust_pi.certificate.io_scaling import IoScaling, osborne_scaling
-from robust_pi.certificate.pointwise import frequency_response, pointwise_slack
-from robust_pi.certificate.schema import certificate_to_json
+from robust_pi.certificate.solve.certificate import certify_all_frequencies
+from robust_pi.certificate.check.certificate import check_certificate
+from robust_pi.certificate.solve.cover import certify_cover
+from robust_pi.certificate.solve.io_scaling import IoScaling, osborne_scaling
+from robust_pi.certificate.solve.pointwise import frequency_response, pointwise_slack
+from robust_pi.certificate.check.schema import certificate_to_json
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.bounds import mu_bounds
 

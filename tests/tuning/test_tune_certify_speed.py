@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from robust_pi.certificate import certificate_to_json, certify_cover, check_certificate
-from robust_pi.certificate.cover import LOW_BAND, _too_narrow, split
-from robust_pi.certificate.pieces import sample_frequencies
+from robust_pi.certificate.solve.cover import LOW_BAND, _too_narrow, split
+from robust_pi.certificate.solve.piece import sample_frequencies
 from robust_pi.errors import NegativeVerdict
 
 DATA = np.load(Path(__file__).parent / "data" / "default_loop_abcd.npz")
@@ -57,8 +57,8 @@ def test_level_below_the_grid_bound_is_refused():
 def test_a_nearby_built_problem_is_reused():
     """Adjacent pieces whose block-scaling exponents differ by <= NEARBY_EXPONENT share one built
     (compiled) problem; a piece whose scaling is far builds its own."""
-    from robust_pi.certificate.certify import piece_solver, validated_system
-    from robust_pi.certificate.pieces import NEARBY_EXPONENT
+    from robust_pi.certificate.solve.certificate import piece_solver, validated_system
+    from robust_pi.certificate.solve.piece import NEARBY_EXPONENT
 
     blocks = [list(map(int, b)) for b in DATA["blk"]]
     system, structure = validated_system(DATA["A"], DATA["B"], DATA["C"], DATA["D"], blocks, None)
@@ -77,7 +77,7 @@ def test_a_nearby_built_problem_is_reused():
 def test_low_band_initial_cover_tiles_and_certifies_with_fewer_solves():
     """CoverOptions(low_band_splits=3) (what certify_gains uses) starts with the octaves the low-band
     refinement reaches anyway: the same frequencies covered, a certificate the checker accepts."""
-    from robust_pi.certificate.cover import CoverOptions, initial_cover
+    from robust_pi.certificate.solve.cover import CoverOptions, initial_cover
 
     pieces = initial_cover(DATA["A"], DT, CoverOptions(low_band_splits=3))
     assert pieces[0][0] == 0.0 and pieces[-1][1] is None

@@ -18,9 +18,9 @@ from typing import Sequence
 
 import numpy as np
 
-from robust_pi.certificate.definite import prove_negative_definite, prove_positive_definite
-from robust_pi.certificate.exact import hermitian_to_real
-from robust_pi.certificate.lmi_exact import lyapunov_matrix, real_cmat
+from robust_pi.certificate.check.definite import prove_negative_definite, prove_positive_definite
+from robust_pi.certificate.check.exact import hermitian_to_real
+from robust_pi.certificate.check.kyp import lyapunov_matrix, real_cmat
 
 
 @dataclass(frozen=True, kw_only=True)

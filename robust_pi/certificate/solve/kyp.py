@@ -8,7 +8,7 @@ For M(lambda) = C (lambda I - A)^{-1} B + D_m and constant scalings (D, G) in th
 
 the Fan-Tits-Doyle / Young mixed-mu quantity (reference/math.md). If it is negative definite at a
 frequency, mu(M) < beta there. The frequency-wise inequality on a region Lambda(Phi, Psi)
-(regions.py) follows from the LMI (Rantzer 1996 for Psi = 0; Iwasaki & Hara 2005, Theorem 1)
+(check/regions.py) follows from the LMI (Rantzer 1996 for Psi = 0; Iwasaki & Hara 2005, Theorem 1)
 
     L = E^T (Phi (x) P + Psi (x) Q) E + F^T Pi F  <  0,   E = [[A, B], [I, 0]],  F = [[C, D_m], [0, I]],
 

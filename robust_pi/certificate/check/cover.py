@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from flint import arb, ctx, fmpq
 
-from robust_pi.certificate.exact import to_fmpq
+from robust_pi.certificate.check.exact import to_fmpq
 from robust_pi.certificate.model import ALL, ALL_FREQUENCIES
 
 #: An exact frequency range; hi None is the top of the axis.

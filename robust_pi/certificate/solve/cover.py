@@ -15,7 +15,7 @@ NegativeVerdict (the LMI is skipped when a solver-free D-G bound at that point i
 the level). Otherwise, at the limits, the last piece's error is raised (NegativeVerdict
 for a slack > -eps, NumericalFailure if the solver never reached status optimal there). A piece
 whose solve was not optimal is split like an uncertified one: it is never used. Each piece (and the
-pointwise test) works on M with its own power-of-two block scaling (io_scaling.py, pieces.py;
+pointwise test) works on M with its own power-of-two block scaling (io_scaling.py, piece.py;
 a problem compiled for a nearby scaling is reused first). None of this changes what a piece
 proves: every piece is re-proven by the exact checker.
 """
@@ -26,11 +26,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robust_pi.certificate.certify import check_kind, validated_system, assemble_certificate, piece_solver
-from robust_pi.certificate.io_scaling import osborne_scaling
-from robust_pi.certificate.kyp import KypOptions
+from robust_pi.certificate.solve.certificate import check_kind, validated_system, assemble_certificate, piece_solver
+from robust_pi.certificate.solve.io_scaling import osborne_scaling
+from robust_pi.certificate.solve.kyp import KypOptions
 from robust_pi.certificate.model import Certificate
-from robust_pi.certificate.pointwise import frequency_response, pointwise_slack
+from robust_pi.certificate.solve.pointwise import frequency_response, pointwise_slack
 from robust_pi.errors import NegativeVerdict, NumericalFailure
 
 

@@ -13,8 +13,8 @@ from typing import Sequence
 import cvxpy as cp
 import numpy as np
 
-from robust_pi.certificate.exact import round_significant
-from robust_pi.certificate.quadratic import prove_quadratic_stability
+from robust_pi.certificate.check.exact import round_significant
+from robust_pi.certificate.check.quadratic import prove_quadratic_stability
 from robust_pi.errors import NegativeVerdict, NumericalFailure
 
 

@@ -16,14 +16,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robust_pi.certificate.balance import Coordinates, balancing_coordinates
-from robust_pi.certificate.exact import round_significant, to_fmpq
-from robust_pi.certificate.io_scaling import IoScaling, osborne_scaling
-from robust_pi.certificate.kyp import KypOptions, KypProblem, KypScalings, build_kyp_problem
+from robust_pi.certificate.solve.balance import Coordinates, balancing_coordinates
+from robust_pi.certificate.check.exact import round_significant, to_fmpq
+from robust_pi.certificate.solve.io_scaling import IoScaling, osborne_scaling
+from robust_pi.certificate.solve.kyp import KypOptions, KypProblem, KypScalings, build_kyp_problem
 from robust_pi.certificate.model import ALL, Piece, System
-from robust_pi.certificate.pointwise import frequency_response
+from robust_pi.certificate.solve.pointwise import frequency_response
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.certificate.regions import continuous_psi, discrete_arc, discrete_psi
+from robust_pi.certificate.check.regions import continuous_psi, discrete_arc, discrete_psi
 from robust_pi.errors import NegativeVerdict, NumericalFailure
 
 

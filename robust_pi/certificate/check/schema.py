@@ -13,7 +13,7 @@ Layout (CONTRACT.md)::
                             "dynamic"?: {"poles": [..], "positivity": [..]}}]}}
 
 A piece with ``dynamic`` (every frequency only) carries the dynamic multipliers of
-dynamic_exact.py: D[i] / G[i] are X_i / Y_i ((r + 1) times the block size) and P is the matrix of
+dynamic.py: D[i] / G[i] are X_i / Y_i ((r + 1) times the block size) and P is the matrix of
 the augmented system (n + r (p + q) square).
 
 Scalings are complex Hermitian {"re", "im"} matrices whose entries are short dyadic rationals, so
@@ -27,9 +27,9 @@ import numpy as np
 
 from robust_pi.certificate.model import (ALL, ALL_FREQUENCIES, Certificate, Claim, ClaimKind, DynamicBasis, Piece, Proof,
                                          System, TimeDomain)
-from robust_pi.certificate.structure import matrix_shape, parse_blk
+from robust_pi.certificate.check.structure import matrix_shape, parse_blk
 from robust_pi.errors import BadInputError
-from robust_pi.certificate.schema_fields import enum_value, integer, intervals, names, number, obj, positive, ranges, square
+from robust_pi.certificate.check.schema_fields import enum_value, integer, intervals, names, number, obj, positive, ranges, square
 from robust_pi.io.jsonio import check_keys, check_schema, complex_matrix, complex_to_json, real_matrix
 
 SCHEMA = "robust-pi/certificate@1"

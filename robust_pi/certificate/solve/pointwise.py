@@ -1,7 +1,7 @@
 """The frequency-wise mixed-mu LMI at one frequency: a necessary condition for any piece.
 
 If a GKYP piece with constant (D, G) holds on an interval, the frequency-wise inequality
-M(j w)^* D_L M(j w) + j (G M - M^* G^H) - beta^2 D_R < 0 holds at every w of the interval (kyp.py).
+M(j w)^* D_L M(j w) + j (G M - M^* G^H) - beta^2 D_R < 0 holds at every w of the interval (check/kyp.py).
 So if at some w no (D >= I, G) satisfies it (minimum slack t > 0, status optimal), no cover piece
 containing w can be certified at this beta, however fine the cover: the cover search can stop with
 a negative verdict. This is a solver verdict about the D-G upper bound (not a lower bound on mu

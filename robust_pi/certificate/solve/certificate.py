@@ -3,7 +3,7 @@
 Pipeline (reference/reliability.md B2): (1) prove nominal stability with a Lyapunov matrix from
 scipy (A^T P0 + P0 A = -I, or A^T P0 A - P0 = -I), rounded; (2) per piece, solve the slack form of
 the KYP (every frequency) or GKYP (interval) LMI with Clarabel, accepting only status optimal and
-slack t <= -eps (pieces.py); (3) round every multiplier entry to a dyadic rational;
+slack t <= -eps (piece.py); (3) round every multiplier entry to a dyadic rational;
 (4) re-prove the rounded certificate with the exact checker. A certificate is returned only if
 step (4) passes; a level that cannot be certified raises NegativeVerdict, a solver failure
 NumericalFailure.
@@ -16,14 +16,14 @@ from typing import Sequence
 import numpy as np
 import scipy.linalg
 
-from robust_pi.certificate.check import check_certificate
-from robust_pi.certificate.coverage import covered, piece_range
-from robust_pi.certificate.exact import round_significant, to_fmpq
-from robust_pi.certificate.kyp import KypOptions
+from robust_pi.certificate.check.certificate import check_certificate
+from robust_pi.certificate.check.cover import covered, piece_range
+from robust_pi.certificate.check.exact import round_significant, to_fmpq
+from robust_pi.certificate.solve.kyp import KypOptions
 from robust_pi.certificate.model import (ALL, ALL_FREQUENCIES, Certificate, Claim, ClaimKind, Interval, Piece,
                                          Proof, System, TimeDomain)
-from robust_pi.certificate.pieces import PieceSolver
-from robust_pi.certificate.schema import certificate_to_json
+from robust_pi.certificate.solve.piece import PieceSolver
+from robust_pi.certificate.check.schema import certificate_to_json
 from robust_pi.errors import BadInputError, NegativeVerdict, NumericalFailure
 from robust_pi.mu.blocks import BlockStructure
 
@@ -48,7 +48,7 @@ def certify_all_frequencies(A, B, C, D, blocks, beta: float, *, dt: float | None
 
 def piece_solver(system: System, structure: BlockStructure, *, dt: float | None, eps: float, bits: int,
                  options: KypOptions = KypOptions()) -> PieceSolver:
-    """A solver that builds the problem per block scaling (pieces.py) and re-solves it over pieces
+    """A solver that builds the problem per block scaling (piece.py) and re-solves it over pieces
     and levels. NegativeVerdict if A is not stable (no certificate exists, and the Gramians would not)."""
     _lyapunov(system.A, dt is not None, bits)
     return PieceSolver(system=system, structure=structure, dt=dt, eps=eps, bits=bits, options=options)

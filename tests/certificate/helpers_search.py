@@ -1,8 +1,9 @@
-"""The smallest certifiable level: bisection on beta over KYP / GKYP-cover certificates.
+"""The smallest certifiable level, for the tests: bisection on beta over KYP / GKYP-cover certificates.
 
 At each level the every-frequency KYP LMI (one piece, cheap) is tried first, then one piece with
-dynamic multipliers (dynamic_certify.py), then an adaptive GKYP cover (cover.py). A level is "certified" only when a certificate was produced and passed the exact
-re-check; a level whose solves never reached status optimal counts as not certified (it produces
+dynamic multipliers (helpers_dynamic.py), then an adaptive GKYP cover
+(robust_pi.certificate.solve.cover). A level is "certified" only when a certificate was produced
+and passed the exact re-check; a level whose solves never reached status optimal counts as not certified (it produces
 nothing, so this cannot make a claim unsound). Bisection is on log beta between ``beta_lo`` (need
 not be certifiable, e.g. a mu lower bound) and ``beta_hi`` (must be), until the ratio is below
 1 + rel_tol; the certificate of the smallest certified level is returned with the levels tried.
@@ -14,10 +15,10 @@ import math
 from dataclasses import dataclass
 from enum import Enum
 
-from robust_pi.certificate.certify import certify_all_frequencies
-from robust_pi.certificate.cover import CoverOptions, certify_cover
-from robust_pi.certificate.dynamic_certify import certify_dynamic
+from helpers_dynamic import certify_dynamic
 from robust_pi.certificate.model import Certificate
+from robust_pi.certificate.solve.certificate import certify_all_frequencies
+from robust_pi.certificate.solve.cover import CoverOptions, certify_cover
 from robust_pi.errors import NegativeVerdict, NumericalFailure
 
 

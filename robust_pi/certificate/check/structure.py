@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robust_pi.certificate.exact import CMat
+from robust_pi.certificate.check.exact import CMat
 from robust_pi.errors import BadInputError
 
 

@@ -51,7 +51,7 @@ def discrete_arc(theta_lo: float, theta_hi: float, widen: float = 1e-9) -> tuple
 
     An interval from 0 uses the arc [-theta_hi, theta_hi] (c = 1) and one up to pi the arc
     [theta_lo, 2 pi - theta_lo] (c = -1): both have a real Psi, so the real form of the LMI applies
-    (kyp.py), and for a real system the mirrored frequencies come for free. Otherwise the arc is
+    (solve/kyp.py), and for a real system the mirrored frequencies come for free. Otherwise the arc is
     centred on the interval. Values are floats (exact dyadic rationals); that the arc contains the
     interval is proven by ``arc_covers`` in the checker, not assumed."""
     if theta_lo == 0.0:

@@ -1,6 +1,6 @@
 """Exact assembly of the certificate's matrix inequalities (no solver, no inversion, no floats).
 
-KYP / GKYP matrix (kyp.py; Rantzer 1996; Iwasaki & Hara 2005, Theorem 1):
+KYP / GKYP matrix (solved for in solve/kyp.py; Rantzer 1996; Iwasaki & Hara 2005, Theorem 1):
 
     L = E^T (Phi (x) P + Psi (x) Q) E + F^T Pi F,   E = [[A, B], [I, 0]],   F = [[C, D_m], [0, I]],
     Pi = [[D_L, -j G^H], [j G, -beta^2 D_R]],
@@ -13,9 +13,9 @@ from __future__ import annotations
 
 from flint import fmpq, fmpq_mat
 
-from robust_pi.certificate.exact import CMat, block, real_to_exact
-from robust_pi.certificate.regions import PsiExact, phi_matrix
-from robust_pi.certificate.structure import ExactBlock, embed_d, embed_g
+from robust_pi.certificate.check.exact import CMat, block, real_to_exact
+from robust_pi.certificate.check.regions import PsiExact, phi_matrix
+from robust_pi.certificate.check.structure import ExactBlock, embed_d, embed_g
 
 
 def identity(n: int) -> CMat:

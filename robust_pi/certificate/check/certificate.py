@@ -1,0 +1,62 @@
+"""Solver-free checker of robust-pi/certificate@1: every inequality re-proven in exact arithmetic.
+
+From the data the file carries it rebuilds, as exact rationals (floats are dyadic rationals):
+(1) margin * beta <= 1; (2) nominal stability, P0 > 0 and the Lyapunov inequality; (3) for each
+piece (piece.py): D_i > 0, Q >= 0, Hermitian P, G, and the (G)KYP matrix L < 0 (kyp.py), plus,
+for a continuous-time piece reaching omega = infinity through the high band, the inequality at
+infinity; (3') for a piece with dynamic multipliers, the checks of dynamic.py; (4) for
+discrete-time arcs, that each stored arc contains its interval (ball arithmetic, regions.py);
+(5) that the pieces' frequencies contain every claimed frequency (cover.py). Definiteness is an
+exact LDL^T (definite.py); the report names the failing piece, inequality and pivot. Nothing in
+this package imports a solver (tests/certificate/test_layers.py).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from robust_pi.certificate.check.cover import claimed_intervals, covered, piece_range
+from robust_pi.certificate.check.exact import to_fmpq
+from robust_pi.certificate.check.kyp import real_cmat
+from robust_pi.certificate.check.piece import check_piece, check_stability, interval_text
+from robust_pi.certificate.check.schema import certificate_from_json
+from robust_pi.certificate.check.structure import parse_blk
+from robust_pi.certificate.check.words import claim_in_words
+from robust_pi.certificate.model import Certificate, ClaimKind, TimeDomain
+
+
+@dataclass(frozen=True, kw_only=True)
+class CheckReport:
+    """``valid`` iff every inequality was proven; ``lines`` says what was checked, in order."""
+
+    valid: bool
+    claim: tuple[str, ...]
+    lines: tuple[str, ...]
+    failures: tuple[str, ...]
+
+
+def check_certificate(doc: dict, source: str = "<certificate>") -> CheckReport:
+    """Parse strictly (BadInputError if malformed) and prove every inequality exactly."""
+    cert = certificate_from_json(doc, source)
+    results = list(_check(cert))
+    lines = tuple(("proven: " if ok else "NOT PROVEN: ") + text for ok, text in results)
+    failures = tuple(text for ok, text in results if not ok)
+    return CheckReport(valid=not failures, claim=claim_in_words(cert), lines=lines, failures=failures)
+
+
+def _check(cert: Certificate):
+    claim, system = cert.claim, cert.system
+    discrete = claim.domain is TimeDomain.DISCRETE
+    blocks = parse_blk([list(b) for b in claim.blocks], "<certificate>", "claim.uncertainty.blocks")
+    beta = to_fmpq(claim.beta)
+    yield to_fmpq(claim.margin) * beta <= 1, f"margin * beta = {claim.margin!r} * {claim.beta!r} <= 1"
+    if claim.kind is ClaimKind.ROBUST_PERFORMANCE:
+        yield blocks[-1].kind == "full", "the last block (performance block) is a full complex block"
+    A, B, C, Dm = (real_cmat(getattr(system, k)) for k in "ABCD")
+    yield from check_stability(A, cert.proof.lyapunov, discrete)
+    dt = None if claim.dt is None else to_fmpq(claim.dt)
+    for index, piece in enumerate(cert.proof.pieces):
+        yield from check_piece(index, piece, blocks, (A, B, C, Dm), beta * beta, discrete, dt)
+    ranges = [piece_range(p.interval) for p in cert.proof.pieces]
+    for lo, hi in claimed_intervals(claim.covers):
+        yield covered(lo, hi, ranges, discrete, dt), f"the pieces cover the claimed interval {interval_text(lo, hi, discrete)}"
