@@ -1,6 +1,7 @@
 """Standalone verifier: ``python -m robust_pi.certificate CERT [--json]``.
 
-The same exact check as ``robust-pi check`` (exit 0 valid, 1 not proven, 2 malformed), but without
+The same exact check as ``robust-pi check`` (exit 0 valid and the claim meets its stated goal,
+1 not proven or weaker than its goal, 2 malformed; the first line is the verdict), but without
 building the whole CLI, whose other verbs import solvers: this process imports no solver at all
 (reliability.md B2, "a standalone verifier script").
 """
@@ -28,12 +29,12 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     if args.json:
         print(dumps_json({"schema": "robust-pi/check-result@1", "certificate": args.cert, "valid": report.valid,
+                          "goal": report.goal, "goal_met": report.goal_met, "verdict": report.verdict(),
                           "claim": list(report.claim), "checks": list(report.lines),
                           "failures": list(report.failures)}), end="")
     else:
-        verdict = "VALID: every inequality proven" if report.valid else f"INVALID: {report.failures[0]}"
-        print("\n".join([*report.claim, "", *report.lines, "", verdict]))
-    return 0 if report.valid else 1
+        print("\n".join([report.verdict(), "", *report.claim, "", *report.lines]))
+    return 0 if report.passed else 1
 
 
 if __name__ == "__main__":

@@ -4,7 +4,9 @@ Claim semantics (CONTRACT.md certificate@1): the proof shows mu_Delta(M(j omega)
 on every covered frequency, i.e. det(I - M Delta) != 0 for every structured Delta with
 sigma_max(Delta) <= 1/beta there. ``margin`` is the factor by which the unit uncertainty set is
 scaled and still covered; it is valid when margin * beta <= 1 and the loop is robust when
-margin >= 1. Only a cover of every frequency, together with a proof that A is stable, gives robust
+margin >= 1. ``goal`` (optional) is the margin the claim was meant to reach: a valid proof whose
+margin is below it (or that covers only some frequencies) proves a weaker claim than its goal.
+Only a cover of every frequency, together with a proof that A is stable, gives robust
 stability (Packard & Doyle, Automatica 29(1), 1993, Theorem 9.1 style: nominal stability plus
 sup_omega mu(M(j omega)) < beta).
 """
@@ -45,6 +47,20 @@ class Claim:
     ranges: tuple[tuple[float, float] | None, ...] | None = None
     domain: TimeDomain = TimeDomain.CONTINUOUS
     dt: float | None = None
+    goal: float | None = None        # the margin the claim is meant to reach (None: no goal stated)
+
+
+@dataclass(frozen=True, kw_only=True)
+class FixedGains:
+    """The controller a heading-loop certificate is about: fixed PI gains in the incremental form
+    value_k = value_{k-1} + Kp (e_k - e_{k-1}) + Ki T e_k, Kp in 1/s, Ki in 1/s^2, T the control
+    period in s (None: continuous time). A gain schedule will be a second kind beside this one."""
+
+    kp: float
+    ki: float
+    control_period: float | None
+    kind: str = "fixed"
+    form: str = "incremental"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -56,6 +72,7 @@ class System:
     C: np.ndarray
     D: np.ndarray
     source: dict | None = None
+    controller: FixedGains | None = None
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -22,17 +22,39 @@ from robust_pi.certificate.check.piece import check_piece, check_stability, inte
 from robust_pi.certificate.check.schema import certificate_from_json
 from robust_pi.certificate.check.structure import parse_blk
 from robust_pi.certificate.check.words import claim_in_words
-from robust_pi.certificate.model import Certificate, ClaimKind, TimeDomain
+from robust_pi.certificate.model import ALL_FREQUENCIES, Certificate, Claim, ClaimKind, TimeDomain
 
 
 @dataclass(frozen=True, kw_only=True)
 class CheckReport:
-    """``valid`` iff every inequality was proven; ``lines`` says what was checked, in order."""
+    """``valid`` iff every inequality was proven; ``lines`` says what was checked, in order.
+
+    ``goal_met``: the claim reaches its stated goal (claim.goal, a margin): it covers every
+    frequency and margin >= goal, decided exactly; True when no goal is stated. ``summary`` is the
+    claim in one phrase ("robust for 0.81× the set"). ``passed`` (valid and goal met) is what
+    ``robust-pi check`` exits 0 on."""
 
     valid: bool
     claim: tuple[str, ...]
     lines: tuple[str, ...]
     failures: tuple[str, ...]
+    goal: float | None = None
+    goal_met: bool = True
+    summary: str = ""
+
+    @property
+    def passed(self) -> bool:
+        return self.valid and self.goal_met
+
+    def verdict(self, lines: tuple[str, ...] | None = None, failures: tuple[str, ...] | None = None) -> str:
+        """The first line of ``robust-pi check``: validity, the claim in one phrase, and its goal.
+        ``lines``/``failures`` default to the report's (a caller may add checks of its own)."""
+        lines, failures = self.lines if lines is None else lines, self.failures if failures is None else failures
+        if failures:
+            return f"INVALID: {len(failures)} of {len(lines)} checks not proven; first: {failures[0]}"
+        goal = "" if self.goal is None else f", goal {self.goal:g}" + (" met" if self.goal_met else " NOT met")
+        head = f"VALID: every inequality proven ({len(lines)} checks)" if self.goal_met else "proof valid"
+        return f"{head}; claim: {self.summary}{goal}"
 
 
 def check_certificate(doc: dict, source: str = "<certificate>") -> CheckReport:
@@ -41,7 +63,32 @@ def check_certificate(doc: dict, source: str = "<certificate>") -> CheckReport:
     results = list(_check(cert))
     lines = tuple(("proven: " if ok else "NOT PROVEN: ") + text for ok, text in results)
     failures = tuple(text for ok, text in results if not ok)
-    return CheckReport(valid=not failures, claim=claim_in_words(cert), lines=lines, failures=failures)
+    c = cert.claim
+    return CheckReport(valid=not failures, claim=claim_in_words(cert), lines=lines, failures=failures,
+                       goal=c.goal, goal_met=goal_met(c), summary=claim_summary(c))
+
+
+def goal_met(claim: Claim) -> bool:
+    """True iff no goal is stated, or the claim covers every frequency with margin >= goal (exact)."""
+    if claim.goal is None:
+        return True
+    return claim.covers == ALL_FREQUENCIES and to_fmpq(claim.margin) >= to_fmpq(claim.goal)
+
+
+def claim_summary(claim: Claim) -> str:
+    """The claim in one phrase: robust for margin x the set, or mu < beta on listed frequencies."""
+    if claim.covers != ALL_FREQUENCIES:
+        return f"mu < {claim.beta:.6g} on the listed frequencies only (no robustness claim)"
+    return f"robust for {_ratio(claim.margin, claim.goal)}× the set"
+
+
+def _ratio(margin: float, goal: float | None) -> str:
+    """margin with 3 significant digits, more when needed to tell it apart from the goal."""
+    for digits in range(3, 18):
+        text = f"{margin:.{digits}g}"
+        if goal is None or (margin >= goal) == (float(text) >= goal):
+            return text
+    return repr(margin)
 
 
 def _check(cert: Certificate):

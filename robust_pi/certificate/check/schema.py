@@ -3,10 +3,10 @@
 Layout (CONTRACT.md)::
 
     {"schema": "robust-pi/certificate@1",
-     "claim":  {"kind", "beta", "margin", "covers": "all-frequencies" | [[lo, hi|null], ...],
+     "claim":  {"kind", "beta", "margin", "goal"?, "covers": "all-frequencies" | [[lo, hi|null], ...],
                 "uncertainty": {"blocks": BLK, "names": [..]|null, "ranges": [[lo, hi]|null, ..]|null},
                 "time": {"domain": "continuous"|"discrete", "dt": null|T}},
-     "system": {"A", "B", "C", "D", "source"?: {...}},
+     "system": {"A", "B", "C", "D", "source"?: {...}, "controller"?: {...}},
      "proof":  {"method", "eps", "rounding": {"bits"}, "stability": {"P"},
                 "pieces": [{"interval": "all"|[lo, hi|null], "D": [..], "G": [..|null], "P", "Q"|null,
                             "arc": {"c_re", "c_im", "r"}|null, "slack",
@@ -17,8 +17,11 @@ dynamic.py: D[i] / G[i] are X_i / Y_i ((r + 1) times the block size) and P is th
 the augmented system (n + r (p + q) square).
 
 Scalings are complex Hermitian {"re", "im"} matrices whose entries are short dyadic rationals, so
-the JSON numbers are their exact values. ``names``/``ranges``/``source`` are descriptive: the
-checker prints them but proves nothing about them.
+the JSON numbers are their exact values. ``names``/``ranges``/``source``/``controller`` are
+descriptive (subject.py): the checker prints them but proves nothing about them. ``goal``
+(optional, a margin) is what the claim was meant to reach: ``robust-pi check`` exits 0 only when
+the proof is valid and margin >= goal at every frequency. Both keys were added within @1: a file
+without them means what it always meant (no goal stated, no controller named).
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ from robust_pi.certificate.model import (ALL, ALL_FREQUENCIES, Certificate, Clai
 from robust_pi.certificate.check.structure import matrix_shape, parse_blk
 from robust_pi.errors import BadInputError
 from robust_pi.certificate.check.schema_fields import enum_value, integer, intervals, names, number, obj, positive, ranges, square
+from robust_pi.certificate.check.subject import controller_from_json, controller_to_json, source_from_json
 from robust_pi.io.jsonio import check_keys, check_schema, complex_matrix, complex_to_json, real_matrix
 
 SCHEMA = "robust-pi/certificate@1"
@@ -44,10 +48,14 @@ def certificate_to_json(cert: Certificate) -> dict:
                              "names": None if c.names is None else list(c.names),
                              "ranges": None if c.ranges is None else [None if r is None else list(r) for r in c.ranges]},
              "time": {"domain": c.domain.value, "dt": c.dt}}
+    if c.goal is not None:
+        claim["goal"] = c.goal
     s = cert.system
     system = {k: np.asarray(getattr(s, k), dtype=float).tolist() for k in "ABCD"}
     if s.source is not None:
         system["source"] = s.source
+    if s.controller is not None:
+        system["controller"] = controller_to_json(s.controller)
     p = cert.proof
     proof = {"method": p.method, "eps": p.eps, "rounding": {"bits": p.rounding_bits},
              "stability": {"P": np.asarray(p.lyapunov, dtype=float).tolist()},
@@ -77,7 +85,7 @@ def certificate_from_json(doc: dict, source: str = "<certificate>") -> Certifica
 
 
 def _claim(c: dict, src: str) -> Claim:
-    check_keys(c, ("kind", "beta", "margin", "covers", "uncertainty", "time"),
+    check_keys(c, ("kind", "beta", "margin", "covers", "uncertainty", "time", "goal"),
                ("kind", "beta", "margin", "covers", "uncertainty", "time"), src, "claim")
     kind = enum_value(ClaimKind, c["kind"], src, "claim.kind")
     u = obj(c["uncertainty"], src, "claim.uncertainty")
@@ -94,21 +102,20 @@ def _claim(c: dict, src: str) -> Claim:
                  margin=positive(c["margin"], src, "claim.margin"), covers=covers,
                  blocks=tuple(tuple(row) for row in u["blocks"]),
                  names=names(u.get("names"), len(blocks), src), ranges=ranges(u.get("ranges"), len(blocks), src),
-                 domain=domain, dt=dt)
+                 domain=domain, dt=dt, goal=None if c.get("goal") is None else positive(c["goal"], src, "claim.goal"))
 
 
 def _system(s: dict, src: str, p: int, q: int) -> System:
-    check_keys(s, ("A", "B", "C", "D", "source"), ("A", "B", "C", "D"), src, "system")
+    check_keys(s, ("A", "B", "C", "D", "source", "controller"), ("A", "B", "C", "D"), src, "system")
     A, B, C, D = (real_matrix(s[k], src, f"system.{k}", allow_empty=(k != "A")) for k in "ABCD")
     n = A.shape[0]
     for key, mat, shape in (("A", A, (n, n)), ("B", B, (n, q)), ("C", C, (p, n)), ("D", D, (p, q))):
         if mat.shape != shape:
             raise BadInputError(f"expected shape {shape} (from A and the blocks), got {mat.shape}",
                                 source=src, key=f"system.{key}")
-    source = s.get("source")
-    if source is not None and not isinstance(source, dict):
-        raise BadInputError("expected an object", source=src, key="system.source")
-    return System(A=A, B=B, C=C, D=D, source=source)
+    source = None if s.get("source") is None else source_from_json(s["source"], src)
+    controller = None if s.get("controller") is None else controller_from_json(s["controller"], src)
+    return System(A=A, B=B, C=C, D=D, source=source, controller=controller)
 
 
 def _proof(pr: dict, src: str, claim: Claim, n: int) -> Proof:

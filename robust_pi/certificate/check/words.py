@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from robust_pi.certificate.check.subject import subject_in_words
 from robust_pi.certificate.model import ALL_FREQUENCIES, Certificate, ClaimKind, TimeDomain
 
 
@@ -22,6 +23,11 @@ def claim_in_words(cert: Certificate) -> tuple[str, ...]:
         f"i.e. det(I - M Delta) != 0 there for every structured Delta with sigma_max(Delta) <= 1/beta = {1 / c.beta:.6g}.",
     ]
     lines.append(_consequence(cert))
+    if c.goal is not None:
+        lines.append(f"Goal of the claim: margin >= {c.goal:g} at every frequency (claim.goal); "
+                     + ("reached." if c.covers == ALL_FREQUENCIES and c.margin >= c.goal else
+                        "NOT reached: the proof, if valid, establishes a weaker claim than its goal."))
+    lines += subject_in_words(s.controller, s.source)
     pr = cert.proof
     lines.append(f"Proof: {pr.method}, {len(pr.pieces)} piece(s); multipliers stored as exact dyadic rationals "
                  f"(rounded to {pr.rounding_bits} significant bits after a solve with margin eps = {pr.eps:g}); "

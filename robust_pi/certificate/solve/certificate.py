@@ -11,6 +11,7 @@ NumericalFailure.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Sequence
 
 import numpy as np
@@ -20,8 +21,8 @@ from robust_pi.certificate.check.certificate import check_certificate
 from robust_pi.certificate.check.cover import covered, piece_range
 from robust_pi.certificate.check.exact import round_significant, to_fmpq
 from robust_pi.certificate.solve.kyp import KypOptions
-from robust_pi.certificate.model import (ALL, ALL_FREQUENCIES, Certificate, Claim, ClaimKind, Interval, Piece,
-                                         Proof, System, TimeDomain)
+from robust_pi.certificate.model import (ALL, ALL_FREQUENCIES, Certificate, Claim, ClaimKind, FixedGains, Interval,
+                                         Piece, Proof, System, TimeDomain)
 from robust_pi.certificate.solve.piece import PieceSolver
 from robust_pi.certificate.check.schema import certificate_to_json
 from robust_pi.errors import BadInputError, NegativeVerdict, NumericalFailure
@@ -105,6 +106,22 @@ def _lyapunov(A: np.ndarray, discrete: bool, bits: int) -> np.ndarray:
     eye = np.eye(A.shape[0])
     P0 = scipy.linalg.solve_discrete_lyapunov(A.T, eye) if discrete else scipy.linalg.solve_continuous_lyapunov(A.T, -eye)
     return round_significant(0.5 * (P0 + P0.T), bits)
+
+
+def describe(cert: Certificate, *, goal_beta: float | None = None, controller: FixedGains | None = None,
+             source: dict | None = None) -> Certificate:
+    """The same proof, with what it is about stated: the goal (as the margin 1/goal_beta that
+    mu < goal_beta means), the controller the loop is closed with, the provenance (replaces
+    system.source when given). These fields are descriptive and enter no inequality, so the proof
+    stays valid; the result is re-checked exactly all the same (NumericalFailure if it were not)."""
+    claim = cert.claim if goal_beta is None else replace(cert.claim, goal=_margin(goal_beta))
+    system = replace(cert.system, controller=cert.system.controller if controller is None else controller,
+                     source=cert.system.source if source is None else source)
+    out = Certificate(claim=claim, system=system, proof=cert.proof)
+    report = check_certificate(certificate_to_json(out))
+    if not report.valid:
+        raise NumericalFailure("exact re-check of the described certificate", report.failures[0], "report this")
+    return out
 
 
 def _margin(beta: float) -> float:
