@@ -2,10 +2,17 @@
 
 Builds the same uncertain discrete loop as ``tune`` (identified plant, formulation weights) for
 the fixed Kp, Ki of a robust-pi/gains@1 file (e.g. hand-tuned ones), bounds μ on the design grid
-and certifies the robust-performance level for every frequency. The certificate is written
-whatever the verdict (it states the level β it proves; margin 1/β < 1 is "not robust"); exit 1
-when the formulation's goal is not proven. If no level at all can be certified, nothing is
-written and the exit code is 1 with the reason.
+and certifies the robust-performance level for every frequency. The performance level α (the loop's
+weight is α·W_p) is the one recorded with the gains: ``tune`` writes it into the certificate that
+gains.json names (system.source.performance_level); it is used when that certificate is about the
+same gains, scenario and formulation, so that tune and certify judge the same loop. Otherwise the
+formulation's own weight (α = 1) is used, and the output says which.
+
+The certificate names what it proves (the gains, scenario, formulation, α, and the goal 1/goal as
+claim.goal) and is written whatever the verdict (it states the level β it proves; margin 1/β < 1
+is "not robust"); exit 1 when the formulation's goal is not proven. If no level at all can be
+certified, or the gains do not stabilise the nominal loop (reported as "nominally unstable" with
+the closed-loop poles), nothing is written and the exit code is 1 with the reason.
 """
 
 from __future__ import annotations
@@ -33,42 +40,101 @@ def certify(
     quiet: QuietProgress = False,
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
 ) -> None:
-    """Certify robust performance of given heading-PI gains on the scenario."""
+    """Certify robust performance of given heading-PI gains on the scenario.
+
+    Writes CERT (robust-pi/certificate@1). Exit codes: 0 the formulation's goal is certified;
+    1 not certified (the certificate of the weaker level is still written), or nominally unstable
+    gains; 2 bad input; 3 numerical failure."""
     single_threaded_blas()
     from robust_pi.certificate import certificate_to_json
+    from robust_pi.certificate.model import FixedGains
+    from robust_pi.certificate.solve.certificate import describe
+    from robust_pi.cli.certify_level import recorded_level
     from robust_pi.export.gains import sha256_file
     from robust_pi.scenario import load_scenario
     from robust_pi.tuning.certify_gains import certify_gains
     from robust_pi.tuning.formulation import default_formulation_path, load_formulation
-    from robust_pi.tuning.pipeline import build_problem, grid_mu
+    from robust_pi.tuning.pipeline import build_problem, grid_mu, with_performance_level
     from robust_pi.tuning.run import CACHE_WORDS
     from robust_pi.validation.gains_reader import read_gains
 
     sc = load_scenario(scenario)
     formulation_path = formulation or default_formulation_path()
     form = load_formulation(formulation_path)
-    fixed = read_gains(gains, control_period=float(sc.firmware.control_period.value))
+    period = float(sc.firmware.control_period.value)
+    fixed = read_gains(gains, control_period=period)
     say = (lambda text: None) if quiet else (lambda text: typer.echo(text, err=True))
+    tell = lambda text: typer.echo(text, err=True)    # the verdict: printed even with --quiet
+    hashes = {"scenario_sha256": sha256_file(scenario), "formulation_sha256": sha256_file(formulation_path)}
+    level = recorded_level(gains, fixed.kp, fixed.ki, **hashes)
+    say(level.words)
     say("identifying the uncertain heading plant on the slip plant ...")
     problem = build_problem(sc, form, seed=form.solver.seed if seed is None else seed,
-                            scenario_sha256=sha256_file(scenario))   # validated disk cache, as in tune
+                            scenario_sha256=hashes["scenario_sha256"])   # validated disk cache, as in tune
     say(f"identified plant: {CACHE_WORDS[problem.plant_cache]}")
+    if level.value is not None and level.value != problem.level:
+        problem = with_performance_level(problem, level.value)
+    goal = form.objective.goal
+    summary = {"kp": fixed.kp, "ki": fixed.ki, "performance_level": problem.level, "goal": goal}
+    poles = _nominal_poles(problem, fixed.kp, fixed.ki)
+    if max(abs(poles)) >= 1.0:
+        _unstable(summary, poles, period, json_out, tell)
     mu = float(grid_mu(problem, fixed.kp, fixed.ki).max()) if problem.stable(fixed.kp, fixed.ki) else float("inf")
-    source = {"scenario": sc.name, "scenario_sha256": sha256_file(scenario), "gains": str(gains.name),
+    source = {"scenario": sc.name, "scenario_sha256": hashes["scenario_sha256"], "gains": str(gains.name),
               "gains_sha256": sha256_file(gains), "formulation": form.name,
-              "formulation_sha256": sha256_file(formulation_path)}
+              "formulation_sha256": hashes["formulation_sha256"], "performance_level": problem.level}
     outcome = certify_gains(problem, fixed.kp, fixed.ki, mu_grid=mu, source=source) if mu < float("inf") else None
     beta = None if outcome is None else outcome.beta
-    summary = {"kp": fixed.kp, "ki": fixed.ki, "mu_grid": mu if mu < float("inf") else None, "mu_certified": beta,
-               "goal": form.objective.goal, "goal_met": beta is not None and beta <= form.objective.goal,
-               "nominally_stable": mu < float("inf")}
+    summary |= {"mu_grid": mu if mu < float("inf") else None, "mu_certified": beta,
+                "goal_met": beta is not None and beta <= goal, "nominally_stable": True}
     if outcome is not None and outcome.certificate is not None:
+        cert = describe(outcome.certificate, goal_beta=goal,
+                        controller=FixedGains(kp=fixed.kp, ki=fixed.ki, control_period=period))
         files = OutputSet(out.parent)
-        files.add_json(out.name, certificate_to_json(outcome.certificate))
+        files.add_json(out.name, certificate_to_json(cert))
         files.commit()
     if json_out:
         typer.echo(dumps_json(summary), nl=False)
-    say(f"grid mu upper bound {summary['mu_grid']}; certified level {beta}; goal {form.objective.goal}: "
-        f"{'met' if summary['goal_met'] else 'NOT met'}")
+    if mu == float("inf"):
+        tell(f"the gains are nominally stable but destabilise a corner of the identified uncertainty box "
+            f"(largest closed-loop spectral radius {problem.stable.spectral_radius(fixed.kp, fixed.ki):.6g} >= 1): "
+            f"not robustly stable, nothing certified; goal {goal}: NOT met")
+    else:
+        tell(f"grid mu upper bound {mu:.6g}; certified level {'none' if beta is None else f'{beta:.6g}'} "
+            f"(performance level α = {problem.level:g}); goal {goal}: {'met' if summary['goal_met'] else 'NOT met'}")
     if not summary["goal_met"]:
         raise typer.Exit(1)
+
+
+def _nominal_poles(problem, kp: float, ki: float):
+    """Poles (z-plane) of the nominal discrete feedback loop: the identified plant at delta = 0
+    (with its delay states) closed by the incremental PI, u = -(Kp + Ki T/(1 - z^-1)) e."""
+    import control
+    import numpy as np
+
+    from robust_pi.tuning.genplant import pi_controller
+
+    loop = control.feedback(problem.loop.nominal, pi_controller(kp, ki, problem.loop.period), sign=+1)
+    return np.linalg.eigvals(np.asarray(loop.A, dtype=float))
+
+
+def _unstable(summary: dict, poles, period: float, json_out: bool, say) -> None:
+    """Report nominally unstable gains (closed-loop poles outside the unit circle) and exit 1."""
+    import numpy as np
+
+    order = np.argsort(-np.abs(poles))
+    listed = ", ".join(_pole(p) for p in poles[order])
+    unstable = [p for p in poles[order] if abs(p) >= 1.0]
+    summary |= {"nominally_stable": False, "mu_grid": None, "mu_certified": None, "goal_met": False,
+                "closed_loop_poles": {"re": [float(p.real) for p in poles[order]],
+                                      "im": [float(p.imag) for p in poles[order]]}}
+    if json_out:
+        typer.echo(dumps_json(summary), nl=False)
+    say(f"nominally unstable: {len(unstable)} closed-loop pole(s) of the nominal loop outside the unit circle "
+        f"(z-plane, T = {period:g} s; largest |z| = {abs(unstable[0]):.6g}); nothing certified. "
+        f"Closed-loop poles: {listed}")
+    raise typer.Exit(1)
+
+
+def _pole(p: complex) -> str:
+    return f"{p.real:.6g}" if p.imag == 0 else f"{p.real:.6g}{p.imag:+.6g}j"

@@ -72,3 +72,30 @@ def test_stored_certificates_without_a_subject_still_read(siso_cert):
     """Keys added within certificate@1: an older file (no controller, no goal) reads as before."""
     cert = certificate_from_json(siso_cert)
     assert cert.system.controller is None and cert.claim.goal is None
+
+
+def test_recorded_level_applies_only_to_the_same_loop(siso_cert, tmp_path):
+    """The level comes from the certificate the gains file names, if it is about the same scenario,
+    formulation and gains; otherwise the formulation's weight is used and the words say why."""
+    import hashlib
+
+    from robust_pi.certificate.check.schema import certificate_from_json, certificate_to_json
+    from robust_pi.certificate.model import FixedGains
+    from robust_pi.certificate.solve.certificate import describe
+    from robust_pi.cli.certify_level import recorded_level
+
+    sha = {"scenario_sha256": hashlib.sha256(b"s").hexdigest(), "formulation_sha256": hashlib.sha256(b"f").hexdigest()}
+    source = {"scenario": "s", "formulation": "f", "performance_level": 0.33, **sha}
+    cert = describe(certificate_from_json(siso_cert), source=source,
+                    controller=FixedGains(kp=2.0, ki=3.0, control_period=0.005))
+    (tmp_path / "certificate.json").write_text(json.dumps(certificate_to_json(cert)))
+    gains = tmp_path / "gains.json"
+    gains.write_text(json.dumps({"schema": "robust-pi/gains@1", "kind": "fixed", "kp": 2.0, "ki": 3.0,
+                                 "certificate": "certificate.json"}))
+    assert recorded_level(gains, 2.0, 3.0, **sha).value == 0.33
+    other = recorded_level(gains, 2.0, 3.5, **sha)
+    assert other.value is None and "another gains" in other.words
+    moved = recorded_level(gains, 2.0, 3.0, **(sha | {"scenario_sha256": hashlib.sha256(b"t").hexdigest()}))
+    assert moved.value is None and "another scenario" in moved.words
+    (tmp_path / "certificate.json").unlink()
+    assert recorded_level(gains, 2.0, 3.0, **sha).value is None
