@@ -1,7 +1,9 @@
 """Atomic output: no verb leaves a half-written file (CONTRACT.md).
 
 Files are written to a temporary name in the destination directory and renamed into place
-(``os.replace`` is atomic on POSIX). ``OutputSet`` stages several files and commits them only
+(``os.replace`` is atomic on POSIX). The temporary file is created with mode 0666 filtered by the
+user's umask, as ``open()`` would create the file itself (``tempfile.mkstemp`` would make it 0600,
+unreadable to the user's group whatever the umask says). ``OutputSet`` stages several files and commits them only
 when the whole computation succeeded, so a failure leaves no output at all.
 """
 
@@ -9,7 +11,7 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
+import secrets
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +20,7 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     """Write ``data`` to ``path`` through a temporary file and an atomic rename."""
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    fd, tmp = _create_temporary(target)
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
@@ -27,6 +29,19 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return target
+
+
+def _create_temporary(target: Path, attempts: int = 100) -> tuple[int, Path]:
+    """A new file ``.NAME.<random>.tmp`` beside ``target``, opened exclusively (O_EXCL: never an
+    existing file) with mode 0666 & ~umask."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
+    for _ in range(attempts):
+        tmp = target.parent / f".{target.name}.{secrets.token_hex(6)}.tmp"
+        try:
+            return os.open(tmp, flags, 0o666), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"no free temporary name beside {target} after {attempts} attempts")
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
