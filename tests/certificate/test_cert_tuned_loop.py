@@ -77,16 +77,22 @@ def test_block_scaling_is_the_stated_congruence(loop):
 
 def test_scaled_pointwise_lmi_matches_mu_at_nyquist(loop):
     """At z = -1 the frequency-wise LMI on the scaled M is feasible just above the mu upper bound
-    (mu_bounds, robust_pi.mu) and infeasible below its lower bound (checked 1 % below: at 0.1 % Clarabel
-    stopped short of "optimal" on this badly scaled M, and a non-optimal solve proves nothing)."""
+    (mu_bounds, robust_pi.mu) and never certifies below the lower bound: there no D, G exist (the
+    D-G bound is >= mu >= lower bound), so a solve may end with a positive slack or without status
+    optimal (on this badly scaled M Clarabel can stop short of "optimal" just below the bound, and a
+    non-optimal solve proves nothing either way), but never with an optimal negative slack. Well
+    below the bound (half of it) the infeasibility is clear-cut and the solve must report it."""
     A, B, C, D = loop["abcd"]
     structure = loop["structure"]
     M = frequency_response(A, B, C, D, np.pi / loop["dt"], loop["dt"])
     bounds = mu_bounds(M, structure)
     scaled = osborne_scaling([M], structure).matrix(M, structure)
     assert pointwise_slack(scaled, structure, 1.001 * bounds.upper) < 0
-    below = pointwise_slack(scaled, structure, 0.99 * bounds.lower)
-    assert below is not None and below > 0
+    for factor in (0.99, 0.9):
+        below = pointwise_slack(scaled, structure, factor * bounds.lower)
+        assert below is None or below > 0, (factor, below)
+    far = pointwise_slack(scaled, structure, 0.5 * bounds.lower)
+    assert far is not None and far > 0
 
 
 def test_narrow_arcs_near_nyquist_certify(loop):

@@ -24,7 +24,7 @@ def _mode(path) -> int:
     return stat.S_IMODE(path.stat().st_mode)
 
 
-@pytest.mark.parametrize("mask", [0o022, 0o002, 0o077, 0o027])
+@pytest.mark.parametrize("mask", [0o022, 0o002, 0o077, 0o027], ids=oct)
 def test_files_follow_the_umask(tmp_path, umask, mask):
     umask(mask)
     single = atomic_write_json(tmp_path / "a.json", {"a": 1})

@@ -1,9 +1,9 @@
 """Tie a certificate to the scenario it names: sha256 of the scenario file vs system.source.
 
-``system.source`` (written by the tuner) may hold ``scenario`` (a name), ``scenario_sha256``,
-``gains`` and ``gains_sha256`` (hex digests of the files' bytes). Rebuilding the closed loop from
-the scenario and gains is not done here: the proof is about system.A..D as written, and this only
-checks that the named scenario file is the one given.
+``system.source`` (written by tune and certify; its keys are read in subject.py) may hold
+``scenario`` (a name) and ``scenario_sha256`` (hex digest of the file's bytes). Rebuilding the
+closed loop from the scenario and gains is not done here: the proof is about system.A..D as
+written, and this only checks that the named scenario file is the one given.
 """
 
 from __future__ import annotations
@@ -12,8 +12,6 @@ import hashlib
 from pathlib import Path
 
 from robust_pi.errors import BadInputError
-
-SOURCE_KEYS = ("scenario", "scenario_sha256", "gains", "gains_sha256", "formulation", "formulation_sha256", "note")
 
 
 def file_sha256(path: str | Path) -> str:
