@@ -64,7 +64,10 @@ def certify(
     period = float(sc.firmware.control_period.value)
     fixed = read_gains(gains, control_period=period)
     say = (lambda text: None) if quiet else (lambda text: typer.echo(text, err=True))
-    tell = lambda text: typer.echo(text, err=True)    # the verdict: printed even with --quiet
+
+    def tell(text: str) -> None:     # the verdict: printed even with --quiet
+        typer.echo(text, err=True)
+
     hashes = {"scenario_sha256": sha256_file(scenario), "formulation_sha256": sha256_file(formulation_path)}
     level = recorded_level(gains, fixed.kp, fixed.ki, **hashes)
     say(level.words)
@@ -97,11 +100,11 @@ def certify(
         typer.echo(dumps_json(summary), nl=False)
     if mu == float("inf"):
         tell(f"the gains are nominally stable but destabilise a corner of the identified uncertainty box "
-            f"(largest closed-loop spectral radius {problem.stable.spectral_radius(fixed.kp, fixed.ki):.6g} >= 1): "
-            f"not robustly stable, nothing certified; goal {goal}: NOT met")
+             f"(largest closed-loop spectral radius {problem.stable.spectral_radius(fixed.kp, fixed.ki):.6g} >= 1): "
+             f"not robustly stable, nothing certified; goal {goal}: NOT met")
     else:
         tell(f"grid mu upper bound {mu:.6g}; certified level {'none' if beta is None else f'{beta:.6g}'} "
-            f"(performance level α = {problem.level:g}); goal {goal}: {'met' if summary['goal_met'] else 'NOT met'}")
+             f"(performance level α = {problem.level:g}); goal {goal}: {'met' if summary['goal_met'] else 'NOT met'}")
     if not summary["goal_met"]:
         raise typer.Exit(1)
 
