@@ -79,7 +79,7 @@ def tuned_gains(path: Path | None, scenario_path: Path, period: float) -> tuple[
         return (g.kp, g.ki), str(path)
     from robust_pi.export.gains import sha256_file
     from robust_pi.scenario import load_scenario
-    from robust_pi.tuning.formulation import default_formulation_path, load_formulation
+    from robust_pi.formulation import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import build_problem, design_problem
 
     problem = build_problem(load_scenario(scenario_path), load_formulation(default_formulation_path()), seed=0,

@@ -75,7 +75,7 @@ def compare(
 def _refuse_bad_files(loaded, gains, controller) -> None:
     """Read the --gains and --controller files first: a bad file exits 2 before any plant is identified."""
     from robust_pi.export.controller import read_controller
-    from robust_pi.validation.gains_reader import read_gains
+    from robust_pi.export.gains_reader import read_gains
 
     if controller is not None:
         read_controller(controller)

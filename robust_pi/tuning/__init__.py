@@ -1,10 +1,2 @@
-"""Structured μ-synthesis of the heading PI: generalised plant, D-K iteration, certification of the gains.
-
-``robust_pi.tuning.formulation`` is the former import path of ``robust_pi.formulation.loader`` and
-stays importable as an alias of it."""
-
-import sys
-
-from robust_pi.formulation import loader as _formulation_loader
-
-sys.modules.setdefault("robust_pi.tuning.formulation", _formulation_loader)
+"""Structured μ-synthesis of the heading PI: the uncertain loop's grid data, D-K iteration, the
+performance-level search, certification of the gains and the tune run's outcome and report."""

@@ -37,6 +37,8 @@ class TuneRun:
 
 def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Path, seed: int, log=None) -> TuneRun:
     from robust_pi.certificate import certificate_to_json
+    from robust_pi.certificate.model import FixedGains
+    from robust_pi.certificate.solve.certificate import describe
 
     say = log or (lambda text: None)
     say("identifying the uncertain heading plant on the slip plant ...")
@@ -72,6 +74,8 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
              "report.md": report_markdown(result).encode()}
     if outcome.certificate is not None:
-        files[CERTIFICATE_NAME] = dumps_json(certificate_to_json(outcome.certificate)).encode()
+        named = describe(outcome.certificate, goal_beta=formulation.objective.goal,
+                         controller=FixedGains(kp=d.kp, ki=d.ki, control_period=problem.loop.period))
+        files[CERTIFICATE_NAME] = dumps_json(certificate_to_json(named)).encode()
     files.update(plots(problem, d.kp, d.ki, problem.omega, mu_tuned, mu_base))
     return TuneRun(files=files, outcome=result)

@@ -216,7 +216,7 @@ def formulation_cases() -> list[Case]:
         Case("formulation", "scenario-as-formulation.toml", SCENARIO.encode(), "schema",
              r"this is a scenario file", "the shipped scenario given where a formulation is expected",
              known_failure="the formulation reader reports the scenario's first unknown key instead of naming "
-                           "the kind of file (robust_pi/tuning/formulation.py)"),
+                           "the kind of file (robust_pi/formulation/loader.py)"),
         Case("formulation", "duplicate-table.toml", f"{f}\n[solver]\nseed = 1\n".encode(), None,
              r"TOML syntax error", "[solver] twice (TOML forbids it)"),
         Case("formulation", "points-string.toml", once(f, "points = 30", 'points = "30"'), "frequency.points",

@@ -27,7 +27,7 @@ from robust_pi.io.jsonio import load_json
 from robust_pi.mu.problem import parse_mu_problem
 from robust_pi.scenario.loader import parse_scenario
 from robust_pi.synthesis.plant_io import plant_from_json
-from robust_pi.tuning.formulation import parse_formulation
+from robust_pi.formulation import parse_formulation
 from robust_pi.validation.gains_reader import read_gains
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))

@@ -3,7 +3,7 @@
 Pipeline (reference/reliability.md B2): (1) prove nominal stability with a Lyapunov matrix from
 scipy (A^T P0 + P0 A = -I, or A^T P0 A - P0 = -I), rounded; (2) per piece, solve the slack form of
 the KYP (every frequency) or GKYP (interval) LMI with Clarabel, accepting only status optimal and
-slack t <= -eps (pieces.py); (3) round every multiplier entry to a dyadic rational;
+slack t <= -eps (piece.py); (3) round every multiplier entry to a dyadic rational;
 (4) re-prove the rounded certificate with the exact checker. A certificate is returned only if
 step (4) passes; a level that cannot be certified raises NegativeVerdict, a solver failure
 NumericalFailure.
@@ -11,19 +11,20 @@ NumericalFailure.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Sequence
 
 import numpy as np
 import scipy.linalg
 
-from robust_pi.certificate.check import check_certificate
-from robust_pi.certificate.coverage import covered, piece_range
-from robust_pi.certificate.exact import round_significant, to_fmpq
-from robust_pi.certificate.kyp import KypOptions
-from robust_pi.certificate.model import (ALL, ALL_FREQUENCIES, Certificate, Claim, ClaimKind, Interval, Piece,
-                                         Proof, System, TimeDomain)
-from robust_pi.certificate.pieces import PieceSolver
-from robust_pi.certificate.schema import certificate_to_json
+from robust_pi.certificate.check.certificate import check_certificate
+from robust_pi.certificate.check.cover import covered, piece_range
+from robust_pi.certificate.check.exact import round_significant, to_fmpq
+from robust_pi.certificate.solve.kyp import KypOptions
+from robust_pi.certificate.model import (ALL, ALL_FREQUENCIES, Certificate, Claim, ClaimKind, FixedGains, Interval,
+                                         Piece, Proof, System, TimeDomain)
+from robust_pi.certificate.solve.piece import PieceSolver
+from robust_pi.certificate.check.schema import certificate_to_json
 from robust_pi.errors import BadInputError, NegativeVerdict, NumericalFailure
 from robust_pi.mu.blocks import BlockStructure
 
@@ -48,7 +49,7 @@ def certify_all_frequencies(A, B, C, D, blocks, beta: float, *, dt: float | None
 
 def piece_solver(system: System, structure: BlockStructure, *, dt: float | None, eps: float, bits: int,
                  options: KypOptions = KypOptions()) -> PieceSolver:
-    """A solver that builds the problem per block scaling (pieces.py) and re-solves it over pieces
+    """A solver that builds the problem per block scaling (piece.py) and re-solves it over pieces
     and levels. NegativeVerdict if A is not stable (no certificate exists, and the Gramians would not)."""
     _lyapunov(system.A, dt is not None, bits)
     return PieceSolver(system=system, structure=structure, dt=dt, eps=eps, bits=bits, options=options)
@@ -105,6 +106,22 @@ def _lyapunov(A: np.ndarray, discrete: bool, bits: int) -> np.ndarray:
     eye = np.eye(A.shape[0])
     P0 = scipy.linalg.solve_discrete_lyapunov(A.T, eye) if discrete else scipy.linalg.solve_continuous_lyapunov(A.T, -eye)
     return round_significant(0.5 * (P0 + P0.T), bits)
+
+
+def describe(cert: Certificate, *, goal_beta: float | None = None, controller: FixedGains | None = None,
+             source: dict | None = None) -> Certificate:
+    """The same proof, with what it is about stated: the goal (as the margin 1/goal_beta that
+    mu < goal_beta means), the controller the loop is closed with, the provenance (replaces
+    system.source when given). These fields are descriptive and enter no inequality, so the proof
+    stays valid; the result is re-checked exactly all the same (NumericalFailure if it were not)."""
+    claim = cert.claim if goal_beta is None else replace(cert.claim, goal=_margin(goal_beta))
+    system = replace(cert.system, controller=cert.system.controller if controller is None else controller,
+                     source=cert.system.source if source is None else source)
+    out = Certificate(claim=claim, system=system, proof=cert.proof)
+    report = check_certificate(certificate_to_json(out))
+    if not report.valid:
+        raise NumericalFailure("exact re-check of the described certificate", report.failures[0], "report this")
+    return out
 
 
 def _margin(beta: float) -> float:
