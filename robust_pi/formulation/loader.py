@@ -136,6 +136,9 @@ def load_formulation(path: str | Path) -> Formulation:
 
 def parse_formulation(doc: dict, *, source: str) -> Formulation:
     """Validate a parsed TOML document (see the module docstring)."""
+    if str(doc.get("schema", "")).startswith("robust-pi/scenario@"):
+        raise BadInputError("this is a scenario file (robust-pi/scenario@…), not a formulation: pass it as the "
+                            "SCENARIO argument", source=source, key="schema")
     T.keys(doc, ("schema", "name", "kind", "description", "controller", "weights", "objective",
                  "frequency", "solver", "schedule", "identification"), ("schema", "name", "kind", "controller", "weights",
                  "objective", "frequency", "solver"), T.at(source, ""))

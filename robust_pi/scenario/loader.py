@@ -35,6 +35,9 @@ def load_scenario(path: str | Path) -> Scenario:
 def parse_scenario(document: dict, source: str, *, sha256: str = "") -> Scenario:
     """Validate an already-parsed TOML document; ``source`` names it in error messages."""
     top = Where(source=source)
+    if str(document.get("schema", "")).startswith("robust-pi/formulation@"):
+        raise top.at("schema").error("this is a formulation file (robust-pi/formulation@…), not a scenario: "
+                                     "pass it with --formulation")
     keys(document, _TOP, _TOP, top)
     schema = document["schema"]
     if schema != SCHEMA:

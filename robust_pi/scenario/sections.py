@@ -18,6 +18,14 @@ from robust_pi.scenario.fields import Limits, Quantity, Setting, quantity, setti
 POS = math.inf
 
 
+#: The model's class: Mecanum platforms from kit robots to carts (the slip plant's rigid-body and
+#: roller-friction model makes no claim beyond); a mass or inertia past these is a typing error.
+MAX_MASS, MAX_INERTIA = 1000.0, 1000.0
+#: Heading-loop periods an MCU interrupt can run (10 kHz down to 1 Hz): beyond them the simulation's
+#: step count (duration / period) is unbounded or the loop is not a feedback loop at all.
+MIN_PERIOD, MAX_PERIOD = 1e-4, 1.0
+
+
 def _pos(unit: str, hi: float = POS) -> Limits:
     return Limits(unit=unit, lo=0.0, lo_open=True, hi=hi)
 
@@ -98,7 +106,7 @@ class Firmware:
 #: per section: key -> Limits for quantities; settings marked (Limits, whole-number?)
 QUANTITIES: dict[type, dict[str, Limits]] = {
     Robot: {
-        "mass": _pos("kg"), "inertia": _pos("kg*m^2"), "wheel_radius": _pos("m", 1.0),
+        "mass": _pos("kg", MAX_MASS), "inertia": _pos("kg*m^2", MAX_INERTIA), "wheel_radius": _pos("m", 1.0),
         "half_track": _pos("m", 5.0), "half_wheelbase": _pos("m", 5.0), "com_height": _nonneg("m", 5.0),
         "com_offset_x": _free("m"), "com_offset_y": _free("m"),
         "warp": Limits(unit="mg/4", lo=-4.0, hi=4.0), "wheel_inertia": _pos("kg*m^2"),
@@ -123,7 +131,7 @@ SETTINGS: dict[type, dict[str, tuple[Limits, bool]]] = {
     Sensors: {"encoder_cpr": (_pos("counts/rev"), True), "yaw_latency": (_nonneg("samples"), True)},
     Firmware: {
         "pwm_levels": (_pos("counts"), True), "pwm_frequency": (_pos("Hz"), False),
-        "pwm_limit": (_pos("counts"), True), "control_period": (_pos("s"), False),
+        "pwm_limit": (_pos("counts"), True), "control_period": (Limits(unit="s", lo=MIN_PERIOD, hi=MAX_PERIOD), False),
         "speed_kp": (_nonneg("counts/(rad/s)"), False), "speed_ki": (_nonneg("counts/rad"), False),
         "heading_limit": (_pos("rad/s"), False),
     },
