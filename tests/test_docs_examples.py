@@ -73,7 +73,7 @@ def _hinfstruct_result(doc, tmp_path):
 
 
 def _gains(doc, tmp_path):
-    from robust_pi.validation.gains_reader import read_gains
+    from robust_pi.export.gains_reader import read_gains
     path = tmp_path / "gains.json"
     path.write_text(json.dumps(doc), encoding="utf-8")
     gains = read_gains(path, control_period=doc.get("control_period", 0.005))
@@ -142,7 +142,7 @@ def test_example_is_accepted(index, tmp_path):
 
 
 def test_minimal_gains_file_of_the_text_is_accepted(tmp_path):
-    from robust_pi.validation.gains_reader import read_gains
+    from robust_pi.export.gains_reader import read_gains
     text = FORMATS.read_text(encoding="utf-8")
     minimal = re.search(r"`(\{\"schema\": \"robust-pi/gains@1\", \"kind\": \"fixed\", \"kp\": 5\.0, \"ki\": 5\.0\})`", text)
     assert minimal, "the minimal gains file is no longer quoted in docs/formats.md"

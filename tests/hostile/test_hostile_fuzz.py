@@ -20,7 +20,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from robust_pi.certificate.schema import certificate_from_json
+from robust_pi.certificate.check.schema import certificate_from_json
 from robust_pi.errors import BadInputError
 from robust_pi.export.controller import read_controller
 from robust_pi.io.jsonio import load_json
@@ -28,7 +28,7 @@ from robust_pi.mu.problem import parse_mu_problem
 from robust_pi.scenario.loader import parse_scenario
 from robust_pi.synthesis.plant_io import plant_from_json
 from robust_pi.formulation import parse_formulation
-from robust_pi.validation.gains_reader import read_gains
+from robust_pi.export.gains_reader import read_gains
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import make_corpus as base  # noqa: E402  (the valid documents the corpus is made from)
