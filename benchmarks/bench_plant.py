@@ -1,6 +1,6 @@
 """Benchmark: simulated seconds per wall second of the nonlinear slip plant, vs a scipy baseline.
 
-Manoeuvre: the split-friction launch (reference A5 T1: FL wheel on a mu = 0.05 patch, 0 -> 0.8 m/s
+Manoeuvre: the split-friction launch (docs/scenarios.md §manoeuvres T1: FL wheel on a mu = 0.05 patch, 0 -> 0.8 m/s
 in 0.25 s, then cruise), heading PI on, nominal MPU6050 noise, 10 s. Measured in one process:
 
 * engine, one run: ``simulate`` of 10 s (numba ROS2 kernel, single-run path);

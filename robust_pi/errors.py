@@ -1,4 +1,4 @@
-"""Error types and the exit codes the CLI maps them to (CONTRACT.md).
+"""Error types and the exit codes the CLI maps them to (docs/cli.md §exit-codes).
 
 * ``BadInputError`` (exit 2): the user's file or arguments are wrong. The message names the file
   and the key path, says what was expected and what was found.

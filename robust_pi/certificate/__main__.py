@@ -3,7 +3,7 @@
 The same exact check as ``robust-pi check`` (exit 0 valid and the claim meets its stated goal,
 1 not proven or weaker than its goal, 2 malformed; the first line is the verdict), but without
 building the whole CLI, whose other verbs import solvers: this process imports no solver at all
-(reliability.md B2, "a standalone verifier script").
+(docs/certificates.md §check).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The certificate as frozen values: what is claimed, about which system, and what proves it.
 
-Claim semantics (CONTRACT.md certificate@1): the proof shows mu_Delta(M(j omega)) < beta (strict)
+Claim semantics (docs/formats.md §certificate certificate@1): the proof shows mu_Delta(M(j omega)) < beta (strict)
 on every covered frequency, i.e. det(I - M Delta) != 0 for every structured Delta with
 sigma_max(Delta) <= 1/beta there. ``margin`` is the factor by which the unit uncertainty set is
 scaled and still covered; it is valid when margin * beta <= 1 and the loop is robust when

@@ -1,1 +1,1 @@
-"""The ``robust-pi`` command line: a thin typed adapter over library calls (CONTRACT.md)."""
+"""The ``robust-pi`` command line: a thin typed adapter over library calls (docs/cli.md)."""

@@ -1,4 +1,4 @@
-"""``robust-pi certify SCENARIO --gains G [--out CERT]``: certify given gains (CONTRACT.md).
+"""``robust-pi certify SCENARIO --gains G [--out CERT]``: certify given gains (docs/cli.md §certify).
 
 Builds the same uncertain discrete loop as ``tune`` (identified plant, formulation weights) for
 the fixed Kp, Ki of a robust-pi/gains@1 file (e.g. hand-tuned ones), bounds μ on the design grid

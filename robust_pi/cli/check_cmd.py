@@ -1,4 +1,4 @@
-"""``robust-pi check CERT [--scenario S]``: verify a certificate without any solver (CONTRACT.md).
+"""``robust-pi check CERT [--scenario S]``: verify a certificate without any solver (docs/cli.md §check).
 
 A thin adapter over ``robust_pi.certificate.check.check_certificate``. The first line is the
 verdict: "VALID: ...; claim: robust for 1.03× the set, goal 1 met", "proof valid; claim: robust

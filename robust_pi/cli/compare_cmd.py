@@ -1,4 +1,4 @@
-"""``robust-pi compare``: heading controllers side by side on the nonlinear slip plant (CONTRACT.md).
+"""``robust-pi compare``: heading controllers side by side on the nonlinear slip plant (docs/cli.md §compare).
 
 A thin adapter over robust_pi.validation.compare. Controllers: ``traditional`` = the scenario's
 baseline PI; ``robust`` = the PI of ``--gains`` (robust-pi/gains@1) or, without it, of the D-K

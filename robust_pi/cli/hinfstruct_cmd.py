@@ -2,7 +2,7 @@
 
 A thin adapter over ``robust_pi.synthesis.hinfstruct``: read a ``robust-pi/plant@1`` file
 (strict: bad input exits 2 with no output), tune the block, write a
-``robust-pi/hinfstruct-result@1`` document (CONTRACT.md). Exit 1 (after writing) when no
+``robust-pi/hinfstruct-result@1`` document (docs/formats.md §hinfstruct-result). Exit 1 (after writing) when no
 stabilising controller of that structure was found (the document carries the best spectral
 abscissa); exit 3 on a numerical failure (the message names the step), including an evaluation
 that raised inside CasADi or LAPACK (e.g. on a NaN).

@@ -1,7 +1,7 @@
 """Entry point of the ``robust-pi`` console script.
 
 Each verb lives in its own module ``robust_pi.cli.<verb>_cmd`` exposing ``register(app)``; this
-module only wires them together and maps library errors to the exit codes of CONTRACT.md:
+module only wires them together and maps library errors to the exit codes of docs/cli.md §exit-codes:
 0 done, 1 negative verdict, 2 bad input or usage, 3 numerical failure. Errors are one line on
 standard error, never a traceback.
 """

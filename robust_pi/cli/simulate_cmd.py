@@ -1,4 +1,4 @@
-"""``robust-pi simulate``: nonlinear slip-plant validation of a heading-PI gain set (CONTRACT.md).
+"""``robust-pi simulate``: nonlinear slip-plant validation of a heading-PI gain set (docs/cli.md §simulate).
 
 A thin adapter: load the scenario (default: the packaged one), take the scenario's baseline PI
 or a ``robust-pi/gains@1`` file, run the manoeuvres (``robust_pi.validation.runner``), and write

@@ -1,4 +1,4 @@
-"""``robust-pi tune``: robust tuning of the heading PI, certificate, report (CONTRACT.md).
+"""``robust-pi tune``: robust tuning of the heading PI, certificate, report (docs/cli.md §tune).
 
 A thin adapter over robust_pi.tuning: scenario + formulation → identified uncertain plant →
 structured μ-synthesis (D-K) → every-frequency certificate → gains.json, gains.csv,

@@ -1,1 +1,1 @@
-"""Gain-table writers: robust-pi/gains@1 JSON and its CSV twin (CONTRACT.md)."""
+"""Gain-table writers: robust-pi/gains@1 JSON and its CSV twin (docs/formats.md §gains)."""

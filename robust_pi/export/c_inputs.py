@@ -27,7 +27,7 @@ from robust_pi.export.gains_reader import read_gains
 
 @dataclass(frozen=True, kw_only=True)
 class ExportSpec:
-    """Everything the generated C depends on (COMMON.md units)."""
+    """Everything the generated C depends on (units of docs/firmware.md §conventions)."""
 
     kp: float | None          #: proportional gain, 1/s ((rad/s)/rad); None for a schedule
     ki: float | None          #: integral gain, 1/s^2 (continuous-time units); None for a schedule
@@ -50,7 +50,7 @@ class ExportSpec:
 
     @property
     def ki_t(self) -> float:
-        """The per-sample integral gain Ki T_c (study eq. 8 in COMMON.md units)."""
+        """The per-sample integral gain Ki T_c (study eq. 8 in the units of docs/firmware.md §conventions)."""
         return self.ki * self.control_period
 
 

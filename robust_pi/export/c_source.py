@@ -1,4 +1,4 @@
-"""``robust_pi_heading.h`` / ``robust_pi_heading.c``: the firmware heading PI as C99 (DESIGN "Export").
+"""``robust_pi_heading.h`` / ``robust_pi_heading.c``: the firmware heading PI as C99 (docs/firmware.md §generated-c).
 
 The controller is the study's incremental PI (eq. 8) in the firmware model's order of operations
 (``robust_pi.model.heading_law``): e = wrap(yaw_meas - setpoint) in (-pi, pi]; e_prev = e on the

@@ -3,7 +3,7 @@
 Fields: ``schema``, ``kind`` "state-space", ``dt`` (s, the control period), ``A``, ``B``, ``C``, ``D``
 (lists of rows; x_{k+1} = A x_k + B e_k, value_k = C x_k + D e_k), ``input`` "e" (heading error
 e = measured yaw − set heading, rad), ``output`` "value" (rad/s; yaw-rate correction = −value, the
-sign convention of the firmware PI, COMMON.md), ``order``, ``mu_peak`` (verified grid μ upper
+sign convention of the firmware PI, docs/firmware.md §conventions), ``order``, ``mu_peak`` (verified grid μ upper
 bound, optional), ``provenance`` (free mapping of strings/numbers: method, scenario, formulation,
 seed, tool version, notes). Deterministic: ``dumps_json`` (sorted keys, float reprs), no timestamps.
 ``read_controller`` validates a document and raises ``BadInputError`` naming the file and key.

@@ -1,7 +1,7 @@
 """robust-pi/gains@1 for fixed gains or a schedule table, and gains.csv (one row per cell).
 
 Deterministic: no timestamps; floats as Python reprs (shortest round-trip); keys sorted by
-``dumps_json``. Fields (CONTRACT.md "Gain table"): kind "fixed", kp (1/s), ki (1/s^2),
+``dumps_json``. Fields (docs/formats.md §gains): kind "fixed", kp (1/s), ki (1/s^2),
 control_period (s), form "incremental" (value_k = value_{k−1} + Kp Δe_k + Ki T e_k, yaw-rate
 correction = −value), mu_peak (μ upper bound on the design grid) and margin (1/β of the certificate; absent when
 nothing was certified) for the single cell, provenance, certificate file name. A schedule

@@ -1,4 +1,4 @@
-"""Read the fixed heading-PI gains of a ``robust-pi/gains@1`` file (CONTRACT.md "Gain table").
+"""Read the fixed heading-PI gains of a ``robust-pi/gains@1`` file (docs/formats.md §gains).
 
 Accepted document (``kind = "fixed"``; the only kind the slip-plant firmware model runs)::
 
@@ -35,7 +35,7 @@ UNITS = {"kp": "1/s", "ki": "1/s^2"}
 
 @dataclass(frozen=True, kw_only=True)
 class FixedGains:
-    """Heading PI gains in COMMON.md units and where they came from."""
+    """Heading PI gains in the units of docs/firmware.md §conventions and where they came from."""
 
     kp: float
     ki: float

@@ -1,4 +1,4 @@
-"""Formulations: what is asked of the heading PI, as data (DESIGN.md "Formulation").
+"""Formulations: what is asked of the heading PI, as data (docs/scenarios.md §formulation-file).
 
 A formulation TOML file (``schema = "robust-pi/formulation@1"``) holds the controller structure
 (the study's incremental PI at the scenario's control period), the weights (W_p on the heading's
@@ -37,7 +37,7 @@ KINDS = ("fixed", "scheduled")
 
 @dataclass(frozen=True, kw_only=True)
 class ControllerSpec:
-    """Incremental PI, C(z) = Kp + Ki·T_c/(1 − z⁻¹); yaw-rate correction = −value (COMMON.md)."""
+    """Incremental PI, C(z) = Kp + Ki·T_c/(1 − z⁻¹); yaw-rate correction = −value (docs/firmware.md §conventions)."""
 
     structure: str
     kp_range: tuple[float, float]

@@ -8,7 +8,7 @@
    [A − jνI, B₁; C₂, D₂₁] full row rank for all ν, not an A free of imaginary-axis poles: the
    integrator is controllable from u, driven by the slip d and seen by z_p = W_p y, so both hold at
    ν = 0 and the plant is used **unshifted** (ε = 0, the default). Only if SB10FD admits no γ is
-   the w-plane state matrix shifted, A − εI, for ε in ``FALLBACK_SHIFTS`` (math.md: 1e-3 worked
+   the w-plane state matrix shifted, A − εI, for ε in ``FALLBACK_SHIFTS`` (docs/math.md §full-order-dk: 1e-3 worked
    with SB10AD, 1e-4 did not); the ε used is in the result. Every controller is **re-verified on
    the true, unshifted discrete plant**; nothing of a shifted design is reported. (With the old
    ε = 1e-3 the first K step's verified μ was 2.20, unshifted 1.78: the shift costs low-frequency
@@ -99,7 +99,7 @@ def full_order_dk(gp: GeneralisedPlant, omega: np.ndarray, *, iterations: int | 
 def full_order_controller(problem, *, options: DkOptions = DkOptions()):
     """(FullOrderResult, A, B, C, D) for a ``pipeline.TuneProblem``: the kept discrete controller
     (dt = control period) from the heading error e to the PI's ``value`` (yaw-rate correction
-    = −value, as the firmware PI of COMMON.md and ``genplant.pi_controller``). ``NumericalFailure``
+    = −value, as the firmware PI of docs/firmware.md §conventions and ``genplant.pi_controller``). ``NumericalFailure``
     if no iterate stabilised the true discrete plant."""
     result, K = full_order_dk_controller(problem.gp, problem.omega, options=options)
     if K is None:

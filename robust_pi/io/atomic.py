@@ -1,4 +1,4 @@
-"""Atomic output: no verb leaves a half-written file (CONTRACT.md).
+"""Atomic output: no verb leaves a half-written file (docs/formats.md §conventions).
 
 Files are written to a temporary name in the destination directory and renamed into place
 (``os.replace`` is atomic on POSIX). The temporary file is created with mode 0666 filtered by the

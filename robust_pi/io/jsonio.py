@@ -2,7 +2,7 @@
 
 Every JSON file carries ``"schema": "robust-pi/<kind>@<version>"``. A real matrix is a list of
 equal-length lists of finite numbers; a complex matrix is ``{"re": [[...]], "im": [[...]]}``
-(CONTRACT.md). Every error names the file and the key path.
+(docs/formats.md §conventions). Every error names the file and the key path.
 
 Python's ``json`` module accepts three things RFC 8259 does not: the literals ``NaN``,
 ``Infinity`` and ``-Infinity``, numbers that overflow to infinity (``1e309``), and an object that

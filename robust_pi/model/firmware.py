@@ -1,6 +1,6 @@
 r"""The firmware loops as the STM32 runs them at the control period T_c (ZOH outputs).
 
-Heading loop (study eq. 8, COMMON.md), incremental PI on the wrapped error
+Heading loop (study eq. 8, docs/math.md §incremental-pi), incremental PI on the wrapped error
 e_k = wrap(Yaw_k - PreYaw_k) in (-pi, pi], with e_{-1} = e_0 (no proportional kick on the first
 call); the law itself, fixed or gain-scheduled, is ``robust_pi.model.heading_law``:
 

@@ -20,9 +20,9 @@ With u_i = (1, s_i)/sqrt(2), s_i = -1, +1, +1, -1, this is r w_i = v_x + s_i v_y
                [1, +1, -(a+b)],
                [1, -1, +(a+b)]] [v_x, v_y, w_z]^T .
 
-The source study's printed inverse-kinematics matrix has sign slips (DESIGN.md; we do not copy
-it): the matrix above is the one implied by the roller geometry, and it equals the project
-reference's A6.1 matrix (which notes agreement with Exudyn's O-configuration up to sign and
+The source study's printed inverse-kinematics matrix has sign slips (docs/math.md §kinematics; we do not copy
+it): the matrix above is the one implied by the roller geometry, and it is the matrix of
+docs/math.md §kinematics (which notes agreement with Exudyn's O-configuration up to sign and
 ordering). The tests check it against the defining no-slip equation and the slip plant. J has rank 3; forward
 kinematics is its Moore-Penrose pseudo-inverse, J^+ = (J^T J)^{-1} J^T, so J^+ J = I_3 and J^+ w
 is the least-squares body velocity of four (possibly inconsistent, i.e. slipping) wheel speeds.

@@ -1,4 +1,4 @@
-r"""Validation metrics of a heading manoeuvre (reference A5), per run.
+r"""Validation metrics of a heading manoeuvre (docs/scenarios.md §manoeuvres), per run.
 
 With dev_k = psi_true(t_k) - psi_ref(t_k) (true heading minus setpoint, degrees; the *true*
 heading, since gyro bias makes the measured one lie), on the control grid t_k = k T_c:

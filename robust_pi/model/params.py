@@ -6,9 +6,9 @@ different parameters is one engine call (fields broadcast against each other). I
 fields (``pwm_levels``, ``cpr``, ``yaw_latency_samples``) may be arrays of integers.
 Manoeuvres (command profiles and events) are shared by every run of a batch.
 
-Nominal values (``.nominal()``) are the A6.5 table of the project's slip-plant reference
+Nominal values (``.nominal()``) are those of the table in docs/scenarios.md §parameters
 (engineering assumptions for an STM32F103 / MG513 / MPU6050 kit, not measured data).
-Conventions (COMMON.md): wheels FL, FR, RL, RR; body x forward, y left; yaw rate correction u in
+Conventions (docs/firmware.md §conventions): wheels FL, FR, RL, RR; body x forward, y left; yaw rate correction u in
 rad/s added to the body yaw-rate command; heading PI gains Kp in 1/s, Ki in 1/s^2.
 """
 
@@ -26,7 +26,7 @@ Num = float | np.ndarray  #: a scalar or a (batch,) array
 
 @dataclass(frozen=True, kw_only=True)
 class PlantParams:
-    """Robot body, wheels, motors and contact (A6.3 of the reference).
+    """Robot body, wheels, motors and contact (docs/math.md §slip-model).
 
     ``ke`` is the wheel-side back-EMF constant (V s/rad) = G * Ke_motor; in SI units it is also
     the wheel-side torque constant (N m/A), so tau = eta*ke*i. ``jw`` is the wheel-side inertia
@@ -63,7 +63,7 @@ class PlantParams:
 
     @classmethod
     def nominal(cls) -> PlantParams:
-        """Nominal values of the reference's A6.5 table."""
+        """Nominal values of the table in docs/scenarios.md §parameters."""
         return cls(mass=4.0, inertia=0.055, r=0.0485, a=0.095, b=0.085, h=0.06, jw=1.5e-4,
                    gear=30.0, ke=0.313, resistance=6.0, eta=0.75, tau_c=0.01, b_v=1e-3,
                    v_bat=12.0, mu_nominal=0.6, mu_rr=0.01, v_s=0.02)
@@ -94,7 +94,7 @@ class FloorMap:
 
 @dataclass(frozen=True, kw_only=True)
 class SensorParams:
-    """MPU6050-class gyro (A3) and yaw output.
+    """MPU6050-class gyro (docs/math.md §sensors) and yaw output.
 
     ``gyro_noise_density`` in rad/s/sqrt(Hz) (per-sample std = density / sqrt(T_c));
     ``gyro_bias`` rad/s (the initial bias); ``gyro_scale_error`` a fraction (0.03 = +3 %); the
@@ -122,7 +122,7 @@ class FirmwareParams:
 
     Speed PI (incremental, per wheel): pwm_k = clamp(pwm_{k-1} + kp_w*(e_k - e_{k-1})
     + ki_w*t_c*e_k, +-pwm_clamp), e = target - measured wheel speed (rad/s); kp_w in PWM counts
-    per rad/s, ki_w in counts per rad. Heading PI: COMMON.md (study eq. 8) with Kp ``heading_kp``
+    per rad/s, ki_w in counts per rad. Heading PI: docs/math.md §incremental-pi (study eq. 8) with Kp ``heading_kp``
     (1/s), Ki ``heading_ki`` (1/s^2), output clamp ``heading_clamp`` (rad/s). ``t_c`` must be
     the same for every run of a batch (one time grid); the other numbers may vary per run.
     ``heading_filter`` (optional F(z), lti.py): the yaw-rate correction becomes F(z) u;
@@ -144,7 +144,7 @@ class FirmwareParams:
 
     @classmethod
     def nominal(cls) -> FirmwareParams:
-        """Prototype speed PI 1.9 V/(rad/s), 9.4 V/rad at 12 V (A6.5), heading Kp = Ki = 5."""
+        """Prototype speed PI 1.9 V/(rad/s), 9.4 V/rad at 12 V (docs/math.md §reference-prototype), heading Kp = Ki = 5."""
         return cls()
 
 

@@ -1,4 +1,4 @@
-r"""Sensor models as the MCU sees them (reference A6.3 item 7, A3), sampled at the control period.
+r"""Sensor models as the MCU sees them (docs/math.md §sensors), sampled at the control period.
 
 * Encoder: counts = floor(theta * cpr / 2 pi) of the wheel angle theta; the firmware's speed
   estimate is the count difference over one period, (c_k - c_{k-1}) 2 pi / (cpr T_c), so one count
@@ -8,7 +8,7 @@ r"""Sensor models as the MCU sees them (reference A6.3 item 7, A3), sampled at t
   (the integrated yaw's variance grows as ND^2 t). One-sided-PSD readers would use
   ND / sqrt(2 T_c); ours is the larger, conservative one.
 * Bias: b_k = b_0 + sum_{i<k} walk sqrt(T_c) m_i, m_i ~ N(0, 1) i.i.d. (a rate random walk, the
-  optional b_g state of the reference's A6.2; walk = 0 keeps the bias constant).
+  optional b_g state of docs/math.md §slip-model; walk = 0 keeps the bias constant).
 * Yaw (DMP-like): psi_int,k = psi_int,k-1 + g_k T_c; the firmware reads psi_int,{k-L}, L the
   latency in samples (0 before any sample exists).
 """

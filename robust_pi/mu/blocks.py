@@ -3,7 +3,7 @@
 A row ``[-k, 0]`` is a k x k repeated real scalar delta*I_k (delta real); ``[k, 0]`` a k x k
 repeated complex scalar; ``[m, n]`` a full complex m x n block. Delta = diag(Delta_1, ..., Delta_b)
 is (sum m_i) x (sum n_i) and M is (sum n_i) x (sum m_i), so that I - M Delta is square
-(CONTRACT.md; Packard & Doyle, Automatica 29(1), 1993).
+(docs/formats.md §mu-problem; Packard & Doyle, Automatica 29(1), 1993).
 
 Scalings that commute with the structure (Packard & Doyle 1993; Fan, Tits & Doyle,
 IEEE TAC 36(1), 1991): D_L (sum n square, acts on M's rows) and D_R (sum m square, on M's columns)

@@ -5,7 +5,7 @@ Yaw rate omega follows the command through a first-order lag, yaw psi integrates
 omega' = -c omega + g u_p, psi' = omega, with c = c0 (1 + b delta_c), g = g0 (1 + a delta_g)
 (g = k/tau, c = 1/tau, both real uncertain). The actuator sees u_p = u + w3 with the
 unmodelled-dynamics channel z3 = W(s) u, W(s) = w_inf + (w_0 - w_inf) p/(s + p) (complex block).
-Heading PI on e = psi (set heading 0), u = -(Kp e + Ki integral e) (COMMON conventions).
+Heading PI on e = psi (set heading 0), u = -(Kp e + Ki integral e) (conventions of docs/firmware.md §conventions).
 Delta channels: w1 = delta_g z1 (z1 = u_p), w2 = delta_c z2 (z2 = omega), w3 = Delta z3.
 Blocks [[-1, 0], [-1, 0], [1, 0]]. In discrete time (``dt``) the loop is the zero-order-hold
 discretisation of the same continuous closed loop.

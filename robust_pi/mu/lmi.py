@@ -14,7 +14,7 @@ Every product is then scalar variable x parameter, or G_i x parameter M_i: the p
 complement form would double it, and Clarabel's cost grows with the cube of the cone size).
 
 The problem is always feasible (status "optimal" when the solver works; the sign of t says
-whether the LMI holds at beta; reference/math.md notes that Clarabel reports infeasible pure
+whether the LMI holds at beta; docs/math.md §gkyp notes that Clarabel reports infeasible pure
 feasibility problems as errors). The trace normalisation makes t an O(1) margin on both sides of
 the optimum (the LMI is homogeneous in (D, G)); D >= delta I and |G| <= g_max only restrict the
 search (any returned point is a valid certificate, re-checked in scalings.py).

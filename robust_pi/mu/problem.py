@@ -1,4 +1,4 @@
-"""Reading a robust-pi/mu-problem@1 file (CONTRACT.md) into a validated ``MuProblem``.
+"""Reading a robust-pi/mu-problem@1 file (docs/formats.md §mu-problem) into a validated ``MuProblem``.
 
 ``{"schema": "robust-pi/mu-problem@1", "blocks": [...], "matrix": {"re", "im"}}`` or, instead of
 ``matrix``, ``"system": {"A", "B", "C", "D", "dt"}`` with optional ``"frequencies"`` (rad/s).

@@ -1,4 +1,4 @@
-"""Result of a frequency sweep (robust-pi/mu-result@1, kind "system", CONTRACT.md).
+"""Result of a frequency sweep (robust-pi/mu-result@1, kind "system", docs/formats.md §mu-result).
 
 Per frequency: upper, lower, perturbation (witness of lower), scalings (proof of upper). ``peak``:
 the largest upper bound on the grid and its frequency, and the largest verified lower bound on

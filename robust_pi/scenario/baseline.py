@@ -1,6 +1,6 @@
 """The traditional PI every scenario carries: SIMC tuning on the nominal heading model.
 
-Nominal heading model (slip-plant reference A7; CONTRACT/COMMON sign convention, so k > 0 from
+Nominal heading model (docs/math.md §heading-plant; the sign convention of docs/firmware.md §conventions, so k > 0 from
 yaw-rate correction u to measured yaw y):
 
     P(s) = k e^{-s theta} / (s (tau s + 1)).
@@ -22,7 +22,7 @@ J. Process Control 13 (2003) 291-309):
 
       Kc = 1 / (k (tau_c + theta_eff)),  tau_I = 4 (tau_c + theta_eff),  Ki = Kc / tau_I.
 
-Kp = Kc in 1/s and Ki in 1/s^2 (COMMON.md units; the firmware's per-sample gain is Ki*T).
+Kp = Kc in 1/s and Ki in 1/s^2 (units of docs/firmware.md §conventions; the firmware's per-sample gain is Ki*T).
 """
 
 from __future__ import annotations

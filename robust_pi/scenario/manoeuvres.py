@@ -1,11 +1,11 @@
-"""Validation manoeuvres as data (slip-plant reference A5; names fixed by CONTRACT.md).
+"""Validation manoeuvres as data (docs/scenarios.md §manoeuvres, which fixes the names).
 
 A manoeuvre is a body-velocity command profile and a heading set-point, each a piecewise-linear
 ``Curve`` ``{t = [...], value = [...], unit = "..."}`` (``t`` always in seconds; two equal times
 make a step; the last value is held), plus events: floor patches (rectangles in world
 coordinates, optionally only for some wheels), normal-load windows (a wheel's load multiplied by
 ``factor`` for ``t`` in [t0, t1]; 0 lifts it), weak motors (duty multiplied by ``duty_factor``) and
-a gyro-bias override. Wheels are named FL, FR, RL, RR (reference A6.1 order).
+a gyro-bias override. Wheels are named FL, FR, RL, RR (docs/math.md §kinematics order).
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ The scenario speaks in the file's vocabulary (key paths, SI values, wheel names)
 takes ``PlantParams``, ``FirmwareParams``, ``SensorParams``, ``FloorMap`` and ``ManoeuvreSpec``.
 Parameter values come from a ``ParameterDraw`` (nominal or Monte Carlo, batched (n,) arrays).
 The warp is stored in the file as a fraction of the static wheel load m g / 4 and handed to the
-engine in newtons: W = warp * m * g / 4 (reference A6.3 item 2).
+engine in newtons: W = warp * m * g / 4 (docs/math.md §normal-loads).
 """
 
 from __future__ import annotations

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-#: manoeuvre names fixed by CONTRACT.md
+#: manoeuvre names fixed by docs/scenarios.md §manoeuvres
 CONTRACT_MANOEUVRES = ("split-friction-launch", "strafe-step", "wheel-unloaded", "weak-motor", "heading-step",
                        "gyro-bias")
 DEFAULT = "mecanum-heading-v1"

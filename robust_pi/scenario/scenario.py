@@ -1,4 +1,4 @@
-"""The Scenario: what the world is (DESIGN.md "Scenario"), as one frozen value.
+"""The Scenario: what the world is (docs/scenarios.md §scenario-file), as one frozen value.
 
 File layout (``schema = "robust-pi/scenario@1"``): ``name``, ``description``, and the tables
 ``robot``, ``motor``, ``floor``, ``sensors``, ``firmware``, ``baseline``, ``manoeuvres.<name>``.

@@ -3,7 +3,7 @@
 Each section is a frozen dataclass whose fields are ``Quantity`` (uncertain parameter with a
 range), ``Setting`` (exact design value) or ``str`` (a descriptive name, e.g. the MCU). The
 tables below are the single source of truth for each key's SI unit and physical limits; the
-symbols are those of the slip-plant reference (A6.3, A6.5).
+symbols are those of docs/math.md §slip-model and docs/scenarios.md §parameters.
 """
 
 from __future__ import annotations
@@ -159,7 +159,7 @@ def read_section(cls: type, value: Any, where: Where) -> Any:
 def check_robot(robot: Robot, where: Where) -> None:
     """The centre of mass must lie inside the wheel rectangle, |c_x| < b and |c_y| < a, for every
     value in the ranges (otherwise the static load of a wheel, (mg/4)(1 +- c_x/b +- c_y/a), is
-    negative: the robot tips over; reference A6.3 item 2)."""
+    negative: the robot tips over; docs/math.md §normal-loads)."""
     for offset, half, name in ((robot.com_offset_x, robot.half_wheelbase, "half_wheelbase"),
                                (robot.com_offset_y, robot.half_track, "half_track")):
         reach = max(abs(offset.lo), abs(offset.hi))

@@ -8,7 +8,7 @@ a unit that is not listed here is an error, never a guess.
 Two units are conventions of this project rather than SI:
 
 * ``mg/4`` measures a diagonal warp load W as a fraction of the static wheel load m g / 4
-  (slip-plant reference A6.3, item 2);
+  (docs/math.md §normal-loads);
 * ``counts`` are PWM compare-register or encoder counts of the firmware.
 """
 

@@ -2,7 +2,7 @@
 
 Every block maps its parameter vector θ to a state-space realisation (Ak, Bk, Ck, Dk) of the
 controller u = K y, both as CasADi expressions (``realisation(theta_sx)``, used for exact AD
-derivatives) and as numpy arrays (``numeric(theta)``). Gains are nu×ny matrices (CONTRACT.md).
+derivatives) and as numpy arrays (``numeric(theta)``). Gains are nu×ny matrices (docs/formats.md §plant).
 
 Continuous time (dt None):
   static   u = K y

@@ -1,8 +1,8 @@
 """The heading-loop mixed-sensitivity problem used as a benchmark and a test case.
 
-Plant (yaw-rate correction u in rad/s → measured yaw y in rad; DESIGN.md conventions):
+Plant (yaw-rate correction u in rad/s → measured yaw y in rad; docs/firmware.md §conventions):
   G(s) = k / (s (τ s + 1)) · (1 - s T_d/2)/(1 + s T_d/2)   (first-order Padé of the delay T_d),
-defaults k = 1, τ = 0.02 s, T_d = 7.5 ms (the nominal loop delay of the reference slip plant).
+defaults k = 1, τ = 0.02 s, T_d = 7.5 ms (the nominal loop delay of docs/math.md §reference-prototype).
 Weights (Skogestad & Postlethwaite, Multivariable Feedback Control, 2nd ed., eq. 2.105):
   W1(s) = (s/M + ω_b)/(s + ω_b A)   (|S| ≤ 1/|W1|: peak M, bandwidth ω_b, DC error A),
   W2 = w_u (static control-effort weight).

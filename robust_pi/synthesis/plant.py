@@ -8,7 +8,7 @@
            ▲                │
            └──── K(θ) ◄─────┘        u = K y  (the tunable block, see blocks.py)
 
-w → z is the performance channel, u the controller output, y the measurement (CONTRACT.md,
+w → z is the performance channel, u the controller output, y the measurement (docs/formats.md §plant,
 ``robust-pi/plant@1``; COMPleib's B and C are B2 and C2). Channel names (``w_names`` …) are
 labels for reports and for wiring weights by name; they never change the maths.
 """

@@ -1,4 +1,4 @@
-"""Strict reader of ``robust-pi/plant@1`` files (CONTRACT.md) into a ``PartitionedPlant``.
+"""Strict reader of ``robust-pi/plant@1`` files (docs/formats.md §plant) into a ``PartitionedPlant``.
 
 All nine matrices are required (D22 = 0 must be written out: an implicit zero hides
 dimension errors); ``dt`` is required and is null (continuous) or the sample time in seconds.

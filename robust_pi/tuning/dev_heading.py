@@ -1,6 +1,6 @@
 """A small self-contained discrete uncertain heading model (development model and test oracle).
 
-The heading plant of slip-plant.md A7, P(s) = k e^{−sT}/(s(τs + 1)), written directly at the control
+The heading plant of docs/math.md §heading-plant, P(s) = k e^{−sT}/(s(τs + 1)), written directly at the control
 period T_c as a sample-level model (not the ZOH-exact one; that is robust_pi.uncertain's job):
 
     q_{k+1} = v_in,k  (and a chain: the input delay is ``delay`` samples, z^{−d})
@@ -26,7 +26,7 @@ import numpy as np
 from robust_pi.tuning.loop import UncertainLoop
 from robust_pi.tuning.weights import TransferWeight
 
-W_M_REFERENCE = TransferWeight(num=(0.0155, 0.01), den=(0.0062, 1.0))  # slip-plant.md A7 cover
+W_M_REFERENCE = TransferWeight(num=(0.0155, 0.01), den=(0.0062, 1.0))  # docs/math.md §reference-prototype cover
 
 
 def dev_loop(*, period: float = 0.005, k_range=(0.658, 1.06), tau_range=(0.01, 0.05), delay: int = 1,

@@ -1,6 +1,6 @@
 """Frequency data of a generalised plant closed by the scalar heading PI.
 
-With the controller K(z) = −(Kp + Ki·c(z)), c(z) = T z/(z − 1) (the incremental PI, COMMON.md),
+With the controller K(z) = −(Kp + Ki·c(z)), c(z) = T z/(z − 1) (the incremental PI, docs/math.md §incremental-pi),
 and G partitioned as [[G11, G12], [G21, G22]] (last input u, last output e), the closed loop is
 
     M(z) = G11 + G12 G21 · q,   q = K / (1 − G22 K)      (lower LFT of a SISO loop)

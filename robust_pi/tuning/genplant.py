@@ -9,7 +9,7 @@
      └──────────────────────────────────────────────► W_u ──► z_u       └──► e = y (set heading 0)
 
 G has inputs [w_Δ; d; u] and outputs [z_Δ; z_p; z_u; e], all at the control period T_c (weights
-by Tustin, robust_pi.tuning.weights). The controller is the firmware's heading PI (COMMON.md):
+by Tustin, robust_pi.tuning.weights). The controller is the firmware's heading PI (docs/math.md §incremental-pi):
 value = C(z) e with C(z) = Kp + Ki·T_c/(1 − z⁻¹) and u = −value, realised as
 x_{k+1} = x_k + e_k, value_k = Ki T_c x_k + (Kp + Ki T_c) e_k (so value/e = Kp + Ki T_c z/(z−1)).
 

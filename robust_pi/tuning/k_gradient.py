@@ -5,7 +5,7 @@ On the grid, M_k(θ) = G11,k + P_k q_k(θ) (``freqdata``), q = K/(1 − G22 K), 
 every grid point and their Jacobian in θ by algorithmic differentiation. For frozen scalings
 (D_L, D_R, G) the scaled bound is β_k² = λ_max(H_k, D_R,k), H = M* D_L M + j(G M − M* G*)
 (``mu.grid.scaled_bound``); with v the top eigenvector normalised by v* D_R v = 1, a simple
-eigenvalue has the derivative (math.md "Fixed-structure H∞ synthesis": dλ = v*(dH)v)
+eigenvalue has the derivative (docs/math.md §hinfstruct: dλ = v*(dH)v)
 
     dλ = 2 Re((D_L M v)* dM v) − 2 Im(v* G dM v),   dM = P dq,   dβ = dλ / (2β).
 

@@ -9,7 +9,7 @@
             └──────────────────────────────┘
 
 ``lft`` has inputs [w_Δ; u] and outputs [z_Δ; y]; the plant is the upper LFT F_u(lft, Δ)
-(Zhou, Doyle & Glover 1996, §10.1). ``blk`` is the mussv BLK list of Δ (COMMON.md); u is the
+(Zhou, Doyle & Glover 1996, §10.1). ``blk`` is the mussv BLK list of Δ (docs/formats.md §mu-problem); u is the
 yaw-rate correction (rad/s). ``corners`` are the plants at the vertices of the real parameter box
 with Δ_c = 0 (for the multi-model objective), ``nominal`` the plant at δ = 0.
 """

@@ -1,7 +1,7 @@
 """Classical loop margins of a PI on the corners of the identified real-parameter box.
 
 For each corner plant G (exact ZOH, nominal integer delay, Δ_c = 0: ``UncertainLoop.corners``) and
-the firmware PI C(z) = Kp + Ki T/(1 − z⁻¹), the loop gain is L = G C (negative feedback, COMMON.md).
+the firmware PI C(z) = Kp + Ki T/(1 − z⁻¹), the loop gain is L = G C (negative feedback, docs/firmware.md §conventions).
 On a dense grid over (0, π/T]: the peak sensitivity max|S| = max 1/|1 + L| (1/max|S| is the distance
 of the Nyquist curve from −1, the modulus margin; Skogestad & Postlethwaite 2005, §2.4.3) and the
 phase margin at the first gain crossover |L| = 1. These are nominal-corner evidence that the tune
@@ -33,7 +33,7 @@ def corner_margins(loop, kp: float, ki: float, points: int = 4000) -> CornerMarg
 
 def controller_margins(loop, K: tuple, points: int = 4000) -> CornerMargins:
     """Margins of a discrete controller K(z) = Ck (zI − Ak)⁻¹ Bk + Dk from the heading error e to the
-    firmware's ``value`` (correction u = −value, COMMON.md; the PI and robust_pi.export.controller)."""
+    firmware's ``value`` (correction u = −value, docs/firmware.md §conventions; the PI and robust_pi.export.controller)."""
     Ak, Bk, Ck, Dk = (np.atleast_2d(np.asarray(x, dtype=float)) for x in K)
     T = loop.period
     omega = np.geomspace(1e-2, np.pi / T, points)

@@ -2,8 +2,7 @@
 
 The robust-performance μ upper bound at grid frequency ω_k for D-G scalings (D_k, G_k)
 is β_k(θ) = sqrt λ_max(M_k* D_L M_k + j(G M_k − M_k* G*), D_R) with
-M_k = M(e^{jω_k T}; θ) (Fan, Tits & Doyle 1991; ``mu.grid.scaled_bound``). D-K iteration (math.md
-"Structured μ-synthesis"; MATLAB musyn with tunable blocks does the same):
+M_k = M(e^{jω_k T}; θ) (Fan, Tits & Doyle 1991; ``mu.grid.scaled_bound``). D-K iteration (docs/math.md §musyn; MATLAB musyn with tunable blocks does the same):
 
 * D/G step: for fixed θ, at each ω_k, the D-G scalings minimising the bound, warm-started from
   the previous iterate's. ``d_step="fast"`` (default): batched BFGS on the smoothed generalised

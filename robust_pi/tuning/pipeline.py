@@ -1,6 +1,6 @@
 """Tuning end to end: scenario + formulation → uncertain plant → synthesis → certificate.
 
-Each step is a plain function of frozen values (DESIGN.md): ``build_problem`` identifies the
+Each step is a plain function of frozen values (docs/architecture.md §tune): ``build_problem`` identifies the
 uncertain heading plant on the scenario's nonlinear slip plant (robust_pi.uncertain), discretises
 it at the control period (exact ZOH, integer-sample delay, W_m proven to cover the rest) and
 assembles the generalised plant with the formulation's weights; ``design`` runs the objective;

@@ -4,8 +4,7 @@ The unmodelled factor of the heading plant is x(w)(1 + eps(w)) with x = e^{-jw d
 |dT| <= D, 0 <= tau_x <= tau_max, and eps a relative misfit of the model class of size
 |eps| <= c ("creep": the wheel-speed PI's slow settling that a first-order lag cannot follow,
 identified in identify.py; c = 0 for pure delay and lag). The multiplicative error is
-e = x(1 + eps) - 1. By the triangle inequality, |x| <= 1 and |e^{-j phi}| = 1 (slip-plant.md A7;
-math.md, delay bound):
+e = x(1 + eps) - 1. By the triangle inequality, |x| <= 1 and |e^{-j phi}| = 1 (docs/math.md §delay-cover):
 
     |x - 1| = |(e^{-jw dT} - 1)/(1 + jw tau_x) - jw tau_x/(1 + jw tau_x)|
             <= min(w D, 2) + w tau_max/sqrt(1 + w^2 tau_max^2)    (both terms monotone in D, tau)

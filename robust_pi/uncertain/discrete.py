@@ -12,7 +12,7 @@ quadratic c(delta_a) = c0 + c1 delta_a + c2 delta_a^2 interpolating the exact va
 delta_a = -1, +1 (tau_lo, tau_hi) and at the nominal tau. delta_a then enters twice (delta_a e_k
 and delta_a^2 e_k): a repeated real scalar delta_a I_2, BLK row [-2, 0]. The corners and the
 nominal model are exact ZOH models; in between, the interpolation error of c (about 1.5e-4 for the
-A7 ranges) is part of the mismatch the complex block must cover (design.py checks it). A straight
+ranges of docs/math.md §reference-prototype) is part of the mismatch the complex block must cover (design.py checks it). A straight
 segment in (a, c) instead would be off by ~60 % near Nyquist, where (1 - c) z + (c - a) nearly
 cancels. The normalised parameter is the discrete wheel-loop pole a, not tau itself.
 

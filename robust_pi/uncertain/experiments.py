@@ -5,9 +5,9 @@ once with a yaw-rate-correction step of ``u_step`` rad/s at ``t_step`` (after th
 transient), once without. Same seed, so gyro noise and bias are identical in both runs and cancel
 in the difference; what is left is the response of the measured yaw to the step,
 y_j = (psi_m,step - psi_m,ref)(t_step + j Tc) / u_step (rad per rad/s), i.e. the sampled step
-response from u to y in the loop's own signals (COMMON.md). Encoder and PWM quantisation and the
+response from u to y in the loop's own signals (docs/firmware.md §conventions). Encoder and PWM quantisation and the
 slip nonlinearity remain in it, so the response depends on the step size: at the default 0.5 rad/s
-(A7's) one encoder count per period is ~40 % of the wheel-speed change; at 0.25 rad/s the lag
+(docs/math.md §reference-prototype) one encoder count per period is ~40 % of the wheel-speed change; at 0.25 rad/s the lag
 range roughly doubles and more runs leave the first-order class (quantisation dominates), at
 1 rad/s it narrows (measured on mecanum-heading-v1, 16 draws). The identified set is for
 excitations of this size; smaller signals are a validation item (quantisation limit cycles).
@@ -35,8 +35,8 @@ from robust_pi.scenario.sampling import ParameterDraw
 
 @dataclass(frozen=True, kw_only=True)
 class StepOptions:
-    cruise_vx: float = 0.3      # m/s (A7's identification speed)
-    u_step: float = 0.5         # rad/s (A7)
+    cruise_vx: float = 0.3      # m/s (the identification speed of docs/math.md §reference-prototype)
+    u_step: float = 0.5         # rad/s (docs/math.md §reference-prototype)
     t_step: float = 0.7         # s, after the launch transient
     duration: float = 2.0       # s (1.3 s of response)
 

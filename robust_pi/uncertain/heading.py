@@ -1,8 +1,8 @@
 """The uncertain heading plant P(s) = k e^{-sT}/(s (tau s + 1)) as an LFT (continuous time).
 
 Input u: yaw-rate correction (rad/s) added to the body yaw-rate command; output y: measured yaw
-(rad) (COMMON.md). k = slip efficiency x gyro scale (dimensionless), tau = wheel-loop lag (s),
-T = delay (s). Study: slip-plant.md A7; LFT method: Zhou, Doyle & Glover 1996, ch. 10.
+(rad) (docs/firmware.md §conventions). k = slip efficiency x gyro scale (dimensionless), tau = wheel-loop lag (s),
+T = delay (s). Study: docs/math.md §heading-plant; LFT method: Zhou, Doyle & Glover 1996, ch. 10.
 
 Uncertainty set: k = k_c + s_k delta_k, tau = tau_c + s_tau delta_tau (real, |delta| <= 1,
 centred at the range midpoints, see ``parameters.py``) and a complex multiplicative block
@@ -10,7 +10,7 @@ P = P_0 (1 + W_m Delta_c), |Delta_c| <= 1. In continuous time the delay has no f
 realisation, so the rational part carries no delay and W_m covers the *whole* delay
 e^{-sT}, T in [T_lo, T_hi], together with neglected lags tau_x <= tau_x,max and a relative misfit
 of the first-order class of size <= c (``creep``, identified in identify.py); cover.py proves it.
-The delay is therefore never in the real set (the double-counting trap of math.md).
+The delay is therefore never in the real set (the double-counting trap of docs/math.md §delay-cover).
 
 LFT realisation (states x_lag, x_int, then the states x_w of W_m; v = u + w_c):
 

@@ -20,7 +20,7 @@ not describe them (seen: a heavy robot with its front-left wheel on the low-mu p
 wheel saturates at its mu N traction limit and the yaw-rate response depends on amplitude). They
 are listed (``outliers``), as are runs whose frequency fit (below) misses by more than
 ``FREQUENCY_RESIDUAL_LIMIT``; they are excluded from the ranges and the calibration, and ``class_fits`` is
-False; per slip-plant.md A7 the mu N limit is a validation item for the nonlinear simulation,
+False; per docs/math.md §heading-plant the mu N limit is a validation item for the nonlinear simulation,
 not linear uncertainty.
 
 The ranges are the envelope (min, max) of the other runs' *frequency-domain* fits (``fit_frequency``):

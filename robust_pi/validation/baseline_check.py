@@ -22,7 +22,7 @@ import numpy as np
 from robust_pi.model.experiments import open_loop_yaw_experiment
 from robust_pi.scenario.mapping import engine_inputs
 
-CRUISE_VX = 0.3        # m/s, as in the reference's A7 identification
+CRUISE_VX = 0.3        # m/s, as in the identification of docs/math.md §reference-prototype
 U_STEP = 0.5           # rad/s
 T_STEP, DURATION = 0.7, 1.5   # s: step after the launch transient has settled
 TAIL = 20              # samples averaged for the final value

@@ -1,6 +1,6 @@
 """Several heading controllers on the same manoeuvres, parameter draw and noise (``robust-pi compare``).
 
-Controllers (CONTRACT.md): ``traditional`` the scenario's baseline PI; ``robust`` a tuned PI;
+Controllers (docs/cli.md §compare): ``traditional`` the scenario's baseline PI; ``robust`` a tuned PI;
 ``full-order-dk`` a robust-pi/controller@1 state-space K(z) (value = K(z) e), run by the firmware
 in the PI's incremental form (robust_pi.model.firmware.heading_ss); ``scheduled`` a gain schedule.
 A controller that cannot be run is listed in ``unavailable`` with the reason, never replaced by
@@ -90,7 +90,7 @@ def run_comparison(scenario, specs: tuple[ControllerSpec, ...], unavailable: dic
 
 
 def comparison_metrics(c: Comparison) -> dict:
-    """robust-pi/comparison@1: CONTRACT's ``controllers`` plus each controller's description, the
+    """robust-pi/comparison@1 (docs/formats.md §comparison): ``controllers`` plus each controller's description, the
     ``unavailable`` controllers with their reasons, and the scenario, seed and runs."""
     doc = comparison_document({s.name: c.results[s.name] for s in c.controllers})
     for s in c.controllers:

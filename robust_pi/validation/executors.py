@@ -1,4 +1,4 @@
-"""Where independent jobs run (DESIGN.md "Scale-out"): serially, in a local process pool, or on
+"""Where independent jobs run (docs/cli.md §simulate, --workers and --scheduler): serially, in a local process pool, or on
 a running Dask distributed scheduler, all behind ``concurrent.futures.Executor``.
 
 ``--workers N`` (N > 1) gives a ``ProcessPoolExecutor`` with the ``spawn`` start method (no

@@ -1,4 +1,4 @@
-"""The ``robust-pi/metrics@1`` document (CONTRACT.md) from a validation run.
+"""The ``robust-pi/metrics@1`` document (docs/formats.md §metrics) from a validation run.
 
 Per manoeuvre, each figure is the worst over the runs:
 
@@ -62,7 +62,7 @@ def metrics_document(run: ValidationRun) -> dict:
 
 def comparison_document(runs: dict[str, ValidationRun]) -> dict:
     """``{"schema": "robust-pi/comparison@1", "controllers": {CONTROLLER: {"manoeuvres": {...}}}}``
-    (CONTRACT.md ``compare``): the same per-manoeuvre figures for each named controller's run."""
+    (docs/formats.md §comparison): the same per-manoeuvre figures for each named controller's run."""
     return {"schema": COMPARISON_SCHEMA,
             "controllers": {name: {"manoeuvres": metrics_document(run)["manoeuvres"]} for name, run in runs.items()}}
 

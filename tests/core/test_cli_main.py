@@ -1,4 +1,4 @@
-"""The CLI entry point: every verb has --help; usage errors exit 2 (CONTRACT.md exit codes)."""
+"""The CLI entry point: every verb has --help; usage errors exit 2 (docs/cli.md §exit-codes)."""
 
 import importlib
 

@@ -21,7 +21,7 @@ SPLIT = ManoeuvreSpec(name="split-friction-launch", duration=2.0,
 
 
 def test_split_friction_launch_yaws_and_heading_pi_reduces_it():
-    """Reference A5 T1: the FL wheel on mu = 0.05 yaws the robot; the heading PI cuts the peak and
+    """docs/scenarios.md §manoeuvres, T1: the FL wheel on mu = 0.05 yaws the robot; the heading PI cuts the peak and
     brings the final heading back (prototype: 6.0 deg -> 3.9 deg, final 4.8 -> -0.2 deg)."""
     off = metrics(simulate(PLANT, OFF, SensorParams(), FloorMap(), SPLIT, seed=0), SPLIT)[0]
     on = metrics(simulate(PLANT, FW, SensorParams(), FloorMap(), SPLIT, seed=0), SPLIT)[0]
@@ -42,7 +42,7 @@ def test_weak_motor_deviation_is_corrected_by_the_heading_loop():
 
 
 def test_gyro_bias_makes_true_heading_drift_by_bias_times_time():
-    """The loop holds the *measured* yaw, which integrates w_z + b, so psi_true ~ -b t (A3)."""
+    """The loop holds the *measured* yaw, which integrates w_z + b, so psi_true ~ -b t (docs/math.md §sensors)."""
     bias = math.radians(0.5)
     spec = ManoeuvreSpec(name="gyro-bias", duration=4.0, vx=Profile.ramp(0.0, 0.3, 0.0, 0.3),
                          gyro_bias=bias)
@@ -97,7 +97,7 @@ def test_heading_clamp_limits_the_correction():
 
 def test_open_loop_yaw_step_identifies_a_fast_unit_gain_lag():
     """u = 0.5 rad/s step with the heading PI off, cruising at 0.3 m/s: the yaw rate settles at u
-    (speed loops with integral action) and reaches 63 % in 5-60 ms (reference A7: 15 ms at
+    (speed loops with integral action) and reaches 63 % in 5-60 ms (docs/math.md §reference-prototype: 15 ms at
     4 kg, mu = 0.6 with the prototype speed PI)."""
     steps, k0 = 400, 100
     u = np.zeros(steps)

@@ -1,4 +1,4 @@
-"""Block structures in mussv's BLK convention (CONTRACT.md)."""
+"""Block structures in mussv's BLK convention (docs/formats.md §mu-problem)."""
 
 import numpy as np
 import pytest

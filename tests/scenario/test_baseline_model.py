@@ -14,7 +14,7 @@ FILES = sorted(SCENARIOS.glob("*.toml"))
 
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_nominal_tau_matches_identified_t63(path):
-    """Tolerance 1 ms: files print tau to 0.5 ms and keep the reference's value when it lies within
+    """Tolerance 1 ms: files print tau to 0.5 ms and keep the prototype's value (docs/math.md §reference-prototype) when it lies within
     0.5 ms of the identification (0.5 + 0.5); the gain k = 1 within 2 %."""
     scenario = load_scenario(path)
     estimate = identify_lag(scenario)

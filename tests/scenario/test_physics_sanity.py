@@ -1,4 +1,4 @@
-"""Physics sanity of scenario + engine + baseline PI (slip-plant reference A5)."""
+"""Physics sanity of scenario + engine + baseline PI (docs/scenarios.md §manoeuvres)."""
 
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ def _peak(scenario, enabled: bool, manoeuvre: str = "split-friction-launch") -> 
 @pytest.mark.parametrize("path", sorted(SCENARIOS.glob("*.toml")), ids=lambda p: p.stem)
 def test_baseline_pi_reduces_split_friction_peak(path):
     """The heading loop must cut the split-mu launch yaw: with the loop off the FL wheel's lost
-    traction yaws the body by degrees (reference T1 prototype: 6.0 deg), and the loop holds it."""
+    traction yaws the body by degrees (docs/math.md §reference-prototype: 6.0 deg), and the loop holds it."""
     scenario = load_scenario(path)
     closed, open_ = _peak(scenario, True), _peak(scenario, False)
     assert open_["peak_heading_deg"] > 2.0
@@ -32,7 +32,7 @@ def test_baseline_pi_reduces_split_friction_peak(path):
 
 
 def test_gyro_bias_shows_as_true_heading_drift():
-    """The loop regulates the measured yaw, so the true heading drifts by -bias*t (A3): after 4 s
+    """The loop regulates the measured yaw, so the true heading drifts by -bias*t (docs/math.md §sensors): after 4 s
     at 0.5 deg/s the true heading is off by about 2 deg (10 % for the loop's transient)."""
     run = _peak(load_scenario(DEFAULT), True, "gyro-bias")
     assert run["final_heading_deg"] == pytest.approx(-0.5 * 4.0, rel=0.1)

@@ -1,5 +1,5 @@
 """The certificate of a tuned-style discrete closed loop passes the exact checker; tampering with
-its claim or its system makes it fail (CONTRACT.md certificate@1)."""
+its claim or its system makes it fail (docs/formats.md §certificate certificate@1)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Shared fixtures for the uncertain-plant tests: a plant with the A7 ranges (slip-plant.md)."""
+"""Shared fixtures for the uncertain-plant tests: a plant with the ranges of docs/math.md §reference-prototype."""
 
 import pytest
 
@@ -9,7 +9,7 @@ from robust_pi.uncertain.weights import ContinuousWeight
 
 @pytest.fixture
 def plant() -> UncertainHeadingPlant:
-    """k in [0.7, 1.06] (slip x gyro scale), tau in [10, 50] ms, T in [5, 15] ms (A7)."""
+    """k in [0.7, 1.06] (slip x gyro scale), tau in [10, 50] ms, T in [5, 15] ms (docs/math.md §reference-prototype)."""
     return UncertainHeadingPlant(
         k=UncertainParameter(name="k", nominal=0.95, lo=0.70, hi=1.06, unit="1"),
         tau=UncertainParameter(name="tau", nominal=0.02, lo=0.01, hi=0.05, unit="s"),

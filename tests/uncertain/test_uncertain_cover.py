@@ -12,7 +12,7 @@ from robust_pi.uncertain.cover import CoverStatus, Envelope, prove_continuous_co
 from robust_pi.uncertain.design import design_continuous_weight, prove_discrete_cover, sampled_errors
 from robust_pi.uncertain.weights import ContinuousWeight
 
-#: Delay deviation and neglected lag of slip-plant.md A7 (T in [5, 15] ms, contact pole <= 8 ms).
+#: Delay deviation and neglected lag of docs/math.md §reference-prototype (T in [5, 15] ms, contact pole <= 8 ms).
 ENVELOPE = Envelope(delay_deviation=0.015, neglected_lag=0.008)
 
 
@@ -42,7 +42,7 @@ def test_sturm_proof_agrees_with_independent_interval_bisection():
 
 
 def test_reference_grid_weight_is_not_proven_against_the_envelope():
-    """A7's grid-fitted W_m = (0.0155 s + 0.01)/(0.0062 s + 1), dT in [-2.5, 7.5] ms, tau_x <= 8 ms."""
+    """The prototype's grid-fitted W_m (docs/math.md §reference-prototype) = (0.0155 s + 0.01)/(0.0062 s + 1), dT in [-2.5, 7.5] ms, tau_x <= 8 ms."""
     proof = prove_continuous_cover(ContinuousWeight(b1=0.0155, b0=0.01, a1=0.0062),
                                    Envelope(delay_deviation=0.0075, neglected_lag=0.008))
     assert proof.status is CoverStatus.REFUTED

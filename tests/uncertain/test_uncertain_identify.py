@@ -58,7 +58,7 @@ def test_identified_ranges(ranges):
 
 def _check_outliers(ranges):
     """Runs the first-order class does not describe are few and physically explained: a wheel on the
-    low-mu patch at its traction limit (A7: a validation item, not linear uncertainty)."""
+    low-mu patch at its traction limit (docs/math.md §heading-plant: a validation item, not linear uncertainty)."""
     assert len(ranges.outliers) <= len(ranges.fits) // 4
     corner = [ranges.data.labels[i].startswith("corner ") for i in range(len(ranges.fits))]
     assert all(ranges.data.low_mu[i] or corner[i] for i in ranges.outliers)   # only at the box's edges

@@ -2,8 +2,8 @@
 
 A rational symmetric S is positive definite iff every pivot of Gaussian elimination without
 pivoting (LDL^T) is > 0; by Sylvester's criterion the k-th pivot is the ratio of the k-th and
-(k-1)-th leading principal minors (reference/math.md, "Exact checking"; NCSOStools' rational LDL^T,
-reliability.md B2). Semidefiniteness uses diagonal pivoting. No floating point decides anything.
+(k-1)-th leading principal minors (docs/math.md §exact-check; NCSOStools' rational LDL^T,
+described there). Semidefiniteness uses diagonal pivoting. No floating point decides anything.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Exact rational linear algebra for certificate checking (python-flint ``fmpq``).
 
 Every IEEE double is a dyadic rational, so ``float.as_integer_ratio`` converts plant data and
-scalings without error (reference/math.md, "Exact checking"). Complex matrices are kept as a pair
+scalings without error (docs/math.md §exact-check). Complex matrices are kept as a pair
 (Re, Im) of ``fmpq_mat``; a Hermitian H = X + jY is positive definite iff the real symmetric
 [[X, -Y], [Y, X]] is (each eigenvalue of H appears twice in it); definite.py proves definiteness.
 Nothing here imports a solver or uses floating point for a decision.

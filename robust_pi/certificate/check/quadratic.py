@@ -4,7 +4,7 @@ With u = Kp e + Ki (integral of e) and D22 = 0 the closed-loop A is affine in (K
 convex hull of a gain table (and of polytopic plant vertices) A ranges over the hull of the vertex
 matrices A_v. One P > 0 with A_v^T P + P A_v < 0 (continuous) or A_v^T P A_v - P < 0 (discrete) for
 every vertex proves stability for every A in the hull, also under arbitrarily fast variation
-(reference/math.md, "Uncertain parameters and schedules"; Boyd et al., LMIs in System and Control
+(docs/math.md §schedules; Boyd et al., LMIs in System and Control
 Theory, 1994, section 5.1). The vertices suffice: A^T P + P A is affine in A, and
 A^T P A - P < 0 iff [[P, A^T P], [P A, P]] > 0 (Schur complement, P > 0), affine in A; a convex
 combination of positive definite matrices is positive definite. Each matrix inequality is proven

@@ -1,6 +1,6 @@
 """robust-pi/certificate@1: writer and strict reader (unknown keys, wrong types, shapes -> exit 2).
 
-Layout (CONTRACT.md)::
+Layout (docs/formats.md §certificate)::
 
     {"schema": "robust-pi/certificate@1",
      "claim":  {"kind", "beta", "margin", "goal"?, "covers": "all-frequencies" | [[lo, hi|null], ...],

@@ -3,8 +3,8 @@
 Deliberately independent of robust_pi.mu.blocks (which the solver side uses), so the checker
 re-derives the shapes itself: a row [-k, 0] is a repeated real scalar (M has k rows and k columns
 for it), [k, 0] a repeated complex scalar, [m, n] a full complex m x n block Delta_i, for which M
-has n rows and m columns (CONTRACT.md, MATLAB mussv convention). The scalings that commute with the
-structure (reference/math.md): D_L (sum n square) and D_R (sum m square) hold a full Hermitian D_i
+has n rows and m columns (docs/formats.md §mu-problem, MATLAB mussv convention). The scalings that commute with the
+structure (docs/math.md §mu-upper-bound): D_L (sum n square) and D_R (sum m square) hold a full Hermitian D_i
 on both sides for a scalar block and d_i I_n, d_i I_m for a full block; G (sum m x sum n) is a
 Hermitian k x k block on real blocks and zero elsewhere.
 """

@@ -1,6 +1,6 @@
 """Produce a certificate: solve the (G)KYP LMIs, round to short rationals, re-prove exactly.
 
-Pipeline (reference/reliability.md B2): (1) prove nominal stability with a Lyapunov matrix from
+Pipeline (docs/math.md §exact-check): (1) prove nominal stability with a Lyapunov matrix from
 scipy (A^T P0 + P0 A = -I, or A^T P0 A - P0 = -I), rounded; (2) per piece, solve the slack form of
 the KYP (every frequency) or GKYP (interval) LMI with Clarabel, accepting only status optimal and
 slack t <= -eps (piece.py); (3) round every multiplier entry to a dyadic rational;

@@ -3,8 +3,8 @@
 Constant D, G for every frequency at once (one KYP LMI) is conservative: for a real scalar block
 the every-frequency G of a real system is forced to (near) zero, and one D must serve every
 frequency. Piecewise-constant scalings on a cover of intervals approach the frequency-wise mixed-mu
-bound as the cover is refined (reference/math.md, GKYP; Ferreres' split-and-verify algorithm,
-reliability.md B1). Here: start from a coarse cover (continuous: [0, w_lo], log-spaced intervals to
+bound as the cover is refined (docs/math.md §gkyp; Ferreres' split-and-verify algorithm,
+described there). Here: start from a coarse cover (continuous: [0, w_lo], log-spaced intervals to
 w_hi, [w_hi, inf); discrete: equal intervals of theta up to Nyquist), and bisect every interval
 that cannot be certified (geometric midpoint in continuous time when lo > 0, and in discrete time
 in the low band below LOW_BAND x Nyquist, where the piece containing 0 shrinks by 8 per split:

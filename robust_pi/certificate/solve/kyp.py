@@ -6,7 +6,7 @@ For M(lambda) = C (lambda I - A)^{-1} B + D_m and constant scalings (D, G) in th
     Pi = [[D_L, -j G^H], [j G, -beta^2 D_R]]   gives   [M; I]^* Pi [M; I]
        = M^* D_L M + j (G M - M^* G^H) - beta^2 D_R,
 
-the Fan-Tits-Doyle / Young mixed-mu quantity (reference/math.md). If it is negative definite at a
+the Fan-Tits-Doyle / Young mixed-mu quantity (docs/math.md §mixed-dg). If it is negative definite at a
 frequency, mu(M) < beta there. The frequency-wise inequality on a region Lambda(Phi, Psi)
 (check/regions.py) follows from the LMI (Rantzer 1996 for Psi = 0; Iwasaki & Hara 2005, Theorem 1)
 

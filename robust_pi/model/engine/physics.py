@@ -1,4 +1,4 @@
-r"""Right-hand side of the nonlinear Mecanum wheel-slip plant (reference A6.3), one run.
+r"""Right-hand side of the nonlinear Mecanum wheel-slip plant (docs/math.md §slip-model), one run.
 
 Equations (body frame; wheel i at (x_i, y_i), roller axis u_i, free axis n_i, kinematics.py):
 
