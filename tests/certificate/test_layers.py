@@ -106,10 +106,12 @@ def test_checker_imports_no_solver_statically():
 
 
 def test_static_walk_detects_a_forbidden_import():
-    """The walk is not vacuous: from the solver side's cover search it reaches cvxpy through
-    solve/piece.py -> solve/kyp.py, two robust_pi modules away."""
+    """The walk is not vacuous: from the solver side's cover search, which imports no cvxpy itself,
+    it reaches cvxpy through other robust_pi modules (which one first depends on the walk order:
+    solve/kyp.py, solve/pointwise.py and mu/lmi.py all import it)."""
     found = reached_imports([ROOT / "robust_pi" / "certificate" / "solve" / "cover.py"])
-    assert found["cvxpy"] in ("robust_pi.certificate.solve.kyp", "robust_pi.certificate.solve.pointwise")
+    assert found["cvxpy"] in ("robust_pi.certificate.solve.kyp", "robust_pi.certificate.solve.pointwise",
+                              "robust_pi.mu.lmi")
     assert _forbidden("cvxpy") and _forbidden("robust_pi.tuning.fast_dstep") and not _forbidden("robust_pi.io")
 
 
