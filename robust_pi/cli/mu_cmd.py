@@ -2,7 +2,9 @@
 
 A thin adapter over ``robust_pi.mu``: read a robust-pi/mu-problem@1 file (problem.py), compute
 ``mu_bounds`` or ``mu_sweep``, write the robust-pi/mu-result@1 document atomically (only after
-everything succeeded) and/or print it. Bad input exits 2, numerical failure exits 3 (main.py).
+everything succeeded) and/or print it. A system whose peak upper bound is not proven at every
+frequency exits 1 (the result lists the unproven intervals). Bad input exits 2, numerical failure
+exits 3 (main.py).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from robust_pi.io.atomic import atomic_write_json, dumps_json
 from robust_pi.mu.bounds import MuOptions, mu_bounds
 from robust_pi.mu.problem import load_mu_problem
 from robust_pi.mu.sweep import SweepOptions, mu_sweep
+from robust_pi.mu.sweep_result import MuSweep
 
 
 def register(app: typer.Typer) -> None:
@@ -37,8 +40,7 @@ def mu(
         summary = f"mu upper {result.upper:.6g} ({result.upper_method}), lower {result.lower:.6g}"
     else:
         result = mu_sweep(loaded.system, loaded.structure, loaded.frequencies, SweepOptions(mu=options))
-        summary = (f"peak mu upper {result.peak.upper:.6g} at {result.peak.frequency:.6g} rad/s, lower "
-                   f"{max(result.lower):.6g}; coverage: {result.coverage_json()['kind']}")
+        summary = _sweep_summary(result)
     document = result.to_json()
     if out is not None:
         atomic_write_json(out, document)
@@ -46,3 +48,18 @@ def mu(
         typer.echo(dumps_json(document), nl=False)
     if not quiet:
         typer.echo(summary, err=True)
+    if loaded.matrix is None and result.peak_upper is None:
+        raise typer.Exit(1)
+
+
+def _sweep_summary(result: MuSweep) -> str:
+    """One line: the all-frequency peak bound, or why there is none (exit 1)."""
+    lower = f"peak mu lower {result.peak_lower:.6g}"
+    if result.peak_upper is not None:
+        return (f"peak mu upper {result.peak_upper:.6g} at every frequency (largest grid value "
+                f"{result.peak.upper:.6g} at {result.peak.frequency:.6g} rad/s), {lower}; coverage: all frequencies")
+    unproven = ", ".join(f"[{i.low:.6g}, {i.high:.6g}]" for i in result.unproven[:5])
+    more = f" and {len(result.unproven) - 5} more" if len(result.unproven) > 5 else ""
+    return (f"no peak upper bound: mu is not proven below any level on {len(result.unproven)} frequency "
+            f"interval(s) (rad/s) {unproven}{more}; {lower}; largest grid value {result.peak.upper:.6g} "
+            f"at {result.peak.frequency:.6g} rad/s")

@@ -32,16 +32,17 @@ from robust_pi.mu.system import StateSpace
 
 @dataclass(frozen=True, kw_only=True)
 class Interval:
-    """[low, high] (rad/s): ``proven`` if mu <= level on all of it, by ``method``."""
+    """[low, high] (rad/s): ``proven`` if mu <= ``level`` on all of it, by ``method``."""
 
     low: float
     high: float
     proven: bool
     method: str
+    level: float | None = None
 
     def to_json(self) -> dict:
         return {"low": self.low, "high": None if np.isinf(self.high) else self.high, "proven": self.proven,
-                "method": self.method}
+                "method": self.method, "level": self.level}
 
 
 def crossings(system: StateSpace, scalings: Scalings, level: float, axis_tol: float = 1e-5) -> np.ndarray | None:

@@ -27,6 +27,7 @@ from robust_pi.mu.sweep_cover import cover
 from robust_pi.mu.lower import LowerBound
 from robust_pi.mu.mixed_lower import cheap_lower_bound, mixed_lower_bound
 from robust_pi.mu.scalings import Scalings, certified_upper
+from robust_pi.mu.sweep_response import inflated_upper, response_with_error
 from robust_pi.mu.sweep_result import MuSweep, SweepPoint
 from robust_pi.mu.system import StateSpace
 
@@ -71,35 +72,71 @@ def mu_sweep(system: StateSpace, structure: BlockStructure, frequencies: np.ndar
 
 class _State:
     def __init__(self, system: StateSpace, structure: BlockStructure, options: SweepOptions):
-        self.system, self.structure, self.options = system, structure, options
+        self.system, self.structure, self.options = system.balanced(), structure, options
         self.points: dict[float, SweepPoint] = {}
+        self._responses: dict[float, tuple[np.ndarray, float]] = {}
         self.refined: set[float] = set()
         self.full_lower: set[float] = set()
         self._warm: dict = {}
 
     def add_many(self, omegas: np.ndarray) -> None:
-        fresh = [w for w in np.sort(omegas) if w not in self.points]
+        fresh = [float(w) for w in np.unique(omegas) if float(w) not in self.points]
+        if not fresh:
+            return
         try:
-            responses = self.system.response(np.array(fresh))
+            responses, errors = response_with_error(self.system, np.array(fresh))
         except np.linalg.LinAlgError:
             raise BadInputError("M(jw) has a pole at one of the frequencies", key="frequencies") from None
-        for w, m in zip(fresh, responses):
-            self.points[float(w)] = self._fast_point(float(w), m)
+        for w, m, e in zip(fresh, responses, errors):
+            self._responses[w] = (m, float(e))
+            self.points[w] = self._fast_point(w, m)
+
+    def response(self, omega: float) -> np.ndarray:
+        """M at a grid point (balanced realisation, error bounded by sweep_response.py)."""
+        return self._responses[omega][0]
+
+    def valid_upper(self, omega: float, value: float, scalings: Scalings) -> tuple[float, Scalings]:
+        """``value``, proven by ``scalings`` on the computed M(omega), raised to hold for every
+        M within the response's error bound (sweep_response.inflated_upper). Nearly singular
+        D-G scalings (D -> 0 where the infimum is not attained) can make that raise large; then
+        D_L + tI, D_R + tI (still commuting with the structure) are tried for a few t, and the
+        scalings giving the smallest raised bound are returned with it."""
+        m, error = self._responses[omega]
+        m_norm = float(np.linalg.norm(m, 2))
+        best = inflated_upper(value, scalings, m_norm, error), scalings
+        if not best[0] > value * (1.0 + 1e-9) or not np.isfinite(error):
+            return best
+        size = max(float(np.linalg.norm(scalings.d_left, 2)), float(np.linalg.norm(scalings.d_right, 2)),
+                   float(np.linalg.norm(scalings.g, 2)))
+        for t in size * 10.0 ** np.arange(-12.0, 3.0, 1.0):
+            shifted = Scalings(d_left=scalings.d_left + t * np.eye(scalings.d_left.shape[0]),
+                               d_right=scalings.d_right + t * np.eye(scalings.d_right.shape[0]), g=scalings.g)
+            candidate = inflated_upper(certified_upper(m, shifted), shifted, m_norm, error)
+            if candidate < best[0]:
+                best = candidate, shifted
+        return best
 
     def _fast_point(self, omega: float, m: np.ndarray) -> SweepPoint:
         cb = complex_upper_bound(m, self.structure, optimise=False)
-        low = cheap_lower_bound(m, self.structure, self._warm)
-        return SweepPoint(frequency=omega, upper=cb.upper, lower=low.lower, perturbation=low.perturbation,
-                          scalings=cb.scalings, upper_method="complex-D", refined=False, complex_bound=cb,
+        if not np.isfinite(self._responses[omega][1]):
+            low = LowerBound(lower=0.0, perturbation=None, residual=0.0)
+        else:
+            low = cheap_lower_bound(m, self.structure, self._warm)
+        upper, scalings = self.valid_upper(omega, cb.upper, cb.scalings)
+        return SweepPoint(frequency=omega, upper=upper, lower=min(low.lower, upper), perturbation=low.perturbation,
+                          scalings=scalings, upper_method="complex-D", refined=False, complex_bound=cb,
                           lower_bound=low)
 
     def _refine(self, omega: float, target: float | None = None) -> None:
         point = self.points[omega]
-        m = self.system.response(np.array([omega]))[0]
+        m = self.response(omega)
         full = mu_bounds(m, self.structure, self.options.mu, complex_start=point.complex_bound, lower=point.lower_bound,
                          target=target, initial=self._neighbour_scalings(omega))
         lower = point.lower_bound if point.lower_bound.lower >= full.lower else None
-        self.points[omega] = _from_bounds(omega, full, point.complex_bound, lower)
+        if not np.isfinite(self._responses[omega][1]):
+            lower = LowerBound(lower=0.0, perturbation=None, residual=0.0)
+        self.points[omega] = _from_bounds(omega, full, point.complex_bound, lower,
+                                          *self.valid_upper(omega, full.upper, full.scalings))
         self.refined.add(omega)
 
     def sorted(self) -> list[SweepPoint]:
@@ -145,11 +182,11 @@ class _State:
         scalings = self.points[omega].scalings
         best = max(self.points[w].upper for w in self.refined)
         above = [w for w, p in self.points.items() if p.upper > best and w not in self.refined]
-        for w, m in zip(above, self.system.response(np.array(above)) if above else []):
+        for w in above:
             point = self.points[w]
-            value = certified_upper(m, scalings)
+            value, proof = self.valid_upper(w, certified_upper(self.response(w), scalings), scalings)
             if value < point.upper:
-                self.points[w] = SweepPoint(**{**point.__dict__, "upper": value, "scalings": scalings,
+                self.points[w] = SweepPoint(**{**point.__dict__, "upper": value, "scalings": proof,
                                                "upper_method": "mixed-DG (neighbour's scalings)"})
 
     def _borrow(self, omega: float, target: float) -> bool:
@@ -158,23 +195,25 @@ class _State:
         reaches ``target``."""
         omegas = sorted(self.points)
         k = omegas.index(omega)
-        m = self.system.response(np.array([omega]))[0]
+        m = self.response(omega)
         point = self.points[omega]
         for j in (k - 1, k + 1):
             if 0 <= j < len(omegas) and self.points[omegas[j]].upper_method != "complex-D":
                 scalings = self.points[omegas[j]].scalings
-                value = certified_upper(m, scalings)
+                value, proof = self.valid_upper(omega, certified_upper(m, scalings), scalings)
                 if value <= target and value < point.upper:
-                    self.points[omega] = SweepPoint(**{**point.__dict__, "upper": value, "scalings": scalings,
+                    self.points[omega] = SweepPoint(**{**point.__dict__, "upper": value, "scalings": proof,
                                                        "upper_method": "mixed-DG (neighbour's scalings)"})
                     return True
         return False
 
     def _full_lower(self, omega: float) -> None:
         point = self.points[omega]
-        m = self.system.response(np.array([omega]))[0]
-        low = mixed_lower_bound(m, self.structure, rng=np.random.default_rng(self.options.mu.seed))
+        m = self.response(omega)
         self.full_lower.add(omega)
+        if not np.isfinite(self._responses[omega][1]):
+            return
+        low = mixed_lower_bound(m, self.structure, rng=np.random.default_rng(self.options.mu.seed))
         if low.lower > point.lower:
             self.points[omega] = SweepPoint(**{**point.__dict__, "lower": min(low.lower, point.upper),
                                                "perturbation": low.perturbation, "lower_bound": low})
@@ -190,25 +229,27 @@ class _State:
         threshold = self.options.tighten_ratio * self.peak().upper
         for omega, point in list(self.points.items()):
             if point.upper >= threshold and not point.complex_bound.optimised:
-                m = self.system.response(np.array([omega]))[0]
-                cb = complex_upper_bound(m, self.structure, start=point.complex_bound.factors)
-                self.points[omega] = SweepPoint(**{**point.__dict__, "upper": cb.upper, "scalings": cb.scalings,
+                cb = complex_upper_bound(self.response(omega), self.structure, start=point.complex_bound.factors)
+                upper, proof = self.valid_upper(omega, cb.upper, cb.scalings)
+                self.points[omega] = SweepPoint(**{**point.__dict__, "upper": upper, "scalings": proof,
                                                    "complex_bound": cb})
 
     def cover(self) -> list[Interval]:
         return cover(self)
 
     def result(self, intervals: list[Interval]) -> MuSweep:
+        levels = [i.level for i in intervals if i.proven]
         return MuSweep(points=tuple(self.sorted()), peak=self.peak(), intervals=tuple(intervals),
-                       level=self.level() if intervals else None, structure=self.structure,
+                       level=max(levels) if levels else None, structure=self.structure,
                        dt=self.system.dt, nominally_stable=self.system.stable())
 
 
-def _from_bounds(omega: float, full: MuBounds, cb: ComplexBound, lower: LowerBound | None) -> SweepPoint:
+def _from_bounds(omega: float, full: MuBounds, cb: ComplexBound, lower: LowerBound | None, upper: float,
+                 scalings: Scalings) -> SweepPoint:
     low = lower.lower if lower is not None else full.lower
     pert = lower.perturbation if lower is not None else full.perturbation
-    return SweepPoint(frequency=omega, upper=full.upper, lower=min(low, full.upper), perturbation=pert,
-                      scalings=full.scalings, upper_method=full.upper_method, refined=True, complex_bound=cb,
+    return SweepPoint(frequency=omega, upper=upper, lower=min(low, upper), perturbation=pert,
+                      scalings=scalings, upper_method=full.upper_method, refined=True, complex_bound=cb,
                       lower_bound=lower or LowerBound(lower=full.lower, perturbation=full.perturbation, residual=0.0))
 
 

@@ -1,6 +1,11 @@
 """A state-space system M(s) = C (sI - A)^{-1} B + D (dt None) or M(z) with z = exp(j w dt).
 
-Frequency responses are evaluated by one batched linear solve per frequency grid. For the
+Frequency responses are evaluated by one batched linear solve per frequency grid (their rounding
+error is bounded in sweep_response.py). ``balanced`` applies the diagonal similarity
+T = diag(2^k_i) that equalises the row and column norms of each state in [[A, B], [C, D]]
+(Osborne / LAPACK gebal's scaling loop, radix 2, as in SLICOT TB01ID): A -> T^{-1} A T,
+B -> T^{-1} B, C -> C T, exact in floating point, M unchanged, the solve far better conditioned
+on badly scaled realisations. For the
 interval tests of coverage.py a discrete system is mapped to continuous time by the Cayley
 transform z = (1 + s)/(1 - s): Ac = (A + I)^{-1}(A - I), Bc = sqrt(2)(A + I)^{-1} B,
 Cc = sqrt(2) C (A + I)^{-1}, Dc = D - C (A + I)^{-1} B, with s = j tan(w dt / 2) on the axis.
@@ -68,15 +73,46 @@ class StateSpace:
 
     def default_grid(self, count: int) -> np.ndarray:
         """Log-spaced grid two decades around the system's natural frequencies (and up to pi/dt)."""
-        eig = np.abs(np.linalg.eigvals(self.a)) if self.a.size else np.array([1.0])
-        if self.dt is not None:
-            eig = np.abs(np.log(np.where(np.abs(np.linalg.eigvals(self.a)) > 0, np.linalg.eigvals(self.a), 1e-12))) / self.dt
+        poles = np.linalg.eigvals(self.a).astype(complex) if self.a.size else np.ones(1, dtype=complex)
+        eig = np.abs(poles)
+        if self.dt is not None:  # complex logarithm: a real negative pole maps to frequency pi/dt
+            eig = np.abs(np.log(np.where(eig > 0, poles, 1e-12))) / self.dt
         eig = eig[eig > 1e-12] if np.any(eig > 1e-12) else np.array([1.0])
         low, high = eig.min() / 100.0, eig.max() * 100.0
         if self.dt is not None:
             high = min(high, 0.999 * self.nyquist)
             low = min(low, high / 1e3)
         return np.logspace(np.log10(low), np.log10(high), count)
+
+    def balanced(self, sweeps: int = 100) -> "StateSpace":
+        """Same M, states rescaled by powers of two (module docstring); a no-op on balanced data."""
+        n = self.a.shape[0]
+        if n == 0 or not np.all(np.isfinite(self.a)):
+            return self
+        a, b, c = self.a.copy(), self.b.copy(), self.c.copy()
+        exponents = np.zeros(n, dtype=int)
+        for _ in range(sweeps):
+            changed = False
+            for i in range(n):
+                col = np.hypot(np.linalg.norm(np.delete(a[:, i], i)), np.linalg.norm(c[:, i]))
+                row = np.hypot(np.linalg.norm(np.delete(a[i, :], i)), np.linalg.norm(b[i, :]))
+                if col == 0.0 or row == 0.0:
+                    continue
+                k = int(np.clip(np.round(0.5 * np.log2(row / col)), -60, 60))
+                if k == 0 or abs(exponents[i] + k) > 600:
+                    continue
+                f = 2.0**k  # new row/col norms row/f, col*f: accept only a clear reduction (gebal's 0.95)
+                if (col * f) ** 2 + (row / f) ** 2 >= 0.95 * (col**2 + row**2):
+                    continue
+                a[:, i] *= f
+                c[:, i] *= f
+                a[i, :] /= f
+                b[i, :] /= f
+                exponents[i] += k
+                changed = True
+            if not changed:
+                break
+        return StateSpace(a=a, b=b, c=c, d=self.d, dt=self.dt)
 
     def to_continuous(self) -> "StateSpace":
         """Cayley transform of a discrete system (see module docstring); identity if continuous."""

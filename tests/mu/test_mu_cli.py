@@ -36,8 +36,11 @@ def test_system_problem_has_peak_and_coverage(tmp_path):
     out = tmp_path / "r.json"
     assert run(["mu", str(_write(tmp_path, SYSTEM)), "--out", str(out), "--quiet"]) == 0
     doc = json.loads(out.read_text())
-    # M(s) = 3/((s+1)(s+2)): one full block gives |M|, peak |M(0)| = 1.5
-    assert doc["peak"]["upper"] == pytest.approx(1.5, rel=1e-3)
+    # M(s) = 3/((s+1)(s+2)): one full block gives |M|, peak |M(0)| = 1.5; peak.upper is the
+    # level proven at every frequency, (1 + coverage margin 1e-3) times the largest grid value
+    assert doc["peak"]["grid_upper"] == pytest.approx(1.5, rel=1e-9)
+    assert 1.5 <= doc["peak"]["upper"] <= 1.5 * (1 + 1e-3) * (1 + 1e-12)
+    assert doc["coverage"]["all_frequencies"] is True
     assert doc["coverage"]["kind"] == "every-frequency-in-intervals"
 
 
