@@ -24,10 +24,10 @@ from robust_pi.mu.bounds import MuBounds, MuOptions, mu_bounds
 from robust_pi.mu.complex_bound import ComplexBound, complex_upper_bound
 from robust_pi.mu.coverage import Interval
 from robust_pi.mu.sweep_cover import cover
-from robust_pi.mu.lower import LowerBound
+from robust_pi.mu.lower import LowerBound, verify_witness
 from robust_pi.mu.mixed_lower import cheap_lower_bound, mixed_lower_bound
 from robust_pi.mu.scalings import Scalings, certified_upper
-from robust_pi.mu.sweep_response import inflated_upper, response_with_error
+from robust_pi.mu.sweep_response import ball_response, inflated_upper, response_with_error
 from robust_pi.mu.sweep_result import MuSweep, SweepPoint
 from robust_pi.mu.system import StateSpace
 
@@ -75,6 +75,7 @@ class _State:
         self.system, self.structure, self.options = system.balanced(), structure, options
         self.points: dict[float, SweepPoint] = {}
         self._responses: dict[float, tuple[np.ndarray, float]] = {}
+        self._precise: set[float] = set()
         self.refined: set[float] = set()
         self.full_lower: set[float] = set()
         self._warm: dict = {}
@@ -102,8 +103,14 @@ class _State:
         D_L + tI, D_R + tI (still commuting with the structure) are tried for a few t, and the
         scalings giving the smallest raised bound are returned with it."""
         m, error = self._responses[omega]
-        m_norm = float(np.linalg.norm(m, 2))
-        best = inflated_upper(value, scalings, m_norm, error), scalings
+        best = inflated_upper(value, scalings, m, error), scalings
+        if best[0] > value * (1.0 + 1e-9) and omega not in self._precise:
+            # the response's error moves this bound: re-evaluate M in ball arithmetic
+            self._precise.add(omega)
+            m, error = ball_response(self.system, omega, 1e-15)
+            self._responses[omega] = (m, error)
+            value = certified_upper(m, scalings)
+            best = inflated_upper(value, scalings, m, error), scalings
         if not best[0] > value * (1.0 + 1e-9) or not np.isfinite(error):
             return best
         size = max(float(np.linalg.norm(scalings.d_left, 2)), float(np.linalg.norm(scalings.d_right, 2)),
@@ -111,18 +118,19 @@ class _State:
         for t in size * 10.0 ** np.arange(-12.0, 3.0, 1.0):
             shifted = Scalings(d_left=scalings.d_left + t * np.eye(scalings.d_left.shape[0]),
                                d_right=scalings.d_right + t * np.eye(scalings.d_right.shape[0]), g=scalings.g)
-            candidate = inflated_upper(certified_upper(m, shifted), shifted, m_norm, error)
+            candidate = inflated_upper(certified_upper(m, shifted), shifted, m, error)
             if candidate < best[0]:
                 best = candidate, shifted
         return best
 
     def _fast_point(self, omega: float, m: np.ndarray) -> SweepPoint:
         cb = complex_upper_bound(m, self.structure, optimise=False)
-        if not np.isfinite(self._responses[omega][1]):
+        upper, scalings = self.valid_upper(omega, cb.upper, cb.scalings)
+        m, error = self._responses[omega]  # re-evaluated if its error moved the bound
+        if not np.isfinite(error):
             low = LowerBound(lower=0.0, perturbation=None, residual=0.0)
         else:
             low = cheap_lower_bound(m, self.structure, self._warm)
-        upper, scalings = self.valid_upper(omega, cb.upper, cb.scalings)
         return SweepPoint(frequency=omega, upper=upper, lower=min(low.lower, upper), perturbation=low.perturbation,
                           scalings=scalings, upper_method="complex-D", refined=False, complex_bound=cb,
                           lower_bound=low)
@@ -237,7 +245,20 @@ class _State:
     def cover(self) -> list[Interval]:
         return cover(self)
 
+    def reverify_lower(self) -> None:
+        """Every lower bound's witness re-verified on the final response of its frequency (which
+        may have been re-evaluated in ball arithmetic since); a witness that fails, or a response
+        of unbounded error, gives lower bound 0 there."""
+        for omega, point in list(self.points.items()):
+            m, error = self._responses[omega]
+            if point.perturbation is None:
+                continue
+            if not (np.isfinite(error) and verify_witness(m, self.structure, point.perturbation, rtol=1e-7)):
+                self.points[omega] = SweepPoint(**{**point.__dict__, "lower": 0.0, "perturbation": None,
+                                                   "lower_bound": LowerBound(lower=0.0, perturbation=None, residual=0.0)})
+
     def result(self, intervals: list[Interval]) -> MuSweep:
+        self.reverify_lower()
         levels = [i.level for i in intervals if i.proven]
         return MuSweep(points=tuple(self.sorted()), peak=self.peak(), intervals=tuple(intervals),
                        level=max(levels) if levels else None, structure=self.structure,

@@ -7,7 +7,8 @@ Hamiltonian crossings of its ends' scalings (the frequencies where the frozen in
 gamma fails) become grid points, or its midpoint when they do not split it; new grid points get
 their own bounds and the peak is re-settled, which may raise gamma (an interval proven at a lower
 level stays proven at it). With purely real blocks mu can jump at isolated frequencies, which no
-grid reaches: when the insertion budget is spent, or an interval is too narrow to split, the
+grid reaches: when the insertion budget or the rounds are spent, or an interval is too narrow
+to split, the
 level of each interval still unproven is raised (doubling, then bisection on gamma: the set where
 the frozen inequality holds grows with gamma) to the smallest level at which its ends' scalings
 cover it. The sweep's level is the largest interval level; an interval no level proves stays
@@ -22,7 +23,9 @@ from robust_pi.mu.coverage import Interval, midpoint_check, prove_interval, reac
 
 METHOD = "frozen-scaling Hamiltonian test"
 #: an interval narrower than this (relative to its upper end) is not split further
-NARROWEST = 1e-9
+NARROWEST = 1e-6
+#: refinement rounds before the remaining intervals get raised levels
+ROUNDS = 25
 
 
 def cover(state) -> list[Interval]:
@@ -34,12 +37,12 @@ def cover(state) -> list[Interval]:
         return _intervals(sorted(state.points), state.system.nyquist, {})
     cache: dict[tuple[float, float], tuple[float, float]] = {}
     inserted, proven = 0, {}
-    while True:
+    for round_ in range(ROUNDS + 1):
         state.settle_peak()
         level, omegas = state.level(), sorted(state.points)
         pending = _prove_at(state, level, omegas, proven, cache)
         splits = [w for lo, hi, up, down in pending for w in _splits(lo, hi, up, down)]
-        if not splits or inserted >= state.options.max_insertions:
+        if not splits or inserted >= state.options.max_insertions or round_ == ROUNDS:
             break
         splits = sorted(set(splits))[: state.options.max_insertions - inserted]
         inserted += len(splits)

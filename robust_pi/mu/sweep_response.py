@@ -13,7 +13,8 @@ This is a rounding-error bound evaluated in floating point (not interval arithme
 exceeds ``rtol`` ||M||_F, the response is re-evaluated in ball arithmetic (python-flint acb_mat,
 precision doubled from 128 bits until the enclosure is tight): its midpoint, rounded to float64,
 is used, and the enclosure radius plus the rounding is its error bound. Where even that fails
-(M is numerically singular there), the error is infinite and no bound there is proven.
+(the enclosure stays wide at 1024 bits), the error is infinite and no bound there is proven; a
+pencil that is singular even in ball arithmetic is a pole on the axis (LinAlgError).
 """
 
 from __future__ import annotations
@@ -28,10 +29,15 @@ UNIT_ROUNDOFF = 2.0**-53
 def response_with_error(system: StateSpace, omegas: np.ndarray, rtol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
     """(M at each frequency, bound on ||M_computed - M_exact||_2 per frequency)."""
     omegas = np.asarray(omegas, dtype=float)
-    m = system.response(omegas)
     if system.a.shape[0] == 0:
+        m = system.response(omegas)
         return m, UNIT_ROUNDOFF * np.linalg.norm(m, axis=(1, 2))
-    errors = float_error(system, omegas, m)
+    try:
+        m = system.response(omegas)
+        errors = float_error(system, omegas, m)
+    except np.linalg.LinAlgError:  # an exactly singular float pencil somewhere: per frequency, ball arithmetic
+        m = np.zeros((len(omegas),) + system.d.shape, dtype=complex)
+        errors = np.full(len(omegas), np.inf)
     size = np.linalg.norm(m, axis=(1, 2))
     loose = ~(errors <= rtol * np.maximum(size, 1e-300))
     for k in np.flatnonzero(loose):
@@ -86,7 +92,7 @@ def ball_response(system: StateSpace, omega: float, rtol: float, max_bits: int =
                 if error <= rtol * max(float(np.linalg.norm(mid)), 1e-300) or bits >= max_bits:
                     return mid.reshape(p, q), error
             elif bits >= max_bits:
-                return system.response(np.array([omega]))[0], np.inf
+                raise np.linalg.LinAlgError(f"zI - A is singular at w = {omega} (a pole on the axis)")
             bits *= 2
     finally:
         flint.ctx.prec = old
@@ -99,19 +105,27 @@ def _acb(matrix: np.ndarray):
     return flint.acb_mat(rows) if rows and rows[0] else flint.acb_mat(matrix.shape[0], matrix.shape[1])
 
 
-def inflated_upper(beta: float, scalings, m_norm: float, error: float) -> float:
+def inflated_upper(beta: float, scalings, m: np.ndarray, error: float) -> float:
     """An upper bound of mu for every M' with ||M' - M||_2 <= error, given that these scalings
-    prove mu(M) <= beta: with E = M' - M the LMI matrix moves by at most
-    error (2 ||M|| + error) ||D_L|| + 2 error ||G|| in norm, which a level beta' with
-    (beta'^2 - beta^2) lambda_min(D_R) >= that change absorbs (scalings.py)."""
+    prove mu(M) <= beta (scalings.py), i.e. lambda_max of R (M^* D_L M + j(G M - M^* G^*)) R is
+    beta^2 with R = D_R^{-1/2}. For M' = M + E that matrix moves by at most (Weyl)
+    2 k e s + k^2 e^2 + 2 e ||G|| / d, with e = error, d = lambda_min(D_R),
+    k = sqrt(||D_L|| / d) >= ||D_L^{1/2} E R|| / e and s = ||D_L^{1/2} M R||; so
+    beta' = sqrt(beta^2 + that) is proven for all of them."""
     if error == 0.0:
         return beta
     if not np.isfinite(error):
         return np.inf
-    d_left = float(np.linalg.norm(scalings.d_left, 2))
-    g = float(np.linalg.norm(scalings.g, 2)) if scalings.has_g else 0.0
-    d_min = float(np.linalg.eigvalsh(0.5 * (scalings.d_right + scalings.d_right.conj().T))[0])
-    if not d_min > 0:
+    d_left = 0.5 * (scalings.d_left + scalings.d_left.conj().T)
+    d_right = 0.5 * (scalings.d_right + scalings.d_right.conj().T)
+    el, vl = np.linalg.eigh(d_left)
+    er, vr = np.linalg.eigh(d_right)
+    if not (er[0] > 0 and el[0] >= 0):
         return np.inf
-    change = error * (2.0 * m_norm + error) * d_left + 2.0 * error * g
-    return float(np.sqrt(beta * beta + change / d_min))
+    half_left = (vl * np.sqrt(np.clip(el, 0.0, None))) @ vl.conj().T
+    inv_half_right = (vr / np.sqrt(er)) @ vr.conj().T
+    s = float(np.linalg.norm(half_left @ m @ inv_half_right, 2))
+    k = float(np.sqrt(el[-1] / er[0]))
+    g = float(np.linalg.norm(scalings.g, 2)) if scalings.has_g else 0.0
+    change = 2.0 * k * error * s + (k * error) ** 2 + 2.0 * error * g / float(er[0])
+    return float(np.sqrt(beta * beta + change))
