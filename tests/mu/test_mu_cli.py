@@ -133,3 +133,34 @@ def test_discrete_mixed_system_problem(tmp_path, capsys):
     assert result["peak"]["lower"] <= result["peak"]["upper"]
     assert result["coverage"]["kind"] == "every-frequency-in-intervals"
     assert result["coverage"]["intervals"][-1]["high"] == pytest.approx(np.pi / 0.01)
+
+
+INTEGRATOR = {"schema": "robust-pi/mu-problem@1", "blocks": [[1, 1]],
+              "system": {"A": [[0.0, 1.0], [0.0, -1.0]], "B": [[0.0], [1.0]], "C": [[1.0, 0.0]], "D": [[0.0]],
+                         "dt": None},
+              "frequencies": list(np.logspace(-1, 1, 20))}
+
+
+def test_system_without_an_all_frequency_bound_exits_1_and_names_the_unproven_intervals(tmp_path, capsys):
+    """M(s) = 1/(s(s+1)) is unbounded at w = 0: no interval is proven, so no peak upper bound is
+    reported (CONTRACT: exit 1), the result is still written and lists what is unproven."""
+    out = tmp_path / "r.json"
+    assert run(["mu", str(_write(tmp_path, INTEGRATOR)), "--out", str(out)]) == 1
+    doc = json.loads(out.read_text())
+    assert "upper" not in doc["peak"] and doc["peak"]["grid_upper"] > 0
+    assert doc["coverage"]["kind"] == "grid-points-only" and not doc["coverage"]["all_frequencies"]
+    assert doc["coverage"]["unproven_intervals"][0]["low"] == 0.0
+    err = capsys.readouterr().err
+    assert err.startswith("no peak upper bound") and "Warning" not in err
+
+
+def test_system_problem_stderr_is_one_summary_line(tmp_path, capsys):
+    from robust_pi.mu.examples import heading_loop
+
+    system, structure = heading_loop(dt=0.005)
+    doc = {"schema": "robust-pi/mu-problem@1", "blocks": structure.to_blk(),
+           "system": {"A": system.a.tolist(), "B": system.b.tolist(), "C": system.c.tolist(), "D": system.d.tolist(),
+                      "dt": 0.005}}
+    assert run(["mu", str(_write(tmp_path, doc)), "--out", str(tmp_path / "r.json")]) == 0
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("peak mu upper") and "at every frequency" in err
