@@ -145,7 +145,8 @@ def sweep_rows(naive_count: int) -> dict:
     naive_values, naive_wall, naive_cpu = _timed(naive)
     return {"sweep_seconds_wall": wall, "sweep_seconds_cpu": cpu, "points": len(result.points),
             "lmi_points": methods.count("mixed-DG"), "borrowed_points": methods.count("mixed-DG (neighbour's scalings)"),
-            "peak_upper": result.peak.upper, "peak_lower": float(max(result.lower)), "peak_frequency": result.peak.frequency,
+            "peak_upper": result.peak.upper, "peak_upper_all_frequencies": result.peak_upper,
+            "peak_lower": float(max(result.lower)), "peak_frequency": result.peak.frequency,
             "coverage": result.coverage_json()["kind"], "level": result.level,
             "naive_frequencies": naive_count, "naive_seconds_for_500": naive_wall * 500 / naive_count,
             "naive_cpu_seconds_for_500": naive_cpu * 500 / naive_count,
@@ -198,7 +199,8 @@ def main() -> None:
     print(f"500-frequency sweep of the heading-like loop with coverage: {sweep['sweep_seconds_wall']:.2f} s wall "
           f"({sweep['sweep_seconds_cpu']:.2f} s CPU), {sweep['points']} points, {sweep['lmi_points']} D-G points, "
           f"{sweep['borrowed_points']} borrowed; peak {sweep['peak_upper']:.6f} (lower {sweep['peak_lower']:.6f}) at "
-          f"{sweep['peak_frequency']:.3f} rad/s; coverage {sweep['coverage']} at level {sweep['level']:.6f}")
+          f"{sweep['peak_frequency']:.3f} rad/s; coverage {sweep['coverage']} at level {sweep['level']:.6f} "
+          f"(all-frequency peak upper bound: {sweep['peak_upper_all_frequencies']})")
     print(f"naive per-frequency cvxpy rebuild + bisection: {sweep['naive_seconds_for_500']:.1f} s for 500 "
           f"(measured on {sweep['naive_frequencies']} points, scaled); speed-up {sweep['speedup_vs_naive']:.1f}x")
 

@@ -32,6 +32,11 @@ from robust_pi.mu.sweep_result import MuSweep, SweepPoint
 from robust_pi.mu.system import StateSpace
 
 
+#: relative raise of an upper bound by the response's error above which the response is
+#: re-evaluated in ball arithmetic and better-conditioned scalings are tried (far below peak_rtol)
+MATERIAL = 1e-7
+
+
 @dataclass(frozen=True, kw_only=True)
 class SweepOptions:
     """``points``: default grid size; ``peak_rounds``: bisection rounds around the peak;
@@ -104,14 +109,14 @@ class _State:
         scalings giving the smallest raised bound are returned with it."""
         m, error = self._responses[omega]
         best = inflated_upper(value, scalings, m, error), scalings
-        if best[0] > value * (1.0 + 1e-9) and omega not in self._precise:
+        if best[0] > value * (1.0 + MATERIAL) and omega not in self._precise:
             # the response's error moves this bound: re-evaluate M in ball arithmetic
             self._precise.add(omega)
             m, error = ball_response(self.system, omega, 1e-15)
             self._responses[omega] = (m, error)
             value = certified_upper(m, scalings)
             best = inflated_upper(value, scalings, m, error), scalings
-        if not best[0] > value * (1.0 + 1e-9) or not np.isfinite(error):
+        if not best[0] > value * (1.0 + MATERIAL) or not np.isfinite(error):
             return best
         size = max(float(np.linalg.norm(scalings.d_left, 2)), float(np.linalg.norm(scalings.d_right, 2)),
                    float(np.linalg.norm(scalings.g, 2)))
@@ -192,7 +197,10 @@ class _State:
         above = [w for w, p in self.points.items() if p.upper > best and w not in self.refined]
         for w in above:
             point = self.points[w]
-            value, proof = self.valid_upper(w, certified_upper(self.response(w), scalings), scalings)
+            value = certified_upper(self.response(w), scalings)
+            if value >= point.upper:
+                continue
+            value, proof = self.valid_upper(w, value, scalings)
             if value < point.upper:
                 self.points[w] = SweepPoint(**{**point.__dict__, "upper": value, "scalings": proof,
                                                "upper_method": "mixed-DG (neighbour's scalings)"})

@@ -118,14 +118,29 @@ def inflated_upper(beta: float, scalings, m: np.ndarray, error: float) -> float:
         return np.inf
     d_left = 0.5 * (scalings.d_left + scalings.d_left.conj().T)
     d_right = 0.5 * (scalings.d_right + scalings.d_right.conj().T)
-    el, vl = np.linalg.eigh(d_left)
-    er, vr = np.linalg.eigh(d_right)
-    if not (er[0] > 0 and el[0] >= 0):
-        return np.inf
-    half_left = (vl * np.sqrt(np.clip(el, 0.0, None))) @ vl.conj().T
-    inv_half_right = (vr / np.sqrt(er)) @ vr.conj().T
-    s = float(np.linalg.norm(half_left @ m @ inv_half_right, 2))
+    if not scalings.has_g:  # then beta = ||D_L^{1/2} M R|| itself (scalings.py): s = beta
+        el, er = _eig_range(d_left), _eig_range(d_right)
+        if not (er[0] > 0 and el[0] >= 0):
+            return np.inf
+        s, g = beta, 0.0
+    else:
+        el, vl = np.linalg.eigh(d_left)
+        er, vr = np.linalg.eigh(d_right)
+        if not (er[0] > 0 and el[0] >= 0):
+            return np.inf
+        half_left = (vl * np.sqrt(np.clip(el, 0.0, None))) @ vl.conj().T
+        inv_half_right = (vr / np.sqrt(er)) @ vr.conj().T
+        s = float(np.linalg.norm(half_left @ m @ inv_half_right, 2))
+        g = float(np.linalg.norm(scalings.g, 2))
     k = float(np.sqrt(el[-1] / er[0]))
-    g = float(np.linalg.norm(scalings.g, 2)) if scalings.has_g else 0.0
     change = 2.0 * k * error * s + (k * error) ** 2 + 2.0 * error * g / float(er[0])
     return float(np.sqrt(beta * beta + change))
+
+
+def _eig_range(h: np.ndarray) -> tuple[float, float]:
+    """(smallest, largest) eigenvalue of a Hermitian matrix; read off the diagonal when diagonal."""
+    diag = np.real(np.diag(h))
+    if np.count_nonzero(h - np.diag(np.diag(h))) == 0:
+        return float(diag.min()), float(diag.max())
+    e = np.linalg.eigvalsh(h)
+    return float(e[0]), float(e[-1])
