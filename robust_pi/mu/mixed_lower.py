@@ -22,7 +22,7 @@ import itertools
 import numpy as np
 import scipy.optimize
 
-from robust_pi.mu.blocks import BlockStructure
+from robust_pi.mu.blocks import Block, BlockStructure
 from robust_pi.mu.lower import LowerBound, complex_power_lower, power_lower_from, verify_witness
 
 
@@ -38,8 +38,37 @@ def mixed_lower_bound(m: np.ndarray, structure: BlockStructure, *, rng: np.rando
         split = _Split(m, structure)
         candidate = split.all_real(rng) if structure.all_real else split.mixed(rng, starts)
     if candidate.perturbation is None or not verify_witness(m, structure, candidate.perturbation, rtol=1e-7):
-        return LowerBound(lower=0.0, perturbation=None, residual=0.0)
+        candidate = LowerBound(lower=0.0, perturbation=None, residual=0.0)
+    if structure.has_real and not structure.all_real and not np.any(np.imag(m)):
+        real = real_matrix_lower(m, structure, rng)
+        if real.lower > candidate.lower:
+            return real
     return candidate
+
+
+def real_matrix_lower(m: np.ndarray, structure: BlockStructure, rng: np.random.Generator) -> LowerBound:
+    """For a real M (w = 0, or pi/dt, of a real system) with real and complex blocks: real
+    perturbations are in the set, so the all-real search (sign vertices, then Nelder-Mead) over
+    every scalar block taken as a real scalar, the full blocks at zero, is a lower bound too —
+    often far better than the mixed search there, whose complex sub-problem has real data."""
+    scalar = [b.is_scalar for b in structure.blocks]
+    if not any(scalar):
+        return LowerBound(lower=0.0, perturbation=None, residual=0.0)
+    rows = _indices([s for s, k in zip(structure.row_slices(), scalar) if k])
+    cols = _indices([s for s, k in zip(structure.col_slices(), scalar) if k])
+    sub = BlockStructure(blocks=tuple(Block(kind="real", rows=b.rows, cols=b.cols)
+                                      for b, k in zip(structure.blocks, scalar) if k))
+    found = _Split(m[np.ix_(rows, cols)], sub).all_real(rng)
+    if found.perturbation is None:
+        return LowerBound(lower=0.0, perturbation=None, residual=0.0)
+    values, it = [], iter(_split_values(sub, found.perturbation))
+    for block, k in zip(structure.blocks, scalar):
+        values.append(complex(next(it)) if k else np.zeros((block.rows, block.cols)))
+    delta = structure.assemble_delta(values)
+    if not verify_witness(m, structure, delta, rtol=1e-7):
+        return LowerBound(lower=0.0, perturbation=None, residual=0.0)
+    residual = float(np.linalg.svd(np.eye(m.shape[0]) - m @ delta, compute_uv=False)[-1])
+    return LowerBound(lower=found.lower, perturbation=delta, residual=residual)
 
 
 class _Split:

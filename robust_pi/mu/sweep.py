@@ -66,6 +66,8 @@ def mu_sweep(system: StateSpace, structure: BlockStructure, frequencies: np.ndar
     grid = np.unique(np.concatenate([grid, ends]))  # the axis ends are grid points: no open end at 0 or pi/dt
     state = _State(system, structure, options)
     state.add_many(grid)
+    if structure.has_real and 0.0 in state.points:
+        state._full_lower(0.0)  # M(0) is real: the full search includes real perturbations of every scalar block
     state.tighten()
     for _ in range(options.peak_rounds):
         state.refine_peak()

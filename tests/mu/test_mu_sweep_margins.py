@@ -112,3 +112,18 @@ def test_many_real_parametric_margins(seed):
     result = mu_sweep(system, BlockStructure.from_blk([[-1, 0], [-1, 0]]))
     k = brute_margin(system, ["real", "real"])
     assert result.peak_upper is None or 1.0 / result.peak_upper <= k
+
+
+@pytest.mark.parametrize("seed", [5, 8])
+def test_dc_lower_bound_of_a_mixed_structure_includes_real_perturbations(seed):
+    """M(0) is real: perturbations with every scalar block real are in the mixed set, so the
+    lower bound at w = 0 is at least the one found for the all-real structure (it was 0.57
+    against an upper 1.33 for seed 5 when only the complex sub-problem was searched there)."""
+    from robust_pi.mu.sweep import SweepOptions
+
+    system = _random_loop(seed)
+    options = SweepOptions(coverage=False, peak_rounds=0)
+    mixed = mu_sweep(system, BlockStructure.from_blk([[-1, 0], [1, 0]]), np.array([0.0, 1.0]), options)
+    real = mu_sweep(system, BlockStructure.from_blk([[-1, 0], [-1, 0]]), np.array([0.0, 1.0]), options)
+    assert mixed.points[0].frequency == 0.0
+    assert mixed.points[0].lower >= real.points[0].lower * (1 - 1e-9) > 0
