@@ -8,8 +8,15 @@ refining every point would give, to that tolerance. Each new D-G solution is als
 (re-certified by scalings.py) at every grid point still above the best, which settles flat peaks
 with a handful of LMIs. Grid points are added around the peak (adaptive refinement) and inside
 intervals the frozen-scaling test cannot prove (Ferreres' bisection); the full lower-bound
-search runs at the peak. Coverage (coverage.py) is proven at level
-gamma = (1 + coverage_margin) * peak upper; the result says which intervals are proven.
+search runs at the peak (and at w = 0 when there are real blocks). Coverage (sweep_cover.py) is
+proven at level gamma = (1 + coverage_margin) * peak upper, refined at the Hamiltonian crossings
+and raised where mu jumps; the result says which intervals are proven, and its all-frequency peak
+bound exists only when all are.
+
+The system is balanced first (exact powers-of-two similarity, system.py). Every response carries
+a bound on its rounding error (sweep_response.py); every upper bound stored is raised to hold for
+all matrices within that error, and where the raise exceeds ``MATERIAL`` the response is
+re-evaluated in ball arithmetic. Lower bounds are verified on the final (bounded-error) response.
 """
 
 from __future__ import annotations
