@@ -54,6 +54,7 @@ class Evaluator:
         self._cl = [ClosedLoopFunction(plant, block, coords) for plant in plants]
         self.count = 0
         self.norm_failures = 0
+        self.norm_evaluations = 0
         self.fallbacks = 0
         self.memory = 4
         self._peaks: dict[int, list[float]] = {}
@@ -90,6 +91,7 @@ class Evaluator:
         except (slycot.exceptions.SlycotError, ValueError, np.linalg.LinAlgError, NumericalFailure):
             self.norm_failures += 1
             return np.inf, np.zeros(cl.jA.shape[1])
+        self.norm_evaluations += 1
         remembered = self._peaks.setdefault(index, [])
         if np.isfinite(omega) and omega not in remembered:
             remembered[:] = (remembered + [omega])[-self.memory:]

@@ -188,6 +188,16 @@ def _objective(verification: Verification, goals) -> float:
     return max(soft) if soft else max(verification.goal_norms)
 
 
+def _refuse_if_no_norm_was_computed(evaluator: Evaluator) -> None:
+    """No design is a verdict on the gains only if some H-infinity norm was computed: when every
+    norm evaluation of the search failed numerically (slycot or LAPACK raised), the search saw no
+    goal value at all, and "hard goals not met" would blame the plant for a numerical failure."""
+    if evaluator.norm_failures and not evaluator.norm_evaluations:
+        raise NumericalFailure("H-infinity norm evaluation (slycot ab13dd)",
+                               f"all {evaluator.norm_failures} norm evaluations of the search failed",
+                               "rescale the plant (balance its realisation) or check the slycot installation")
+
+
 def _finish(plants, block, coords, goals, starts, evaluator, seed, restarts, began) -> HinfstructResult:
     iterations = sum(s.iterations for s in starts)
     order = sorted(range(len(starts)), key=lambda k: (starts[k].design, starts[k].alpha))
@@ -197,6 +207,7 @@ def _finish(plants, block, coords, goals, starts, evaluator, seed, restarts, beg
                   norm_fallbacks=evaluator.fallbacks,
                   start_values=tuple(float(s.design) for s in starts), gains=block.gains(theta), theta=theta)
     if not np.isfinite(best.design):
+        _refuse_if_no_norm_was_computed(evaluator)
         alpha = loop_abscissa(plants, block, theta)
         status = SynthesisStatus.NOT_STABILISED if best.alpha > -evaluator.margin else SynthesisStatus.HARD_GOALS_NOT_MET
         message = (f"no start reached a closed loop stable with margin {evaluator.margin:g}; best spectral abscissa {alpha:.6g}"

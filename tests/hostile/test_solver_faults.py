@@ -147,14 +147,11 @@ def test_hinfstruct_slycot_failure_claims_no_success(monkeypatch, plant, tmp_pat
         assert document["status"] != "success" and document["gamma"] is None
 
 
-@pytest.mark.xfail(strict=True, reason="every slycot ab13dd failure is absorbed as an infinite goal value "
-                   "(robust_pi/synthesis/evaluator.py), so hinfstruct reports 'hard_goals_not_met' and exits 1 "
-                   "instead of naming the failed step")
 def test_hinfstruct_slycot_failure_exits_3(monkeypatch, plant, tmp_path, capsys):
     _slycot_ab13dd_raises(monkeypatch)
     out = tmp_path / "out" / "result.json"
     assert run(["hinfstruct", str(plant), "--structure", "pi", "--quiet", "--out", str(out)]) == 3
-    _one_line_failure(capsys, "verification (slycot ab13dd)")
+    _one_line_failure(capsys, "H-infinity norm evaluation (slycot ab13dd)")
     assert not (tmp_path / "out").exists()
 
 
