@@ -1,9 +1,9 @@
 """Single-threaded BLAS for the tune and certify commands.
 
 The design and certification work on many tiny matrices (5×6 frequency responses, 24×24 LMIs):
-OpenBLAS's threads only add synchronisation there. Measured on the shared 2-core machine
-(2026-12-15): D-K on the default problem 2.1–2.4 s with the default thread count, 1.4 s with
-OPENBLAS_NUM_THREADS=1, the same gains to the last digit (and Clarabel, for the same reason, runs
+OpenBLAS's threads only add synchronisation there (benchmarks/README.md "tune": D-K on the
+default problem 2.1–2.4 s with the default thread count, 1.4 s with OPENBLAS_NUM_THREADS=1, the
+same gains to the last digit) (and Clarabel, for the same reason, runs
 with max_threads=1: robust_pi.certificate.solve.kyp). The variables are read when numpy loads its BLAS,
 so this must run before numpy is imported; a value the user set is kept.
 """

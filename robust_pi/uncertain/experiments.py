@@ -163,9 +163,9 @@ def run_sine_experiments(scenario, experiments: ExperimentSet, *, seed: int,
     u_k = A sin(w k Tc) from t_start; after ``settle`` seconds, over a window holding an integer
     number of periods, G(e^{jwTc}) = DFT(Delta y)/DFT(u)/(1 - e^{-jwTc}), Delta y the first
     difference dy_k = y_k - y_{k-1} of y = measured yaw - reference run's measured yaw (the difference
-    removes the integrator's offset; the DFT over whole periods has no leakage). Before 2026-12-15 dy_k
-    was y_{k+1} - y_k, which is z (1 - z^-1) Y: every measured response carried a spurious one-sample
-    phase lead e^{jwTc} (+58 deg at 201 rad/s), which the class-misfit weight had to absorb.
+    removes the integrator's offset; the DFT over whole periods has no leakage). The backward
+    difference matters: the forward one, y_{k+1} - y_k = z (1 - z^-1) Y, would add a spurious
+    one-sample phase lead e^{jwTc} (+58 deg at 201 rad/s) to every measured response.
     """
     base, low_mu, patch_mu = experiments.draw, experiments.low_mu, experiments.patch_mu
     nf = len(options.harmonics)

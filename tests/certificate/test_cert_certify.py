@@ -228,7 +228,7 @@ def test_pointwise_slack_sign_for_a_full_block():
 
 
 def test_cover_agrees_with_the_frequency_wise_mu_bounds_of_robust_pi_mu():
-    """Cross-check with independent code (robust_pi.mu.bounds, helper M's module): near the peak,
+    """Cross-check with independent code (robust_pi.mu.bounds): near the peak,
     the brute-force lower bound here never exceeds mu's upper bound; the GKYP cover certifies 1.02 x
     mu's peak upper bound on the grid and cannot certify 0.98 x its verified peak lower bound."""
     from robust_pi.mu.bounds import mu_bounds

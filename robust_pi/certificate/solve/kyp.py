@@ -38,8 +38,9 @@ from robust_pi.mu.blocks import BlockStructure
 #: KYP LMIs are degenerate at their optimum; on infeasible levels the default 1e-8 tolerances
 #: sometimes stall where 1e-7 or a larger static regularisation converge. A positive result is
 #: re-proven exactly anyway; these only decide whether a level is reported as not certifiable.
-#: Every attempt runs Clarabel single-threaded: on the shared 2-core machine its default (all cores)
-#: made a complex-Psi piece 2.5-3x slower (0.55 s vs 0.2 s, same iterations and result).
+#: Every attempt runs Clarabel single-threaded: the LMIs are small (tens of rows), so threads only
+#: add synchronisation (a complex-Psi piece measured 0.55 s with all cores, 0.2 s with one, same
+#: iterations and result; benchmarks/README.md "tune").
 SINGLE_THREAD = {"max_threads": 1}
 SOLVER_ATTEMPTS = tuple({**SINGLE_THREAD, **attempt} for attempt in (
     {},
