@@ -3,8 +3,8 @@
 The design and certification work on many tiny matrices (5×6 frequency responses, 24×24 LMIs):
 OpenBLAS's threads only add synchronisation there (benchmarks/README.md "tune": D-K on the
 default problem 2.1–2.4 s with the default thread count, 1.4 s with OPENBLAS_NUM_THREADS=1, the
-same gains to the last digit) (and Clarabel, for the same reason, runs
-with max_threads=1: robust_pi.certificate.solve.kyp). The variables are read when numpy loads its BLAS,
+same gains to the last digit); Clarabel runs with max_threads=1 for the same reason
+(robust_pi.certificate.solve.kyp). The variables are read when numpy loads its BLAS,
 so this must run before numpy is imported; a value the user set is kept.
 """
 
