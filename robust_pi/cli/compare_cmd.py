@@ -19,7 +19,8 @@ from typing import Annotated, Optional
 import numpy as np
 import typer
 
-from robust_pi.cli.options import DrawSeed, OutDir, QuietProgress, ScenarioArg, Scheduler, Workers
+from robust_pi.cli.options import (DrawSeed, ManoeuvreOpt, OutDir, QuietProgress, ScenarioArg, Scheduler, Workers,
+                                chosen_manoeuvres, default_out)
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 
@@ -36,12 +37,12 @@ def compare(
     scenario: ScenarioArg = None,
     gains: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 of the robust PI (default: a D-K design run now).")] = None,
     controller: Annotated[Optional[Path], typer.Option(help="robust-pi/controller@1 state-space controller (full-order-dk).")] = None,
-    manoeuvre: Annotated[Optional[str], typer.Option(help="Only this manoeuvre (default: all of the scenario's).")] = None,
+    manoeuvre: ManoeuvreOpt = None,
     runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges and reports the worst.")] = 1,
     seed: DrawSeed = 0,
     workers: Workers = 1,
     scheduler: Scheduler = None,
-    out: OutDir = Path("robust-pi-out"),
+    out: OutDir = default_out("compare"),
     quiet: QuietProgress = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the comparison document on standard output.")] = False,
 ) -> None:
@@ -53,7 +54,7 @@ def compare(
     say = (lambda text: None) if quiet else (lambda text: typer.echo(text, err=True))
     scenario_path = scenario if scenario is not None else default_scenario_path()
     loaded = load_scenario(scenario_path)
-    names = (loaded.manoeuvre(manoeuvre).name,) if manoeuvre else loaded.manoeuvre_names
+    names = chosen_manoeuvres(loaded, manoeuvre, scenario_path)
     _refuse_bad_files(loaded, gains, controller)
     problem = _problem(loaded, scenario_path, say)
     specs, unavailable = _controllers(loaded, scenario_path, gains, controller, say, problem)

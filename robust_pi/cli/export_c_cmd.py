@@ -1,4 +1,4 @@
-"""``robust-pi export-c G --out DIR``: C header and source of the firmware heading PI (docs/cli.md).
+"""``robust-pi export-c G [--out DIR]``: C header and source of the firmware heading PI (docs/cli.md).
 
 A thin adapter: read the fixed gains or the schedule table of a ``robust-pi/gains@1`` file and the scenario's clamp and
 control period (``robust_pi.export.c_inputs``), generate ``robust_pi_heading.h`` and
@@ -13,6 +13,7 @@ from typing import Annotated, Optional
 
 import typer
 
+from robust_pi.cli.options import default_out
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 
@@ -26,7 +27,7 @@ def register(app: typer.Typer) -> None:
 
 def export_c(
     gains: Annotated[Path, typer.Argument(help="robust-pi/gains@1 JSON: fixed kp, ki (kind 'fixed') or a schedule table (kind 'scheduled').")],
-    out: Annotated[Path, typer.Option(help="Output directory for robust_pi_heading.h and robust_pi_heading.c.")],
+    out: Annotated[Path, typer.Option(help="Output folder for robust_pi_heading.h and robust_pi_heading.c.")] = default_out("export-c"),
     fixed_point: Annotated[bool, typer.Option("--fixed-point", help="int32 Q16.16 with int64 products instead of float.")] = False,
     scenario: Annotated[Optional[Path], typer.Option(help="Scenario TOML giving the clamp and control period (default: the shipped mecanum-heading-v1).")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary.")] = False,

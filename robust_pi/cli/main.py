@@ -14,6 +14,7 @@ import sys
 import typer
 
 from robust_pi import __version__
+from robust_pi.cli.help_format import FlagsLookLikeFlagsGroup, finish_help
 from robust_pi.errors import RobustPiError
 
 #: Verb name -> module, in the order ``--help`` lists them. A module registers its verb with
@@ -40,11 +41,13 @@ def build_app(only: str | None = None) -> typer.Typer:
         no_args_is_help=True,
         pretty_exceptions_enable=False,
         add_completion=False,
+        cls=FlagsLookLikeFlagsGroup,
     )
     app.callback()(_root)
     modules = [VERBS[only]] if only in VERBS else VERB_MODULES
     for module_name in modules:
         importlib.import_module(module_name).register(app)
+    finish_help(app)
     return app
 
 

@@ -17,7 +17,8 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 from rich.table import Table
 
-from robust_pi.cli.options import DrawSeed, OutDir, ScenarioArg, Scheduler, Workers
+from robust_pi.cli.options import (DrawSeed, ManoeuvreOpt, OutDir, ScenarioArg, Scheduler, Workers,
+                                chosen_manoeuvres, default_out)
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.scenario import default_scenario_path, load_scenario
@@ -37,13 +38,13 @@ def register(app: typer.Typer) -> None:
 def simulate(
     scenario: ScenarioArg = None,
     gains: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 JSON with fixed kp, ki (default: the scenario's baseline PI).")] = None,
-    manoeuvre: Annotated[Optional[str], typer.Option(help="Run only this manoeuvre (default: all of the scenario's).")] = None,
+    manoeuvre: ManoeuvreOpt = None,
     heading_loop: Annotated[bool, typer.Option("--heading-loop/--no-heading-loop", help="Run with the heading PI (default) or without it (the open-loop comparison).")] = True,
     runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges (Monte Carlo) and reports the worst.")] = 1,
     seed: DrawSeed = 0,
     workers: Workers = 1,
     scheduler: Scheduler = None,
-    out: OutDir = Path("robust-pi-out"),
+    out: OutDir = default_out("simulate"),
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar or summary.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the metrics document on standard output.")] = False,
 ) -> None:
@@ -55,14 +56,15 @@ def simulate(
     sustained oscillation above the sensor floor, a limit cycle). A settling time that was not
     reached is "not settled" (null in metrics.json).
     """
-    loaded = load_scenario(scenario if scenario is not None else default_scenario_path())
+    scenario_path = scenario if scenario is not None else default_scenario_path()
+    loaded = load_scenario(scenario_path)
     period = loaded.firmware.control_period.value
     if gains is None:
         kp, ki = loaded.baseline.kp.value, loaded.baseline.ki.value
     else:
         fixed = read_gains(gains, control_period=period)
         kp, ki = fixed.kp, fixed.ki
-    names = (loaded.manoeuvre(manoeuvre).name,) if manoeuvre else loaded.manoeuvre_names
+    names = chosen_manoeuvres(loaded, manoeuvre, scenario_path)
     with job_executor(workers=workers, scheduler=scheduler) as executor, _progress(quiet, len(names)) as advance:
         result = run_validation(loaded, kp=kp, ki=ki, manoeuvres=names, runs=runs, seed=seed, progress=advance,
                                 executor=executor, heading_enabled=heading_loop)

@@ -13,7 +13,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from robust_pi.cli.options import FormulationOpt, OutDir, QuietProgress, ScenarioArg
+from robust_pi.cli.options import FormulationOpt, OutDir, QuietProgress, ScenarioArg, default_out
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.tuning.threads import single_threaded_blas
@@ -27,7 +27,7 @@ def tune(
     scenario: ScenarioArg = None,
     formulation: FormulationOpt = None,
     seed: Annotated[Optional[int], typer.Option(help="Seed (identification runs and restarts; default: the formulation's).")] = None,
-    out: OutDir = Path("robust-pi-out"),
+    out: OutDir = default_out("tune"),
     quiet: QuietProgress = False,
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
 ) -> None:
