@@ -1,4 +1,4 @@
-"""``robust-pi certify SCENARIO --gains G [--out CERT]``: certify given gains (CONTRACT.md).
+"""``robust-pi certify SCENARIO --gains G [--out DIR]``: certify given gains (docs/cli.md).
 
 Builds the same uncertain discrete loop as ``tune`` (identified plant, formulation weights) for
 the fixed Kp, Ki of a robust-pi/gains@1 file (e.g. hand-tuned ones), bounds μ on the design grid
@@ -14,6 +14,11 @@ is "not robust"); exit 1 when the formulation's goal is not proven. If no level 
 certified, or the gains do not stabilise the nominal loop (reported as "nominally unstable" with
 the closed-loop poles), nothing is written and the exit code is 1 with the reason, or 3 when every
 level failed numerically (a solver status other than optimal: that is no verdict on the gains).
+
+``--out`` names a folder, as on every verb (default ``robust-pi-certify``): the certificate is
+``DIR/certificate.json``. Earlier versions took ``--out`` as the certificate file itself; a path
+ending in ``.json`` that is not an existing folder is still taken that way, with a deprecation
+note on standard error (not with ``--quiet``), so existing scripts keep working.
 """
 
 from __future__ import annotations
@@ -23,10 +28,14 @@ from typing import Annotated, Optional
 
 import typer
 
-from robust_pi.cli.options import FormulationOpt, QuietProgress
+from robust_pi.cli.out_folder import announce, require_folder
+from robust_pi.cli.options import FormulationOpt, QuietProgress, default_out
 from robust_pi.errors import NumericalFailure
 from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.tuning.threads import single_threaded_blas
+
+
+CERTIFICATE_NAME = "certificate.json"
 
 
 def register(app: typer.Typer) -> None:
@@ -37,16 +46,13 @@ def certify(
     scenario: Annotated[Path, typer.Argument(help="Scenario TOML.")],
     gains: Annotated[Path, typer.Option(help="robust-pi/gains@1 JSON with fixed kp, ki.")],
     formulation: FormulationOpt = None,
-    out: Annotated[Path, typer.Option(help="Certificate file to write.")] = Path("certificate.json"),
+    out: Annotated[Path, typer.Option(help="Output folder: writes DIR/certificate.json. (Deprecated: a path ending "
+                                           "in .json is taken as the certificate file itself.)")] = default_out("certify"),
     seed: Annotated[Optional[int], typer.Option(help="Seed of the identification runs (default: the formulation's).")] = None,
     quiet: QuietProgress = False,
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
 ) -> None:
-    """Certify robust performance of given heading-PI gains on the scenario.
-
-    Writes CERT (robust-pi/certificate@1). Exit codes: 0 the formulation's goal is certified;
-    1 not certified (the certificate of the weaker level is still written), or nominally unstable
-    gains; 2 bad input; 3 numerical failure."""
+    """Certify robust performance of given heading-PI gains on the scenario."""
     single_threaded_blas()
     from robust_pi.certificate import certificate_to_json
     from robust_pi.certificate.model import FixedGains
@@ -66,6 +72,11 @@ def certify(
     period = float(sc.firmware.control_period.value)
     fixed = read_gains(gains, control_period=period)
     say = (lambda text: None) if quiet else (lambda text: typer.echo(text, err=True))
+    target, note = certificate_target(out)
+    if note:
+        say(note)
+    else:
+        require_folder(out)
 
     def tell(text: str) -> None:     # the verdict: printed even with --quiet
         typer.echo(text, err=True)
@@ -97,9 +108,12 @@ def certify(
     if outcome is not None and outcome.certificate is not None:
         cert = describe(outcome.certificate, goal_beta=goal,
                         controller=FixedGains(kp=fixed.kp, ki=fixed.ki, control_period=period))
-        files = OutputSet(out.parent)
-        files.add_json(out.name, certificate_to_json(cert))
+        files = OutputSet(target.parent)
+        files.add_json(target.name, certificate_to_json(cert))
+        if note is None:
+            announce(out, files.names(), "certify")
         files.commit()
+        say(f"wrote {target}")
     if json_out:
         typer.echo(dumps_json(summary), nl=False)
     if mu == float("inf"):
@@ -111,6 +125,17 @@ def certify(
              f"(performance level α = {problem.level:g}); goal {goal}: {'met' if summary['goal_met'] else 'NOT met'}")
     if not summary["goal_met"]:
         raise typer.Exit(1)
+
+
+def certificate_target(out: Path) -> tuple[Path, str | None]:
+    """Where ``--out`` puts the certificate, and a deprecation note when it is the old file form.
+
+    ``--out DIR`` writes ``DIR/certificate.json``. A path ending in ``.json`` (any case) that is not
+    an existing folder is the deprecated form: the certificate file itself."""
+    if out.suffix.lower() == ".json" and not out.is_dir():
+        return out, (f"note: --out {out} names the certificate file itself; this form is deprecated: --out names "
+                     f"a folder on every verb (--out DIR writes DIR/{CERTIFICATE_NAME}). Writing {out}.")
+    return out / CERTIFICATE_NAME, None
 
 
 def _refuse_solver_failures(tried: tuple[tuple[float, str], ...]) -> None:

@@ -19,6 +19,7 @@ from typing import Annotated, Optional
 import numpy as np
 import typer
 
+from robust_pi.cli.out_folder import announce, require_folder
 from robust_pi.cli.options import (DrawSeed, ManoeuvreOpt, OutDir, QuietProgress, ScenarioArg, Scheduler, Workers,
                                 chosen_manoeuvres, default_out)
 from robust_pi.errors import BadInputError
@@ -52,6 +53,7 @@ def compare(
     from robust_pi.validation.executors import job_executor
 
     say = (lambda text: None) if quiet else (lambda text: typer.echo(text, err=True))
+    require_folder(out)
     scenario_path = scenario if scenario is not None else default_scenario_path()
     loaded = load_scenario(scenario_path)
     names = chosen_manoeuvres(loaded, manoeuvre, scenario_path)
@@ -152,6 +154,7 @@ def _write(out: Path, result, document: dict) -> None:
     files.add_json("metrics.json", document)
     files.add_text("report.md", report_markdown(result, document))
     files.add_bytes("plots/heading.png", heading_png(result))
+    announce(out, files.names(), "compare")
     try:
         files.commit()
     except OSError as exc:

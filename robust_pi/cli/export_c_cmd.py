@@ -14,6 +14,7 @@ from typing import Annotated, Optional
 import typer
 
 from robust_pi.cli.options import default_out
+from robust_pi.cli.out_folder import announce
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 
@@ -46,6 +47,7 @@ def export_c(
     files = OutputSet(out)
     for name, text in generated.files.items():
         files.add_text(name, text)
+    announce(out, files.names(), "export-c")
     try:
         written = files.commit()
     except OSError as exc:

@@ -17,6 +17,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 from rich.table import Table
 
+from robust_pi.cli.out_folder import announce, require_folder
 from robust_pi.cli.options import (DrawSeed, ManoeuvreOpt, OutDir, ScenarioArg, Scheduler, Workers,
                                 chosen_manoeuvres, default_out)
 from robust_pi.errors import BadInputError
@@ -56,6 +57,7 @@ def simulate(
     sustained oscillation above the sensor floor, a limit cycle). A settling time that was not
     reached is "not settled" (null in metrics.json).
     """
+    require_folder(out)
     scenario_path = scenario if scenario is not None else default_scenario_path()
     loaded = load_scenario(scenario_path)
     period = loaded.firmware.control_period.value
@@ -85,6 +87,7 @@ def _write(out: Path, document: dict, result) -> None:
     if result.runs > 1:
         files.add_text("runs.csv", runs_csv(result))
     files.add_bytes("plots/heading.png", heading_png(result))
+    announce(out, files.names(), "simulate")
     try:
         files.commit()
     except OSError as exc:

@@ -4,6 +4,11 @@ A thin adapter over robust_pi.tuning: scenario + formulation → identified unce
 structured μ-synthesis (D-K) → every-frequency certificate → gains.json, gains.csv,
 certificate.json, report.md, plots/*.png, all written at the end (OutputSet). Exit 1 (after
 writing everything) if the robust-performance goal is not certified.
+
+Before writing, tune looks at the ``--out`` folder (cli.out_folder): files it does not write are
+left as they are and listed on standard error (also with ``--quiet``), as are outputs of another
+verb and the files of theirs this run replaces. An ``--out`` that is an existing file is bad
+input, refused before the (long) computation.
 """
 
 from __future__ import annotations
@@ -13,10 +18,15 @@ from typing import Annotated, Optional
 
 import typer
 
+from robust_pi.cli.out_folder import announce, require_folder
 from robust_pi.cli.options import FormulationOpt, OutDir, QuietProgress, ScenarioArg, default_out
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.tuning.threads import single_threaded_blas
+
+
+#: Names a tune run writes (some only when certified): in the folder but not written now = stale.
+TUNE_NAMES = ("gains.json", "gains.csv", "certificate.json", "report.md")
 
 
 def register(app: typer.Typer) -> None:
@@ -33,6 +43,7 @@ def tune(
 ) -> None:
     """Tune fixed Kp, Ki of the incremental heading PI and certify robust performance."""
     single_threaded_blas()
+    require_folder(out)
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.formulation.loader import default_formulation_path, load_formulation
     from robust_pi.tuning.run import run_tune
@@ -46,10 +57,15 @@ def tune(
     result = run_tune(load_scenario(scenario_path), form, scenario_path=scenario_path,
                       formulation_path=formulation_path, seed=form.solver.seed if seed is None else seed,
                       log=None if quiet else (lambda text: typer.echo(text, err=True)))
+    announce(out, result.files, "tune", earlier_own=TUNE_NAMES)
     files = OutputSet(out)
     for name, data in result.files.items():
         files.add_bytes(name, data)
-    files.commit()
+    try:
+        files.commit()
+    except OSError as exc:
+        raise BadInputError(f"cannot write the outputs ({exc.strerror}: {exc.filename})", source=str(out),
+                            key="--out") from None
     if json_out:
         typer.echo(dumps_json(result.summary), nl=False)
     elif not quiet:

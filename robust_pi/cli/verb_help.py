@@ -47,16 +47,15 @@ VERB_HELP = {
         files=("DIR/gains.json (robust-pi/gains@1)", "DIR/gains.csv", "DIR/certificate.json (when a level is certified)",
                "DIR/report.md", "DIR/plots/*.png"),
         exit_codes=_codes("the robust-performance goal is certified",
-                          "the goal was not met; everything is still written and the report says by how much"),
-        note="Files in DIR that tune does not write are left alone, and tune says so on standard error."),
+                          "the goal was not met; everything is still written and the report says by how much")),
     "certify": VerbHelp(
-        files=("DIR/certificate.json (robust-pi/certificate@1), whatever the verdict",),
+        files=("DIR/certificate.json (robust-pi/certificate@1) of the level certified, goal met or not",),
         exit_codes=_codes("the formulation's goal is certified",
                           "not certified (the certificate of the weaker level is still written), or the gains are "
                           "nominally unstable or destabilise the uncertainty set (nothing written)",
                           numerical="every level tried failed numerically (no verdict on the gains); nothing is written"),
         note="--out names a folder, as on every verb. A path ending in .json is still accepted as the certificate "
-             "file itself (deprecated: a note on standard error says so)."),
+             "file itself (deprecated; a note on standard error says so, except with --quiet)."),
     "check": VerbHelp(
         files=("none: the verdict, the claim and every inequality go to standard output",),
         exit_codes=_codes("every inequality is proven and the claim meets its stated goal",
@@ -102,6 +101,8 @@ def epilog(verb: str) -> str | None:
         return None
     files = "Writes:\n" + "\n".join(f"  {name}" for name in info.files)
     if verb in DEFAULT_OUT:
-        files += f"\nDIR is --out, default ./{DEFAULT_OUT[verb]} (each verb has its own default folder)."
+        files += (f"\nDIR is --out, default ./{DEFAULT_OUT[verb]} (each verb has its own default folder). Only these "
+                  f"files are written, each atomically; other files in DIR are left as they are and listed on "
+                  f"standard error, with the outputs of other verbs it holds.")
     codes = "Exit codes:\n" + "\n".join(f"  {code}  {text}" for code, text in info.exit_codes)
     return "\n\n".join(part for part in (files, codes, info.note) if part)
