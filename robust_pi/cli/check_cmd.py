@@ -33,11 +33,7 @@ def check(
     quiet: Annotated[bool, typer.Option("--quiet", help="Print only the verdict (the first line).")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the check result as JSON on standard output.")] = False,
 ) -> None:
-    """Prove every inequality of a certificate in exact rational arithmetic; print what is proven.
-
-    Exit codes: 0 every inequality proven and the claim meets its stated goal; 1 an inequality is
-    not proven, or the proof is valid but the claim is weaker than its goal (the first line says
-    which); 2 malformed certificate or unreadable file."""
+    """Prove every inequality of a certificate in exact rational arithmetic; print what is proven."""
     document = load_json(cert)
     report = check_certificate(document, str(cert))
     lines = list(report.lines)

@@ -57,6 +57,8 @@ class Survey:
             lines.append(f"{self.folder} holds {_listing(stale)} from an earlier run, not written by this one: "
                          f"they are not about these results")
         for name, files in self.others.items():
+            if name == verb:          # the verb's own earlier outputs: replaced or listed above
+                continue
             lines.append(f"{self.folder} holds outputs of robust-pi {name} ({_listing(files)}); {verb}'s results are "
                          f"written beside them" + (f" and replace {_listing(self.replaced_of_others)}"
                                                    if self.replaced_of_others else "")
@@ -67,7 +69,8 @@ class Survey:
 def require_folder(out: Path) -> None:
     """``--out`` must be a folder or not exist yet (checked before any long computation: exit 2)."""
     if out.exists() and not out.is_dir():
-        raise BadInputError("exists and is not a folder (--out names a folder)", source=str(out), key="--out")
+        raise BadInputError("cannot write the outputs: it exists and is not a folder (--out names a folder)",
+                            source=str(out), key="--out")
 
 
 def survey(out: Path, written: Iterable[str]) -> Survey:

@@ -51,11 +51,9 @@ def simulate(
 ) -> None:
     """Validate heading-PI gains on the nonlinear wheel-slip plant.
 
-    Writes DIR/metrics.json (robust-pi/metrics@1), DIR/traces.csv, DIR/plots/heading.png and, with
-    --runs > 1, DIR/runs.csv. Exit 1 (outputs still written) if a run was flagged unstable (it
-    diverged or its heading deviation did not decay) or oscillating (its loop error is in a
-    sustained oscillation above the sensor floor, a limit cycle). A settling time that was not
-    reached is "not settled" (null in metrics.json).
+    A run is flagged unstable when it diverged or its heading deviation did not decay, and
+    oscillating when its loop error is in a sustained oscillation above the sensor floor (a limit
+    cycle). A settling time that was not reached is "not settled" (null in metrics.json).
     """
     require_folder(out)
     scenario_path = scenario if scenario is not None else default_scenario_path()

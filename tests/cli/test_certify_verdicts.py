@@ -32,7 +32,7 @@ def test_simc_baseline_certified_below_goal_check_exits_1(tmp_path, capsys):
     sc = load_scenario(scenario)
     gains = _gains(tmp_path / "simc.json", float(sc.baseline.kp.value), float(sc.baseline.ki.value))
     cert = tmp_path / "c" / "certificate.json"
-    assert run(["certify", str(scenario), "--gains", str(gains), "--out", str(cert), "--quiet"]) == 1
+    assert run(["certify", str(scenario), "--gains", str(gains), "--out", str(cert.parent), "--quiet"]) == 1
     capsys.readouterr()
     doc = json.loads(cert.read_text())
     assert doc["claim"]["goal"] == 1.0 and doc["claim"]["margin"] < 1.0
@@ -47,8 +47,8 @@ def test_simc_baseline_certified_below_goal_check_exits_1(tmp_path, capsys):
 def test_nominally_unstable_gains_are_reported_with_poles(tmp_path, capsys):
     gains = _gains(tmp_path / "hot.json", 400.0, 10.0)
     cert = tmp_path / "c" / "certificate.json"
-    assert run(["certify", str(default_scenario_path()), "--gains", str(gains), "--out", str(cert), "--quiet",
-                "--json"]) == 1
+    assert run(["certify", str(default_scenario_path()), "--gains", str(gains), "--out", str(cert.parent),
+                "--quiet", "--json"]) == 1
     captured = capsys.readouterr()
     assert "nominally unstable" in captured.err and "Closed-loop poles:" in captured.err
     summary = json.loads(captured.out)
@@ -68,7 +68,7 @@ def test_certify_honours_the_maximised_level_of_tune(tmp_path):
     assert run(["tune", str(HEAVY), "--formulation", str(form), "--out", str(tuned), "--quiet"]) == 0
     level = json.loads((tuned / "certificate.json").read_text())["system"]["source"]["performance_level"]
     assert level < 1.0
-    cert = tmp_path / "c.json"
+    cert = tmp_path / "c.json"                                    # the deprecated file form of --out
     assert run(["certify", str(HEAVY), "--formulation", str(form), "--gains", str(tuned / "gains.json"),
                 "--out", str(cert), "--quiet"]) == 0
     doc = json.loads(cert.read_text())

@@ -17,8 +17,8 @@ def test_certify_accepts_the_tuned_gains(tmp_path):
     tuned = tmp_path / "tuned"
     assert run(["tune", "--out", str(tuned), "--quiet"]) == 0
     cert = tmp_path / "certify" / "certificate.json"
-    code = run(["certify", str(default_scenario_path()), "--gains", str(tuned / "gains.json"), "--out", str(cert),
-                "--quiet"])
+    code = run(["certify", str(default_scenario_path()), "--gains", str(tuned / "gains.json"),
+                "--out", str(cert.parent), "--quiet"])
     assert code == 0
     assert run(["check", str(cert), "--quiet"]) == 0
     doc = json.loads(cert.read_text())
