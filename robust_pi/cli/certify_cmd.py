@@ -46,8 +46,9 @@ def certify(
     scenario: Annotated[Path, typer.Argument(help="Scenario TOML.")],
     gains: Annotated[Path, typer.Option(help="robust-pi/gains@1 JSON with fixed kp, ki.")],
     formulation: FormulationOpt = None,
-    out: Annotated[Path, typer.Option(help="Output folder: writes DIR/certificate.json. (Deprecated: a path ending "
-                                           "in .json is taken as the certificate file itself.)")] = default_out("certify"),
+    out: Annotated[Path, typer.Option(
+        metavar="DIR", help="Output folder: writes DIR/certificate.json. (Deprecated: a path ending in .json is "
+                            "taken as the certificate file itself.)")] = default_out("certify"),
     seed: Annotated[Optional[int], typer.Option(help="Seed of the identification runs (default: the formulation's).")] = None,
     quiet: QuietProgress = False,
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,

@@ -28,7 +28,7 @@ def register(app: typer.Typer) -> None:
 
 def export_c(
     gains: Annotated[Path, typer.Argument(help="robust-pi/gains@1 JSON: fixed kp, ki (kind 'fixed') or a schedule table (kind 'scheduled').")],
-    out: Annotated[Path, typer.Option(help="Output folder for robust_pi_heading.h and robust_pi_heading.c.")] = default_out("export-c"),
+    out: Annotated[Path, typer.Option(metavar="DIR", help="Output folder for robust_pi_heading.h and robust_pi_heading.c.")] = default_out("export-c"),
     fixed_point: Annotated[bool, typer.Option("--fixed-point", help="int32 Q16.16 with int64 products instead of float.")] = False,
     scenario: Annotated[Optional[Path], typer.Option(help="Scenario TOML giving the clamp and control period (default: the shipped mecanum-heading-v1).")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary.")] = False,

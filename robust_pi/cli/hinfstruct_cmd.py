@@ -34,7 +34,9 @@ def hinfstruct_verb(
     structure: Annotated[str, typer.Option(help="Controller structure: static, pi or pid.")] = "static",
     seed: Annotated[int, typer.Option(help="Seed of the random restarts.")] = 0,
     restarts: Annotated[int, typer.Option(min=0, help="Random starts in addition to the zero-gain start.")] = 3,
-    out: Annotated[Optional[Path], typer.Option(help="Write the robust-pi/hinfstruct-result@1 document here.")] = None,
+    out: Annotated[Optional[Path], typer.Option(
+        metavar="RESULT", help="Write the robust-pi/hinfstruct-result@1 document to this file (a file, not a "
+                               "folder; nothing is written without --out).")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary on standard error.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result document on standard output.")] = False,
 ) -> None:

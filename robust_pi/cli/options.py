@@ -13,7 +13,7 @@ from robust_pi.scenario.registry import CONTRACT_MANOEUVRES
 
 ScenarioArg = Annotated[Optional[Path], typer.Argument(help="Scenario TOML (default: the shipped mecanum-heading-v1).")]
 FormulationOpt = Annotated[Optional[Path], typer.Option(help="Formulation TOML (default: the shipped robust-pi-v1).")]
-OutDir = Annotated[Path, typer.Option(help="Output folder (created if needed; each verb has its own default).")]
+OutDir = Annotated[Path, typer.Option(metavar="DIR", help="Output folder (created if needed; each verb has its own default).")]
 QuietProgress = Annotated[bool, typer.Option("--quiet", help="No progress on standard error.")]
 DrawSeed = Annotated[int, typer.Option(help="Seed of the parameter draw and the gyro noise.")]
 Workers = Annotated[int, typer.Option(min=1, help="Local worker processes (one job per manoeuvre).")]
