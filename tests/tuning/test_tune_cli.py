@@ -27,8 +27,8 @@ def test_tune_writes_everything_is_deterministic_and_check_agrees(tmp_path):
         assert gains["margin"] >= 1.0
     else:
         assert "Goal NOT met" in report
-        if (a / "certificate.json").exists():
-            assert run(["check", str(a / "certificate.json"), "--quiet"]) == 0
+        if (a / "certificate.json").exists():   # a valid proof of a claim weaker than the goal: exit 1
+            assert run(["check", str(a / "certificate.json"), "--quiet"]) == 1
 
 
 @pytest.mark.slow
