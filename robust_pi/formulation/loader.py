@@ -18,6 +18,10 @@ Objective kinds (their math is in ``robust_pi.tuning.multimodel`` and ``robust_p
   performance block (robust performance theorem, Zhou, Doyle & Glover 1996, Thm 11.9). With
   ``objective.performance = "maximise"`` the weight W_p is scaled by the largest level α for which
   that μ reaches the goal (``robust_pi.tuning.level``).
+* ``robust-stability-max-kp``: maximise Kp subject to the grid peak of the robust-stability μ (uncertainty
+  blocks only) <= goal, the heading step (largest Ki within ``kp_slack`` of the largest Kp) as the soft
+  goal (MIGO-style, ``robust_pi.tuning.migo``); with ``performance = "maximise"`` the certificate is then
+  about the largest level of W_p with robust performance at those gains.
 """
 
 from __future__ import annotations
@@ -30,7 +34,7 @@ from robust_pi.errors import BadInputError
 from robust_pi.io import fields as T
 from robust_pi.tuning.weights import TransferWeight, parse_weight
 
-OBJECTIVE_KINDS = ("multi-model-hinf", "robust-performance-mu")
+OBJECTIVE_KINDS = ("multi-model-hinf", "robust-performance-mu", "robust-stability-max-kp")
 PERFORMANCE_MODES = ("fixed", "maximise")
 KINDS = ("fixed", "scheduled")
 
@@ -61,6 +65,8 @@ class ObjectiveSpec:
     performance: str = "fixed"
     level_range: tuple[float, float] = (1.0, 64.0)
     level_steps: int = 5
+    kp_slack: float = 0.05        # robust-stability-max-kp: Ki is maximised among Kp >= (1 - kp_slack) Kp_max
+    search_points: int = 16       # robust-stability-max-kp: grid points per gain axis (migo.py)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -184,16 +190,28 @@ def _weights(t: dict, source: str) -> WeightSpec:
 
 
 def _objective(t: dict, source: str) -> ObjectiveSpec:
-    T.keys(t, ("kind", "goal", "performance", "level_range", "level_steps"), ("kind",), T.at(source, "objective"))
+    T.keys(t, ("kind", "goal", "performance", "level_range", "level_steps", "kp_slack", "search_points"), ("kind",),
+           T.at(source, "objective"))
     kind = T.choice(t["kind"], OBJECTIVE_KINDS, T.at(source, "objective.kind"))
     performance = T.choice(t.get("performance", "fixed"), PERFORMANCE_MODES, T.at(source, "objective.performance"))
-    if performance == "maximise" and kind != "robust-performance-mu":
-        raise BadInputError("performance = 'maximise' needs objective kind 'robust-performance-mu'",
+    if performance == "maximise" and kind == "multi-model-hinf":
+        raise BadInputError("performance = 'maximise' needs objective kind 'robust-performance-mu' or "
+                            "'robust-stability-max-kp'",
                             source=source, key="objective.performance")
     level_range = T.positive_range(t.get("level_range", [1.0, 64.0]), T.at(source, "objective.level_range"))
     return ObjectiveSpec(kind=kind, goal=T.positive(t.get("goal", 1.0), T.at(source, "objective.goal")),
                          performance=performance, level_range=level_range,
-                         level_steps=T.integer(t.get("level_steps", 5), T.at(source, "objective.level_steps"), lo=1, hi=20))
+                         level_steps=T.integer(t.get("level_steps", 5), T.at(source, "objective.level_steps"), lo=1, hi=20),
+                         kp_slack=_slack(t.get("kp_slack", 0.05), T.at(source, "objective.kp_slack")),
+                         search_points=T.integer(t.get("search_points", 16), T.at(source, "objective.search_points"),
+                                                 lo=4, hi=64))
+
+
+def _slack(value: object, where) -> float:
+    x = T.number(value, where)
+    if not 0.0 <= x < 1.0:
+        raise where.error(f"must be in [0, 1), got {x}")
+    return x
 
 
 def _frequency(t: dict, source: str) -> FrequencySpec:

@@ -103,6 +103,8 @@ def design_problem(problem: TuneProblem, *, seed: int, log=None) -> tuple[TunePr
     level search (None for fixed weights).
     """
     o = problem.formulation.objective
+    if o.kind == "robust-stability-max-kp":
+        return _max_gain_problem(problem, log=log)
     if o.performance != "maximise":
         return problem, design(problem, seed=seed), None
     baseline = [problem.baseline]
@@ -110,6 +112,36 @@ def design_problem(problem: TuneProblem, *, seed: int, log=None) -> tuple[TunePr
     def design_at(level, starts):
         return design(with_performance_level(problem, level), seed=seed, starts=list(starts) + baseline)
 
+    result, d = maximise_level(design_at, lo=o.level_range[0], hi=o.level_range[1], steps=o.level_steps,
+                               target=o.goal / LEVEL_HEADROOM, log=log)
+    return with_performance_level(problem, result.level), d, result
+
+
+def _max_gain_problem(problem: TuneProblem, *, log=None) -> tuple[TuneProblem, Design, LevelResult | None]:
+    """``robust-stability-max-kp`` (robust_pi.tuning.migo): the gains, then W_p's level at those gains.
+
+    With ``performance = "maximise"`` the level of W_p is the largest in ``level_range`` (bisection, the
+    gains fixed) with a robust-performance grid peak <= goal / LEVEL_HEADROOM, so that the certificate
+    (robust performance at that level, hence robust stability) is about these gains; with "fixed" the
+    formulation's W_p is kept as written. The robust-performance μ also carries the effort channel
+    W_u T, so at the lowest level it can exceed μ_RS by a few per cent (measured: 0.966 against 0.942
+    at (22.6, 16.2)); if even the lowest level misses the target, that level is kept and the
+    certificate is tried at it (certify_gains: the first certified level is reported as it is).
+    """
+    from robust_pi.tuning.migo import RS_HEADROOM, max_gain_design
+
+    say = log or (lambda text: None)
+    o = problem.formulation.objective
+    m = max_gain_design(problem, bound=o.goal / RS_HEADROOM, kp_slack=o.kp_slack, points=o.search_points)
+    say(f"  largest Kp with robust stability: Kp {m.kp:.4g}, Ki {m.ki:.4g}, grid mu {m.mu_rs:.4f} "
+        f"(bound {m.bound:.4f}, {m.evaluated} pairs{'' if m.feasible else ', none met the bound'})")
+
+    def design_at(level, starts=()):
+        mu = float(np.max(grid_mu(with_performance_level(problem, level), m.kp, m.ki)))
+        return Design(kp=m.kp, ki=m.ki, objective=o.kind, value=mu, musyn=None)
+
+    if o.performance != "maximise":
+        return problem, design_at(problem.level), None
     result, d = maximise_level(design_at, lo=o.level_range[0], hi=o.level_range[1], steps=o.level_steps,
                                target=o.goal / LEVEL_HEADROOM, log=log)
     return with_performance_level(problem, result.level), d, result
