@@ -62,15 +62,25 @@ def test_design_meets_the_bound_and_a_larger_kp_does_not():
     assert rs_peaks(problem, above)[0] > 0.9 or not problem.stable(*above[0])
 
 
-def test_certified_level_is_about_the_chosen_gains():
+def test_fixed_weight_design_is_the_search_result():
     problem = _problem()
     p2, d, level = design_problem(problem, seed=0)
+    m = max_gain_design(problem, bound=problem.formulation.objective.goal / 1.06, kp_slack=0.15, points=12)
+    assert level is None and p2.level == 1.0 and (d.kp, d.ki) == (m.kp, m.ki)
+    assert d.objective == "robust-stability-max-kp"
+    assert d.value == pytest.approx(float(np.max(grid_mu(p2, d.kp, d.ki))), rel=1e-9)   # robust performance, W_p as written
+
+
+def test_certified_level_is_about_the_chosen_gains():
+    problem = _problem(parse_formulation(_doc(performance="maximise", level_range=[0.01, 1.0], level_steps=3),
+                                         source="f.toml"))
+    p2, d, level = design_problem(problem, seed=0)
     o = problem.formulation.objective
-    assert d.objective == "robust-stability-max-kp" and level is not None
-    assert o.level_range[0] <= p2.level < o.level_range[1]
+    assert level is not None and o.level_range[0] <= p2.level < o.level_range[1]
     assert d.value == pytest.approx(float(np.max(grid_mu(p2, d.kp, d.ki))), rel=1e-9)
     if level.feasible:
         assert d.value <= o.goal / 1.04
+        assert all(mu > o.goal / 1.04 for alpha, mu in level.tried if alpha > p2.level)
 
 
 def _doc(**objective):
@@ -93,5 +103,5 @@ def test_bad_max_kp_keys_name_the_key(objective, key):
 
 def test_max_kp_formulation_is_parsed():
     f = load_formulation(MAXKP)
-    assert f.objective.kind == "robust-stability-max-kp" and f.objective.performance == "maximise"
+    assert f.objective.kind == "robust-stability-max-kp" and f.objective.performance == "fixed"
     assert 0.0 <= f.objective.kp_slack < 1.0 and f.objective.search_points >= 4
