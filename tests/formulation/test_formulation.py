@@ -12,10 +12,13 @@ from robust_pi.formulation.loader import default_formulation_path, load_formulat
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT = REPO / "formulations" / "robust-pi-v1.toml"
+SHIPPED = REPO / "formulations" / "robust-pi-maxkp-v1.toml"
 
 
 def test_shipped_default_is_byte_identical_to_the_repository_file():
-    assert default_formulation_path().read_bytes() == DEFAULT.read_bytes()
+    assert default_formulation_path().read_bytes() == SHIPPED.read_bytes()
+    shipped_v1 = default_formulation_path().parent / DEFAULT.name
+    assert shipped_v1.read_bytes() == DEFAULT.read_bytes()
 
 
 def test_default_loads_with_its_documented_values():
