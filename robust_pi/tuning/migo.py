@@ -39,7 +39,7 @@ class MaxGainResult:
     mu_rs: float                       # grid peak of μ_RS at (kp, ki)
     bound: float
     feasible: bool                     # False: no evaluated pair met the bound (the least-μ pair is returned)
-    evaluated: int
+    evaluated: int                     # pairs whose μ_RS was computed (those with every corner loop stable)
 
 
 def rs_peaks(problem, pairs, *, performance: bool = False) -> np.ndarray:
@@ -78,9 +78,12 @@ def max_gain_design(problem, *, bound: float, kp_slack: float, points: int) -> M
     pairs = [(float(kp), float(ki)) for kp in kps for ki in kis]
     evaluated = 0
     for stage in range(2):
-        peaks = rs_peaks(problem, pairs)
         stable = [problem.stable(kp, ki) for kp, ki in pairs]
-        evaluated += len(pairs)
+        peaks = np.full(len(pairs), np.inf)      # an unstable corner loop is infeasible whatever its μ bound
+        kept = [i for i, ok in enumerate(stable) if ok]
+        if kept:
+            peaks[kept] = rs_peaks(problem, [pairs[i] for i in kept])
+        evaluated += len(kept)
         best, feasible = _choose(pairs, peaks, stable, bound, kp_slack)
         kp, ki = pairs[best]
         if stage == 0:
