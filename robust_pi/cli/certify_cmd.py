@@ -61,7 +61,7 @@ def certify(
     from robust_pi.cli.certify_level import recorded_level
     from robust_pi.io.digest import sha256_file
     from robust_pi.scenario import load_scenario
-    from robust_pi.tuning.certify_gains import certify_gains
+    from robust_pi.tuning.certify_gains import certify_gains, refuse_solver_failures
     from robust_pi.formulation import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import build_problem, grid_mu, with_performance_level
     from robust_pi.tuning.run import CACHE_WORDS
@@ -102,7 +102,7 @@ def certify(
               "formulation_sha256": hashes["formulation_sha256"], "performance_level": problem.level}
     outcome = certify_gains(problem, fixed.kp, fixed.ki, mu_grid=mu, source=source) if mu < float("inf") else None
     if outcome is not None and outcome.certificate is None:
-        _refuse_solver_failures(outcome.tried)
+        refuse_solver_failures(outcome.tried, "certify")
     beta = None if outcome is None else outcome.beta
     summary |= {"mu_grid": mu if mu < float("inf") else None, "mu_certified": beta,
                 "goal_met": beta is not None and beta <= goal, "nominally_stable": True}
@@ -137,16 +137,6 @@ def certificate_target(out: Path) -> tuple[Path, str | None]:
         return out, (f"note: --out {out} names the certificate file itself; this form is deprecated: --out names "
                      f"a folder on every verb (--out DIR writes DIR/{CERTIFICATE_NAME}). Writing {out}.")
     return out / CERTIFICATE_NAME, None
-
-
-def _refuse_solver_failures(tried: tuple[tuple[float, str], ...]) -> None:
-    """Exit 3 (nothing written) when every level tried ended in a numerical failure."""
-    prefix = "numerical failure in "
-    if tried and all(text.startswith(prefix) for _, text in tried):
-        beta, text = tried[-1]
-        raise NumericalFailure("certify (every level tried)",
-                               f"{len(tried)} levels, the last ({beta:.6g}): {text[len(prefix):]}",
-                               "check the solver installation or loosen solver.certificate_eps")
 
 
 def _nominal_poles(problem, kp: float, ki: float):

@@ -65,3 +65,14 @@ def block_ranges(loop, count: int) -> list | None:
     params = {p["name"]: p["range"] for p in loop.description["parameters"]}
     out = [params.get(name) for name in loop.names] + [None] * (count - len(loop.names))
     return [None if r is None else [float(r[0]), float(r[1])] for r in out]
+
+
+def refuse_solver_failures(tried: tuple[tuple[float, str], ...], step: str) -> None:
+    """NumericalFailure (exit 3, nothing written) when every level tried ended in a numerical
+    failure: a solver status other than optimal is no verdict on the gains."""
+    prefix = "numerical failure in "
+    if tried and all(text.startswith(prefix) for _, text in tried):
+        beta, text = tried[-1]
+        raise NumericalFailure(f"{step} (every level tried)",
+                               f"{len(tried)} levels, the last ({beta:.6g}): {text[len(prefix):]}",
+                               "check the solver installation or loosen solver.certificate_eps")

@@ -29,6 +29,7 @@ class TuneOutcome:
     dk_runs: tuple | None                  # ((start Kp, Ki), verified grid peak) per D-K run
     cover: object | None                   # the identified plant's W_d cover proof (CoverProof or None)
     certificate: str | None                # certificate file name, None if nothing was certified
+    validation: object | None = None       # robust_pi.validation.outcome.Outcome of both PIs, or None
 
     @property
     def goal_met(self) -> bool:
@@ -49,4 +50,8 @@ class TuneOutcome:
         """The ``tune --json`` document."""
         return {"kp": self.kp, "ki": self.ki, "performance_level": self.performance_level, "mu_grid": self.mu_grid,
                 "mu_certified": self.beta, "goal": self.goal, "goal_met": self.goal_met,
-                "mu_baseline": self.mu_baseline, "verdict": self.verdict, "certificate": self.certificate}
+                "mu_baseline": self.mu_baseline, "verdict": self.verdict, "certificate": self.certificate,
+                "validation": None if self.validation is None else [
+                    {"name": c.name, "kp": c.kp, "ki": c.ki, "launch_peak_deg": c.launch_peak_deg,
+                     "heading_step_iae_deg_s": c.heading_step_iae_deg_s, "robust": c.robust}
+                    for c in self.validation.controllers]}

@@ -9,6 +9,7 @@ import numpy as np
 
 from robust_pi.tuning.cover_words import cover_sentence
 from robust_pi.tuning.outcome import TuneOutcome
+from robust_pi.validation.outcome_report import outcome_markdown
 
 
 CACHE_WORDS = {
@@ -39,6 +40,8 @@ def report_markdown(o: TuneOutcome) -> str:
              "(certificate.json, `robust-pi check certificate.json`) is the every-frequency statement.", "",
              "![mu](plots/mu.png)", "", "![sensitivity](plots/sensitivity.png)", "", "![step](plots/step.png)", ""]
     report = "\n".join(lines)
+    if o.validation is not None:
+        report += "\n" + outcome_markdown(o.validation)
     report += f"\nIdentified uncertain plant: {CACHE_WORDS[o.plant_cache]}\n"
     if o.level is not None:
         report += f"\n{level_sentence(o.level)}\n"

@@ -12,13 +12,17 @@ import numpy as np
 from robust_pi.export.gains import gains_csv, gains_document
 from robust_pi.io.digest import sha256_file
 from robust_pi.io.atomic import dumps_json
-from robust_pi.tuning.certify_gains import certify_gains
+from robust_pi.tuning.certify_gains import certify_gains, refuse_solver_failures
+from robust_pi.validation.outcome import OutcomeOptions, run_outcome
 from robust_pi.tuning.margins import corner_margins
 from robust_pi.tuning.outcome import TuneOutcome
 from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
 from robust_pi.tuning.report import CACHE_WORDS, plots, report_markdown
 
 CERTIFICATE_NAME = "certificate.json"
+#: Parameter draws of the short nonlinear validation in every tune run (about 1.5 s per gain set on
+#: the default scenario; benchmarks/README.md "outcome" measures with 16 and 100).
+VALIDATION_RUNS = 16
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -57,10 +61,15 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
               "identification_evidence": problem.loop.evidence}
     say("certifying every frequency (GKYP cover, exact check) ...")
     outcome = certify_gains(problem, d.kp, d.ki, mu_grid=mu_grid, source=source)
+    if outcome.certificate is None:
+        refuse_solver_failures(outcome.tried, "tune certification")
+    say(f"validating on the nonlinear slip plant ({VALIDATION_RUNS} draws and the heavy corner, +0/+1 latency) ...")
+    validation = run_outcome(scenario, {"robust (tuned)": (d.kp, d.ki), "traditional (scenario baseline)":
+                                        tuple(problem.baseline)}, OutcomeOptions(runs=VALIDATION_RUNS, seed=seed))
     gains = gains_document(kp=d.kp, ki=d.ki, period=problem.loop.period, mu_peak=mu_grid, certified_beta=outcome.beta,
                            scenario_name=scenario.name, scenario_path=str(scenario_path),
                            formulation_name=formulation.name, formulation_path=str(formulation_path), seed=seed,
-                           certificate=CERTIFICATE_NAME)
+                           certificate=CERTIFICATE_NAME if outcome.certificate is not None else None)
     result = TuneOutcome(
         scenario=scenario.name, formulation=formulation.name, kp=d.kp, ki=d.ki, baseline=problem.baseline,
         performance_level=problem.level, mu_grid=mu_grid, mu_baseline=float(np.max(mu_base)), beta=outcome.beta,
@@ -70,7 +79,7 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
                       (("robust (tuned)", (d.kp, d.ki)), ("traditional (scenario baseline)", problem.baseline))),
         k_steps=tuple(d.musyn.k_steps) if d.musyn is not None else None,
         dk_runs=tuple(d.musyn.runs) if d.musyn is not None else None, cover=problem.loop.cover,
-        certificate=CERTIFICATE_NAME if outcome.certificate is not None else None)
+        certificate=CERTIFICATE_NAME if outcome.certificate is not None else None, validation=validation)
     files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
              "report.md": report_markdown(result).encode()}
     if outcome.certificate is not None:
