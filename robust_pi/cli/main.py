@@ -28,6 +28,7 @@ VERBS = {
     "simulate": "robust_pi.cli.simulate_cmd",
     "compare": "robust_pi.cli.compare_cmd",
     "export-c": "robust_pi.cli.export_c_cmd",
+    "identify": "robust_pi.cli.identify_cmd",
 }
 VERB_MODULES = tuple(VERBS.values())
 
