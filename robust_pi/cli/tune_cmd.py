@@ -30,6 +30,7 @@ def tune(
     out: OutDir = Path("robust-pi-out"),
     quiet: QuietProgress = False,
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
+    plant: Annotated[Optional[Path], typer.Option("--plant", help="robust-pi/heading-model@1 from `robust-pi identify`: design and certify on it instead of identifying on the simulated plant.")] = None,
 ) -> None:
     """Tune fixed Kp, Ki of the incremental heading PI and certify robust performance."""
     single_threaded_blas()
@@ -43,7 +44,12 @@ def tune(
     if form.kind != "fixed":
         raise BadInputError("scheduled formulations are not supported by this version of tune",
                             source=str(formulation_path), key="kind")
-    result = run_tune(load_scenario(scenario_path), form, scenario_path=scenario_path,
+    model = None
+    if plant is not None:
+        from robust_pi.uncertain.heading_model import load_heading_model
+
+        model = load_heading_model(plant)
+    result = run_tune(load_scenario(scenario_path), form, scenario_path=scenario_path, plant=model,
                       formulation_path=formulation_path, seed=form.solver.seed if seed is None else seed,
                       log=None if quiet else (lambda text: typer.echo(text, err=True)))
     files = OutputSet(out)

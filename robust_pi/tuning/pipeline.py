@@ -47,15 +47,22 @@ class Design:
 
 
 def build_problem(scenario, formulation: Formulation, *, seed: int,
-                  scenario_sha256: str | None = None) -> TuneProblem:
+                  scenario_sha256: str | None = None, plant=None) -> TuneProblem:
     """Identify and assemble everything the design needs (see the module docstring).
 
     With ``scenario_sha256`` the identified plant comes from / goes to the persistent disk cache
-    (robust_pi.uncertain.cache: validated on load, recomputed when anything mismatches).
+    (robust_pi.uncertain.cache: validated on load, recomputed when anything mismatches). With
+    ``plant`` (a robust_pi.uncertain.heading_model.HeadingModel, identified from a robot's log)
+    its ranges replace the identification on the slip plant (``plant_cache`` = "log").
     """
     runs, corners = formulation.identification.runs, formulation.identification.corners
     use = None
-    if scenario_sha256 is None:
+    if plant is not None:
+        from robust_pi.uncertain.heading_model import discrete_with_evidence
+
+        disc, evidence = discrete_with_evidence(plant, scenario)
+        use = "log"
+    elif scenario_sha256 is None:
         from robust_pi.uncertain.identify import identified_discrete
 
         disc, evidence = identified_discrete(scenario, runs=runs, seed=seed, corners=corners)

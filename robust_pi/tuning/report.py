@@ -17,6 +17,8 @@ CACHE_WORDS = {
            "re-proven, sampled-data cover claim taken from the entry).",
     "miss": "identified now (no disk cache entry; one was written).",
     "rejected": "identified now (the disk cache entry failed validation and was overwritten).",
+    "log": "from a heading model identified on a robot log (tune --plant; the log and its sha256 are in the "
+           "certificate's identification evidence).",
 }
 
 

@@ -35,15 +35,17 @@ class TuneRun:
         return self.outcome.goal_met
 
 
-def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Path, seed: int, log=None) -> TuneRun:
+def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Path, seed: int, log=None,
+             plant=None) -> TuneRun:
     from robust_pi.certificate import certificate_to_json
     from robust_pi.certificate.model import FixedGains
     from robust_pi.certificate.solve.certificate import describe
 
     say = log or (lambda text: None)
-    say("identifying the uncertain heading plant on the slip plant ...")
+    say("identifying the uncertain heading plant on the slip plant ..." if plant is None else
+        f"uncertain heading plant from the heading model {plant.path} (log {plant.log}) ...")
     scenario_sha256 = sha256_file(scenario_path)
-    problem = build_problem(scenario, formulation, seed=seed, scenario_sha256=scenario_sha256)
+    problem = build_problem(scenario, formulation, seed=seed, scenario_sha256=scenario_sha256, plant=plant)
     say(f"identified plant: {CACHE_WORDS[problem.plant_cache]}")
     say("structured mu-synthesis (D-K) ...")
     problem, d, level = design_problem(problem, seed=seed, log=say)

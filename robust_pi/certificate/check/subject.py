@@ -97,6 +97,11 @@ def subject_in_words(controller: FixedGains | None, source: dict | None) -> tupl
 
 def evidence_in_words(evidence: dict) -> str:
     """One sentence on what the uncertainty set rests on (plants fitted, corners, plants left out)."""
+    if evidence.get("source") == "log":
+        return (f"Uncertainty set evidence: identified from the robot log {evidence.get('log', '?')} (sha256 "
+                f"{evidence.get('log_sha256', '?')}, {evidence.get('runs', '?')} run(s)) by robust-pi identify, read "
+                f"from {evidence.get('heading_model', '?')} (sha256 {evidence.get('heading_model_sha256', '?')}); "
+                f"fit residual {evidence.get('residual', '?')}, class misfit c = {evidence.get('class_misfit', '?')}.")
     corners = evidence.get("corners") or []
     left_out = evidence.get("left_out") or []
     words = (f"Uncertainty set evidence: {evidence.get('plants', '?')} plants identified on the slip plant "
