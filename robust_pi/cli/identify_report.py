@@ -91,8 +91,8 @@ def report_markdown(log, ident, scenario) -> str:
              "yaw (rad).", "",
              "| parameter | nominal | range | unit |", "|---|---|---|---|",
              _row("k", m.k, 1.0, "1"), _row("tau", m.tau, 1e3, "ms"), _row("delay", m.delay, 1e3, "ms"), "",
-             f"Nominal: one fit over every run; range: each run's fit +- 2 standard errors. Relative RMS yaw-rate "
-             f"residual of the nominal fit: {m.residual:.3g}.", "",
+             f"Nominal: one fit over every run (relative RMS yaw-rate residual {f.residual:.3g}); range: each run's fit "
+             f"+- 2 standard errors; residual (plant.json): the largest run's own, {m.residual:.3g}.", "",
              "## Runs", "",
              "| run | k | tau [ms] | delay [ms] | residual | peak abs u [rad/s] | largest step [rad/s] | beyond |",
              "|---|---|---|---|---|---|---|---|"]

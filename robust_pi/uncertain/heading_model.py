@@ -4,7 +4,7 @@
 "delay_s": {...}, "period_s", "residual", "source": {"log", "sha256", "runs"}}``, plus optional
 provenance (``scenario``, ``fits``, ``amplitude``, ``linear_regime``) that is not read back. k is
 dimensionless (yaw rate per yaw-rate correction), tau and the delay in seconds, the residual the
-relative RMS yaw-rate misfit of the nominal fit (log_fit.py).
+largest relative RMS yaw-rate misfit of a run against its own fit (log_fit.py, log_identify.py).
 
 ``uncertain_plant`` turns a model into the tuner's uncertain plant: the ranges as the real
 parameters k, tau and the delay range, and the unmodelled-dynamics weight W_m of cover.py with

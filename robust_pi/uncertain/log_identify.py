@@ -1,7 +1,9 @@
 """From a recorded log to a heading model: per-run fits, their envelope, the amplitude verdict.
 
 The nominal (k, tau, T) is one fit over every run of the log together (log_fit.fit_log_runs);
-each run is also fitted alone. The range of each parameter is the envelope over the runs of
+each run is also fitted alone, and the model's ``residual`` is the largest of those runs' own
+residuals: each run's misfit against its own fit is what the class leaves unexplained, while the
+run-to-run spread is already in the ranges (the joint fit's residual, reported too, holds both). The range of each parameter is the envelope over the runs of
 fit +- ``SIGMAS`` standard errors (log_fit.LogFit.sigma), clipped to fits.LOWER/UPPER and
 containing the nominal: with one run the range is the fit's own confidence interval, with
 several it also holds the run-to-run spread (different days, loads, floors). The amplitude of
@@ -51,7 +53,7 @@ def identify_log(log: HeadingLog, scenario) -> LogIdentification:
     runs = tuple(fit_log_runs([p], log.period) for p in pairs) if len(pairs) > 1 else (joint,)
     f = joint.fit
     model = HeadingModel(k=_envelope(f.k, runs, 0, 1e-9, float("inf")), tau=_envelope(f.tau, runs, 1, LOWER[0], UPPER[0]),
-                         delay=_envelope(f.delay, runs, 2, LOWER[1], UPPER[1]), period=log.period, residual=f.residual,
+                         delay=_envelope(f.delay, runs, 2, LOWER[1], UPPER[1]), period=log.period, residual=max(r.run_residuals[0] for r in runs),
                          log=log.path, sha256=log.sha256, runs=len(log.runs))
     limits = thresholds(scenario, f.tau)
     return LogIdentification(model=model, joint=joint, runs=runs, amplitudes=tuple(amplitude(r, limits) for r in log.runs),
