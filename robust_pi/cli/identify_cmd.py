@@ -18,30 +18,29 @@ from robust_pi.io.atomic import OutputSet, dumps_json
 
 HELP = """Fit the heading model k e^(-s delay)/(s (tau s + 1)) to a recorded log.
 
-\b
-LOG.csv, one row per control period (the scenario's, e.g. 5 ms), the robot starting at rest:
-  minimal layout:  t_s, correction_rad_s, yaw_deg [, run]
-    t_s               time (s), increasing by the control period
-    correction_rad_s  the yaw-rate correction u applied from that instant (rad/s)
-    yaw_deg           the yaw the firmware measured at that instant (deg)
-    run               optional; consecutive rows with equal values form one run
-  or simulate's traces.csv (t_s, heading_output_rad_s, heading_measured_deg; runs by manoeuvre, run).
+LOG.csv has one row per control period (the scenario's, e.g. 5 ms) and
+each run starts at rest. Minimal layout: t_s, correction_rad_s, yaw_deg
+[, run] -- t_s time (s), increasing by the control period;
+correction_rad_s the yaw-rate correction u applied from that instant
+(rad/s); yaw_deg the yaw the firmware measured at that instant (deg);
+run optional, consecutive rows with equal values form one run.
+simulate's traces.csv is also read (t_s, heading_output_rad_s,
+heading_measured_deg; one run per manoeuvre and run).
 
-\b
-Recommended excitation (docs/identify.md): heading PI off (or its output overridden), cruising
-straight at 0.3 m/s; hold u = 0 for 0.5 s, then a PRBS or a sequence of small steps on the
-correction, each level held 0.1-0.3 s, amplitude 0.3-0.5 rad/s (well below the linear limit the
-report states), 5-10 s per run, end with u = 0 held 0.5 s; 3 or more runs (loads, floors).
+Recommended excitation (docs/identify.md): heading PI off (or its output
+overridden), cruising straight at 0.3 m/s; u = 0 for 0.5 s, then a PRBS
+(or small steps) on the correction, each level held 0.1-0.3 s, amplitude
+0.25-0.4 rad/s (below the linear limit the report states), 5-10 s per
+run, u = 0 for the last 0.5 s; 3 or more runs (loads, floors, batteries).
 
-\b
-Writes DIR/plant.json (robust-pi/heading-model@1: k, tau_s, delay_s with nominal and range,
-period_s, residual, source {log, sha256, runs}), DIR/report.md (fit, amplitude range, linear-regime
-verdict) and DIR/fit.png. Use it with: robust-pi tune --plant DIR/plant.json.
+Writes DIR/plant.json (robust-pi/heading-model@1: k, tau_s, delay_s with
+nominal and range, period_s, residual, source {log, sha256, runs}),
+DIR/report.md (the fit, the amplitude range, the linear-regime verdict)
+and DIR/fit.png. Then: robust-pi tune --plant DIR/plant.json.
 
-\b
-Exit codes: 0 written (a log leaving the linear regime is a warning in the report and on standard
-error); 2 bad input (the message names the file, line and column; nothing is written);
-3 numerical failure of the fit.
+Exit codes: 0 written (a log that leaves the linear regime is a warning
+in the report and on standard error); 2 bad input (the message names the
+file, line and column; nothing is written); 3 numerical failure of the fit.
 """
 
 
@@ -90,10 +89,11 @@ def _provenance(ident) -> dict:
              "residual": r.run_residuals[0], "sigma": {"k": r.sigma[0], "tau_s": r.sigma[1], "delay_s": r.sigma[2]}}
             for r, a in zip(ident.runs, ident.amplitudes)]
     amplitude = [{"label": a.label, "peak_rad_s": a.peak, "p95_rad_s": a.p95, "largest_step_rad_s": a.step,
+                  "peak_yaw_acceleration_rad_s2": a.acceleration,
                   "clamp_samples": a.clamp_hits, "pwm_saturated_samples": a.pwm_saturated, "beyond": list(a.beyond)}
                  for a in ident.amplitudes]
     lim = ident.limits
-    regime = {"linear": ident.linear, "amplitude_limit_rad_s": lim.amplitude, "heading_clamp_rad_s": lim.clamp,
-              "pwm_step_limit_rad_s": lim.pwm_step, "torque_limit_rad_s": lim.torque,
-              "yaw_acceleration_limit_rad_s2": lim.alpha_max}
+    regime = {"linear": ident.linear, "heading_clamp_rad_s": lim.clamp, "step_limit_rad_s": lim.step,
+              "pwm_step_limit_rad_s": lim.pwm_step, "torque_step_limit_rad_s": lim.torque_step,
+              "yaw_acceleration_limit_rad_s2": lim.alpha_max, "yaw_acceleration_limit_heavy_rad_s2": lim.alpha_heavy}
     return {"fits": fits, "amplitude": amplitude, "linear_regime": regime}

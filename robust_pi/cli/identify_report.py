@@ -32,8 +32,8 @@ def fit_png(log, ident) -> bytes:
         measured, model = fitted_rate(run, f, log.period)
         t = run.t[:-1] - run.t[0]
         axes[0, j].plot(run.t - run.t[0], run.u, color="tab:gray", lw=1)
-        axes[0, j].axhline(ident.limits.amplitude, color="tab:red", ls=":", lw=1, label="linear limit")
-        axes[0, j].axhline(-ident.limits.amplitude, color="tab:red", ls=":", lw=1)
+        axes[0, j].axhline(ident.limits.clamp, color="tab:red", ls=":", lw=1, label="heading clamp")
+        axes[0, j].axhline(-ident.limits.clamp, color="tab:red", ls=":", lw=1)
         axes[0, j].set_title(run.label, fontsize=9)
         axes[1, j].plot(t, measured, color="tab:blue", lw=1, label="measured")
         axes[1, j].plot(t, model, color="tab:orange", lw=1, ls="--", label="model")
@@ -57,24 +57,28 @@ def _row(name, r, scale, unit) -> str:
 
 def linear_words(ident) -> str:
     lim = ident.limits
-    lines = [f"- heading clamp (`firmware.heading_limit`): |u| < {lim.clamp:.3g} rad/s;",
-             f"- PWM kick of the wheel-speed PI: a correction step |Delta u| < {lim.pwm_step:.3g} rad/s "
-             "(pwm_limit r / (speed_kp (a + b)));",
-             f"- torque / traction at the heavy / slow-wheel corner: yaw acceleration <= {lim.alpha_max:.3g} rad/s^2, "
-             f"so |u| < tau alpha_max = {lim.torque:.3g} rad/s at the fitted tau."]
-    return "\n".join(lines)
+    return "\n".join([
+        f"- heading clamp (`firmware.heading_limit`): |u| < {lim.clamp:.3g} rad/s;",
+        f"- PWM kick of the wheel-speed PI: correction steps |Delta u| < {lim.pwm_step:.3g} rad/s "
+        "(pwm_limit r / (speed_kp (a + b)));",
+        f"- torque / traction: yaw acceleration <= {lim.alpha_max:.3g} rad/s^2 for the scenario's nominal robot "
+        f"({lim.alpha_heavy:.3g} rad/s^2 at its heavy / slow-wheel corner), i.e. steps |Delta u| < tau alpha_max / k "
+        f"= {lim.torque_step:.3g} rad/s at the fitted k, tau ({lim.torque_step * lim.alpha_heavy / lim.alpha_max:.3g} "
+        "rad/s if the robot is at the heavy corner)."])
 
 
 def verdict(ident) -> str:
     out = [a for a in ident.amplitudes if a.beyond]
+    lim = ident.limits
     if not out:
-        return (f"Every run stays inside the linear regime (peak |u| {max(a.peak for a in ident.amplitudes):.3g} rad/s "
-                f"< {ident.limits.amplitude:.3g} rad/s): the fit is the small-signal model.")
+        return (f"Every run stays inside the linear regime (peak |u| {max(a.peak for a in ident.amplitudes):.3g} "
+                f"rad/s < {lim.clamp:.3g}, largest step {max(a.step for a in ident.amplitudes):.3g} rad/s < "
+                f"{lim.step:.3g}): the fit is the small-signal model.")
     parts = "; ".join(f"{a.label}: {', '.join(a.beyond)}" + (f" ({a.clamp_hits} samples at the clamp)"
                                                              if a.clamp_hits else "") for a in out)
     return ("**Warning: the log leaves the linear regime** -- " + parts + ". The response there depends on the "
             "amplitude, and the fitted model is an average over it, not the small-signal plant. Record a log with "
-            f"|u| below {ident.limits.amplitude:.3g} rad/s (docs/identify.md).")
+            f"|u| below {lim.clamp:.3g} rad/s and correction steps below {lim.step:.3g} rad/s (docs/identify.md).")
 
 
 def report_markdown(log, ident, scenario) -> str:
@@ -94,13 +98,17 @@ def report_markdown(log, ident, scenario) -> str:
              f"Nominal: one fit over every run (relative RMS yaw-rate residual {f.residual:.3g}); range: each run's fit "
              f"+- 2 standard errors; residual (plant.json): the largest run's own, {m.residual:.3g}.", "",
              "## Runs", "",
-             "| run | k | tau [ms] | delay [ms] | residual | peak abs u [rad/s] | largest step [rad/s] | beyond |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| run | k | tau [ms] | delay [ms] | residual | peak abs u [rad/s] | 95 % abs u [rad/s] | largest step "
+             "[rad/s] | peak yaw accel. [rad/s^2] | beyond |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for run_fit, a in zip(ident.runs, ident.amplitudes):
         r = run_fit.fit
         lines.append(f"| {a.label} | {r.k:.4g} | {r.tau * 1e3:.4g} | {r.delay * 1e3:.4g} | {run_fit.run_residuals[0]:.3g} "
-                     f"| {a.peak:.3g} | {a.step:.3g} | {', '.join(a.beyond) or '-'} |")
-    lines += ["", "## Linear regime", "", verdict(ident), "",
+                     f"| {a.peak:.3g} | {a.p95:.3g} | {a.step:.3g} | {a.acceleration:.3g} | {', '.join(a.beyond) or '-'} |")
+    lines += ["", f"Amplitude of the correction over the log: peak |u| {max(a.peak for a in ident.amplitudes):.3g} rad/s, "
+              f"95th percentile {max(a.p95 for a in ident.amplitudes):.3g} rad/s, largest step "
+              f"{max(a.step for a in ident.amplitudes):.3g} rad/s.",
+              "", "## Linear regime", "", verdict(ident), "",
               "Limits derived from the scenario (robust_pi.uncertain.linear_regime):", linear_words(ident), "",
               "## Using it", "", weight, "", "![fit](fit.png)", ""]
     return "\n".join(lines)

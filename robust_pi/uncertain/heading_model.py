@@ -1,4 +1,4 @@
-"""The ``robust-pi/heading-model@1`` document: a heading plant identified from a log (docs/formats.md).
+"""The ``robust-pi/heading-model@1`` document: a heading plant identified from a log (docs/identify.md).
 
 ``{"schema": "robust-pi/heading-model@1", "k": {"nominal", "range"}, "tau_s": {...},
 "delay_s": {...}, "period_s", "residual", "source": {"log", "sha256", "runs"}}``, plus optional

@@ -14,11 +14,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from robust_pi.uncertain.fits import LOWER, UPPER
 from robust_pi.uncertain.heading_model import HeadingModel, Range
 from robust_pi.uncertain.linear_regime import Amplitude, Thresholds, amplitude, thresholds
 from robust_pi.uncertain.log import HeadingLog
-from robust_pi.uncertain.log_fit import LogFit, fit_log_runs
+from robust_pi.uncertain.log_fit import LogFit, fit_log_runs, model_rate
 
 #: half-width of a run's interval in standard errors (about 95 % for a normal estimate)
 SIGMAS = 2.0
@@ -55,6 +57,19 @@ def identify_log(log: HeadingLog, scenario) -> LogIdentification:
     model = HeadingModel(k=_envelope(f.k, runs, 0, 1e-9, float("inf")), tau=_envelope(f.tau, runs, 1, LOWER[0], UPPER[0]),
                          delay=_envelope(f.delay, runs, 2, LOWER[1], UPPER[1]), period=log.period, residual=max(r.run_residuals[0] for r in runs),
                          log=log.path, sha256=log.sha256, runs=len(log.runs))
-    limits = thresholds(scenario, f.tau)
-    return LogIdentification(model=model, joint=joint, runs=runs, amplitudes=tuple(amplitude(r, limits) for r in log.runs),
-                             limits=limits)
+    limits = thresholds(scenario, f.k, f.tau)
+    amplitudes = tuple(amplitude(r, limits, peak_acceleration(r.u, fit.fit, log.period))
+                       for r, fit in zip(log.runs, runs))
+    return LogIdentification(model=model, joint=joint, runs=runs, amplitudes=amplitudes, limits=limits)
+
+
+def peak_acceleration(u, fit, Tc: float) -> float:
+    """Peak |yaw acceleration| the fitted model demands on ``u``, rad/s^2.
+
+    The sampled yaw rate's largest change per period, max |r_{k+1} - r_k| / Tc, is the average
+    acceleration over a period; after a step the acceleration decays as e^{-t/tau}, so the peak
+    is that average times (Tc/tau) / (1 - e^{-Tc/tau}) (exact for a step from rest).
+    """
+    rate = fit.k * model_rate(u, Tc, fit.tau, fit.delay)
+    x = Tc / fit.tau
+    return float(np.max(np.abs(np.diff(rate))) / Tc * x / -np.expm1(-x)) if rate.size > 1 else 0.0

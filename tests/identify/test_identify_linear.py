@@ -108,3 +108,16 @@ def test_large_amplitude_warns(tmp_path, capsys):
     doc = json.loads((out / "plant.json").read_text())
     assert doc["linear_regime"]["linear"] is False
     assert "torque / traction" in doc["amplitude"][0]["beyond"]
+
+
+def test_limits_follow_the_scenario():
+    """The PWM-kick limit is pwm_limit r_lo / (speed_kp (a + b)_hi); the heavy corner accelerates less."""
+    from robust_pi.uncertain.linear_regime import thresholds
+
+    lim = thresholds(SCENARIO, 1.0, 0.02)
+    fw, p = SCENARIO.firmware, SCENARIO.parameters()
+    lever = p["robot.half_track"].hi + p["robot.half_wheelbase"].hi
+    assert lim.pwm_step == pytest.approx(fw.pwm_limit.value * p["robot.wheel_radius"].lo / (fw.speed_kp.value * lever))
+    assert lim.clamp == fw.heading_limit.value
+    assert 0 < lim.alpha_heavy < lim.alpha_max
+    assert thresholds(SCENARIO, 1.0, 0.04).torque_step == pytest.approx(2 * lim.torque_step)
