@@ -124,13 +124,12 @@ class Formulation:
 
 
 def default_formulation_path() -> Path:
-    """The shipped default formulation (byte-identical to formulations/robust-pi-maxkp-v1.toml).
+    """The shipped default formulation (byte-identical to formulations/robust-pi-v1.toml).
 
-    robust-pi-maxkp-v1 (largest Kp with robust stability, robust_pi.tuning.migo) replaced robust-pi-v1
-    (fixed-weight robust performance) as the default: on mecanum-heading-v1 its gains hold the
-    split-friction launch better on the nonlinear plant and stay robust there (benchmarks/README.md,
-    "outcome design"). robust-pi-v1 ships beside it."""
-    return Path(__file__).resolve().parent.parent / "data" / "formulations" / "robust-pi-maxkp-v1.toml"
+    robust-pi-maxkp-v1 (largest Kp with robust stability, robust_pi.tuning.migo) ships beside it:
+    on mecanum-heading-v1 its gains hold the split-friction launch better and turn more slowly
+    (benchmarks/README.md, "outcome design"), a trade the engineer chooses with --formulation."""
+    return Path(__file__).resolve().parent.parent / "data" / "formulations" / "robust-pi-v1.toml"
 
 
 def load_formulation(path: str | Path) -> Formulation:

@@ -16,9 +16,9 @@ SHIPPED = REPO / "formulations" / "robust-pi-maxkp-v1.toml"
 
 
 def test_shipped_default_is_byte_identical_to_the_repository_file():
-    assert default_formulation_path().read_bytes() == SHIPPED.read_bytes()
-    shipped_v1 = default_formulation_path().parent / DEFAULT.name
-    assert shipped_v1.read_bytes() == DEFAULT.read_bytes()
+    assert default_formulation_path().read_bytes() == DEFAULT.read_bytes()
+    shipped_maxkp = default_formulation_path().parent / SHIPPED.name
+    assert shipped_maxkp.read_bytes() == SHIPPED.read_bytes()
 
 
 def test_default_loads_with_its_documented_values():
