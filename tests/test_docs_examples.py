@@ -74,8 +74,15 @@ def _hinfstruct_result(doc, tmp_path):
 
 def _gains(doc, tmp_path):
     from robust_pi.export.gains_reader import read_gains
+    from robust_pi.export.schedule import read_schedule
     path = tmp_path / "gains.json"
     path.write_text(json.dumps(doc), encoding="utf-8")
+    if doc["kind"] == "scheduled":
+        table = read_schedule(path, control_period=doc["control_period"])
+        assert table.kp.tolist() == doc["kp"] and table.ki.tolist() == doc["ki"]
+        # at a node the bilinear interpolation returns the node's gains
+        assert table.gains(doc["axes"]["e_y"][-1], doc["axes"]["de_y"][0]) == (doc["kp"][-1][0], doc["ki"][-1][0])
+        return
     gains = read_gains(path, control_period=doc.get("control_period", 0.005))
     assert (gains.kp, gains.ki) == (doc["kp"], doc["ki"])
 
@@ -95,7 +102,7 @@ def _controller(doc, tmp_path):
 
 def _metrics(doc, tmp_path):
     from robust_pi.validation.metrics_doc import FIELDS, worst_over_runs
-    run = {key: 1.0 for key in FIELDS} | {"unstable": False}
+    run = {key: 1.0 for key in FIELDS} | {"unstable": False, "oscillating": False}
     expected = set(worst_over_runs((run, run)))
     for figures in doc["manoeuvres"].values():
         assert set(figures) == expected
@@ -104,7 +111,7 @@ def _metrics(doc, tmp_path):
 def _comparison(doc, tmp_path):
     from robust_pi.validation.compare import comparison_metrics
     from robust_pi.validation.metrics_doc import FIELDS
-    run = {key: 1.0 for key in FIELDS} | {"unstable": False}
+    run = {key: 1.0 for key in FIELDS} | {"unstable": False, "oscillating": False}
     result = SimpleNamespace(manoeuvres=(SimpleNamespace(name="strafe-step", per_run=(run,)),))
     spec = SimpleNamespace(name="robust", describe=lambda: {})
     written = comparison_metrics(SimpleNamespace(scenario="s", seed=0, runs=1, controllers=(spec,),
@@ -151,10 +158,14 @@ def test_minimal_gains_file_of_the_text_is_accepted(tmp_path):
     assert read_gains(path, control_period=0.005).kp == 5.0
 
 
-def test_gains_csv_header_matches_the_writer():
-    from robust_pi.export.gains import gains_csv
-    header = gains_csv({"kp": 1.0, "ki": 1.0, "control_period": 0.005, "mu_peak": 0.5}).splitlines()[0]
-    assert f"`{header}`" in FORMATS.read_text(encoding="utf-8")
+def test_gains_csv_headers_match_the_writer():
+    from robust_pi.export.gains import gains_csv, schedule_document
+    text = FORMATS.read_text(encoding="utf-8")
+    fixed = gains_csv({"kind": "fixed", "kp": 1.0, "ki": 1.0, "control_period": 0.005, "mu_peak": 0.5})
+    assert f"`{fixed.splitlines()[0]}`" in text
+    schedule = schedule_document(e_breakpoints=[0.0, 0.5], de_breakpoints=[0.0], kp=[[1.0], [2.0]],
+                                 ki=[[1.0], [2.0]], period=0.005)
+    assert f"`{gains_csv(schedule).splitlines()[0]}`" in text
 
 
 def test_every_schema_of_the_package_is_documented():
