@@ -81,7 +81,7 @@ def _gains(doc, tmp_path):
         table = read_schedule(path, control_period=doc["control_period"])
         assert table.kp.tolist() == doc["kp"] and table.ki.tolist() == doc["ki"]
         # at a node the bilinear interpolation returns the node's gains
-        assert table.gains(doc["axes"]["e_y"][-1], doc["axes"]["de_y"][0]) == (doc["kp"][-1][0], doc["ki"][-1][0])
+        assert table.gains(doc["axes"]["e_y"][0], doc["axes"]["de_y"][0]) == (doc["kp"][0][0], doc["ki"][0][0])
         return
     gains = read_gains(path, control_period=doc.get("control_period", 0.005))
     assert (gains.kp, gains.ki) == (doc["kp"], doc["ki"])
