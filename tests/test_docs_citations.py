@@ -101,3 +101,57 @@ def test_nothing_cites_a_document_outside_the_repository(what):
             if pattern.search(line):
                 found.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()[:100]}")
     assert not found, f"{what} cited outside docs/ (run the citation rewrite):\n" + "\n".join(found)
+
+
+#: a package path named in the documents: robust_pi/... (a file or a folder ending in /)
+PACKAGE_PATH = re.compile(r"\brobust_pi/[A-Za-z0-9_./-]*[A-Za-z0-9_/]")
+#: a dotted module (optionally followed by attributes) named in the documents
+DOTTED = re.compile(r"\brobust_pi(?:\.[A-Za-z_][A-Za-z0-9_]*)+")
+
+
+def _module_file(parts: list[str]) -> Path | None:
+    """The file of module robust_pi.<parts> (a .py file or a package's __init__.py), if any."""
+    base = ROOT.joinpath("robust_pi", *parts)
+    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _defines(path: Path, name: str) -> bool:
+    """``name`` is defined in, or imported into, the module at ``path``."""
+    text = path.read_text(encoding="utf-8")
+    pattern = (rf"(?m)^\s*(?:async\s+)?(?:def|class)\s+{name}\b|^\s*{name}\s*[:=]|^\s*{name}\s*,|"
+               rf"\bimport\b[^\n]*\b{name}\b|^\s+{name},?\s*$|[\"']{name}[\"']")
+    return re.search(pattern, text) is not None
+
+
+def _named_in_docs(pattern: re.Pattern) -> list[tuple[str, str]]:
+    return [(path.name, match.group(0)) for path in sorted(DOCS.glob("*.md"))
+            for match in pattern.finditer(path.read_text(encoding="utf-8"))]
+
+
+def test_every_package_path_named_in_the_documents_exists():
+    found = _named_in_docs(PACKAGE_PATH)
+    assert len(found) >= 20, "the documents name the package's folders and files"
+    missing = sorted({f"docs/{doc}: {name}" for doc, name in found
+                      if not (ROOT / name.rstrip("/")).exists() or (name.endswith("/") and not (ROOT / name).is_dir())})
+    assert not missing, "paths named in docs/ that are not in the repository:\n" + "\n".join(missing)
+
+
+def test_every_module_named_in_the_documents_exists():
+    """robust_pi.a.b.name: the longest prefix is a module of the package, and what follows is
+    defined in (or imported into) it; a class's method is looked up in the same file."""
+    found = _named_in_docs(DOTTED)
+    assert len(found) >= 20, "the documents name the package's modules"
+    missing = []
+    for doc, name in sorted(set(found)):
+        parts = name.split(".")[1:]
+        cut = next((k for k in range(len(parts), -1, -1) if _module_file(parts[:k]) is not None), None)
+        rest = parts[cut:]
+        path = _module_file(parts[:cut])
+        if cut == 0 and rest:
+            missing.append(f"docs/{doc}: {name}: no module robust_pi.{rest[0]}")
+        elif rest and not all(_defines(path, attr) for attr in rest):
+            missing.append(f"docs/{doc}: {name}: {'.'.join(rest)} is not defined in {path.relative_to(ROOT)}")
+    assert not missing, "modules named in docs/ that are not in the package:\n" + "\n".join(missing)
