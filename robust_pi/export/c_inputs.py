@@ -1,7 +1,7 @@
 """What ``robust-pi export-c`` needs: heading-PI gains (fixed or a schedule), the scenario's clamp and period.
 
-The gains come from a ``robust-pi/gains@1`` document of kind ``"fixed"`` (docs/formats.md "Gain
-table"; validated by ``read_gains``, the same reader ``simulate`` uses) or ``"scheduled"``
+The gains come from a ``robust-pi/gains@1`` document of kind ``"fixed"`` (docs/formats.md
+§gains; validated by ``read_gains``, the same reader ``simulate`` uses) or ``"scheduled"``
 (``robust_pi.export.schedule.read_schedule``). Any other kind is refused naming the key ``kind``
 before any other check. The heading
 clamp and the control period T_c come from the scenario (``firmware.heading_limit``,

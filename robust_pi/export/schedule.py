@@ -1,6 +1,6 @@
 r"""The gain-schedule table of ``robust-pi/gains@1`` (``kind = "scheduled"``): format, reader, evaluation.
 
-Document (docs/formats.md "Gain table"; every key below, no others)::
+Document (docs/formats.md §gains-schedule; every key below, no others)::
 
     {"schema": "robust-pi/gains@1", "kind": "scheduled",
      "axes": {"e_y": [0.0, 0.1, 0.5],      # breakpoints of |e_y|, rad: >= 0, strictly increasing, non-empty
