@@ -4,6 +4,8 @@
   scenarios/, formulations/ or README.md exists, and a cited ``§anchor`` is an anchor of that file
   (``<a id="anchor">``).
 * The links between the documents of docs/ (``[text](file.md#anchor)``) resolve.
+* Every repository path (``robust_pi/...``, ``tests/...``, ...) and every ``robust_pi.x.y`` module
+  (with the name after it) that docs/ names exists.
 * Nothing cites a document the repository does not have: the project's former background notes
   (the interface contract, the common conventions, the design and style notes, the reference
   pages on mathematics, reliability, anchors and the slip plant) are cited only through docs/.
@@ -103,8 +105,10 @@ def test_nothing_cites_a_document_outside_the_repository(what):
     assert not found, f"{what} cited outside docs/ (run the citation rewrite):\n" + "\n".join(found)
 
 
-#: a package path named in the documents: robust_pi/... (a file or a folder ending in /)
-PACKAGE_PATH = re.compile(r"\brobust_pi/[A-Za-z0-9_./-]*[A-Za-z0-9_/]")
+#: a repository path named in the documents: robust_pi/..., tests/..., ... (a file, or a folder
+#: ending in /); a template such as robust_pi/cli/<verb>_cmd.py is checked up to its "<"
+PACKAGE_PATH = re.compile(r"(?<![\w/.])(?:robust_pi|tests|benchmarks|scenarios|formulations|notebooks)/"
+                          r"[A-Za-z0-9_./-]*[A-Za-z0-9_/]")
 #: a dotted module (optionally followed by attributes) named in the documents
 DOTTED = re.compile(r"\brobust_pi(?:\.[A-Za-z_][A-Za-z0-9_]*)+")
 
@@ -131,7 +135,7 @@ def _named_in_docs(pattern: re.Pattern) -> list[tuple[str, str]]:
             for match in pattern.finditer(path.read_text(encoding="utf-8"))]
 
 
-def test_every_package_path_named_in_the_documents_exists():
+def test_every_repository_path_named_in_the_documents_exists():
     found = _named_in_docs(PACKAGE_PATH)
     assert len(found) >= 20, "the documents name the package's folders and files"
     missing = sorted({f"docs/{doc}: {name}" for doc, name in found
