@@ -129,6 +129,17 @@ def _certificate(doc, tmp_path):
     assert report.valid, report.failures
 
 
+def _heading_model(doc, tmp_path):
+    from robust_pi.uncertain.heading_model import OPTIONAL, load_heading_model, model_document
+    path = tmp_path / "plant.json"
+    path.write_text(json.dumps(doc), encoding="utf-8")
+    model = load_heading_model(path)
+    assert (model.k.nominal, [model.k.lo, model.k.hi]) == (doc["k"]["nominal"], doc["k"]["range"])
+    assert (model.period, model.residual, model.runs) == (doc["period_s"], doc["residual"], doc["source"]["runs"])
+    provenance = {key: doc[key] for key in OPTIONAL if key in doc}
+    assert model_document(model, **provenance) == doc
+
+
 CHECKS = {
     "robust-pi/mu-problem@1": _mu_problem,
     "robust-pi/mu-result@1": _mu_result,
@@ -139,6 +150,7 @@ CHECKS = {
     "robust-pi/metrics@1": _metrics,
     "robust-pi/comparison@1": _comparison,
     "robust-pi/certificate@1": _certificate,
+    "robust-pi/heading-model@1": _heading_model,
 }
 
 
