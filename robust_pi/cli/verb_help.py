@@ -87,7 +87,8 @@ VERB_HELP = {
         exit_codes=_codes("both files are written", "not used")),
     "identify": VerbHelp(
         files=("DIR/plant.json (robust-pi/heading-model@1)", "DIR/report.md"),
-        exit_codes=_codes("the model is fitted", "the fit is not acceptable (the report says why)")),
+        exit_codes=_codes("the model is fitted", "not used: a log that leaves the linear regime is still "
+                          "fitted, and the report and standard error say so")),
 }
 
 

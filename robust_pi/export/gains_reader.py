@@ -73,8 +73,9 @@ def _optional_fields(document: dict, source: str) -> None:
     for key in ("mu_peak", "margin"):
         if key in document:
             _number(document, key, source, positive=False)
-    if "certificate" in document and not isinstance(document["certificate"], str):
-        raise BadInputError("expected a file name (string)", source=source, key="certificate")
+    if document.get("certificate") is not None and not isinstance(document["certificate"], str):
+        raise BadInputError("expected a file name (string), or null when nothing was certified", source=source,
+                            key="certificate")
     provenance = document.get("provenance", {})
     if not isinstance(provenance, dict):
         raise BadInputError("expected an object", source=source, key="provenance")
