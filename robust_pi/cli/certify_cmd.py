@@ -10,7 +10,10 @@ formulation's own weight (α = 1) is used, and the output says which.
 
 The certificate names what it proves (the gains, scenario, formulation, α, and the goal 1/goal as
 claim.goal) and is written whatever the verdict (it states the level β it proves; margin 1/β < 1
-is "not robust"); exit 1 when the formulation's goal is not proven. If no level at all can be
+is "not robust"); exit 1 when the formulation's goal is not proven. Gains whose provenance names another scenario (``provenance.scenario_sha256``, or the name when
+no sha256 is recorded, differs from the scenario file's) are refused with exit 2 naming both files
+before any work (``robust_pi.io.belonging``), unless ``--allow-mismatch``: the certificate then
+records the mismatch in ``system.source.note``. Gains without provenance are accepted. If no level at all can be
 certified, or the gains do not stabilise the nominal loop (reported as "nominally unstable" with
 the closed-loop poles), nothing is written and the exit code is 1 with the reason, or 3 when every
 level failed numerically (a solver status other than optimal: that is no verdict on the gains).
@@ -52,6 +55,9 @@ def certify(
     seed: Annotated[Optional[int], typer.Option(help="Seed of the identification runs (default: the formulation's).")] = None,
     quiet: QuietProgress = False,
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
+    allow_mismatch: Annotated[bool, typer.Option(
+        "--allow-mismatch", help="Certify gains whose provenance names another scenario (recorded in "
+                                 "the certificate's system.source.note).")] = False,
 ) -> None:
     """Certify robust performance of given heading-PI gains on the scenario."""
     single_threaded_blas()
@@ -66,8 +72,11 @@ def certify(
     from robust_pi.tuning.pipeline import build_problem, grid_mu, with_performance_level
     from robust_pi.tuning.run import CACHE_WORDS
     from robust_pi.export.gains_reader import read_gains
+    from robust_pi.io.belonging import ScenarioFile, refuse_unless, scenario_mismatch
 
     sc = load_scenario(scenario)
+    mismatch = refuse_unless(scenario_mismatch(gains, ScenarioFile(path=scenario, name=sc.name, sha256=sc.sha256)),
+                             allow_mismatch, source=gains, key="provenance")
     formulation_path = formulation or default_formulation_path()
     form = load_formulation(formulation_path)
     period = float(sc.firmware.control_period.value)
@@ -100,6 +109,9 @@ def certify(
     source = {"scenario": sc.name, "scenario_sha256": hashes["scenario_sha256"], "gains": str(gains.name),
               "gains_sha256": sha256_file(gains), "formulation": form.name,
               "formulation_sha256": hashes["formulation_sha256"], "performance_level": problem.level}
+    if mismatch is not None:
+        source["note"] = mismatch
+        say(f"note: {mismatch}")
     outcome = certify_gains(problem, fixed.kp, fixed.ki, mu_grid=mu, source=source) if mu < float("inf") else None
     if outcome is not None and outcome.certificate is None:
         refuse_solver_failures(outcome.tried, "certify")

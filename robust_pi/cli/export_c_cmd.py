@@ -33,20 +33,25 @@ def export_c(
     scenario: Annotated[Optional[Path], typer.Option(help="Scenario TOML giving the clamp and control period (default: the shipped mecanum-heading-v1).")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result (files, constants) as JSON on standard output.")] = False,
+    allow_mismatch: Annotated[bool, typer.Option(
+        "--allow-mismatch", help="Export gains tuned for another scenario, or whose named certificate is about other "
+                                 "gains, invalid or short of its goal (recorded in both files and in --json).")] = False,
 ) -> None:
     """Write the firmware heading PI (study eq. 8) as C99 for a Cortex-M3.
 
     The gains file's control period must equal the scenario's. Exit 2 on bad input (file and key
-    named), with nothing written.
+    named), with nothing written; also when the gains were tuned for another scenario or their
+    named certificate is about other gains, invalid or short of its goal (both files named),
+    unless --allow-mismatch, which the generated files and --json then record.
     """
     from robust_pi.export.c_inputs import read_export_spec
     from robust_pi.export.c_source import generate_c
 
-    spec = read_export_spec(gains, scenario)
+    spec = read_export_spec(gains, scenario, allow_mismatch=allow_mismatch)
     generated = generate_c(spec, fixed_point=fixed_point)
     files = OutputSet(out)
     for name, text in generated.files.items():
-        files.add_text(name, text)
+        files.add_text(name, override_comment(spec.overrides) + text)
     announce(out, files.names(), "export-c")
     try:
         written = files.commit()
@@ -56,15 +61,27 @@ def export_c(
     result = {"schema": RESULT_SCHEMA, "variant": generated.variant.value, "files": sorted(generated.files),
               "kind": "fixed" if spec.schedule is None else "scheduled", "control_period": spec.control_period,
               "heading_limit": spec.heading_limit, "gains_sha256": spec.gains_sha256,
-              "scenario": spec.scenario_name, "scenario_sha256": spec.scenario_sha256}
+              "scenario": spec.scenario_name, "scenario_sha256": spec.scenario_sha256,
+              "overrides": list(spec.overrides)}
     if spec.schedule is None:
         result.update(kp=spec.kp, ki=spec.ki)
         gains_text = f"Kp = {spec.kp:.6g} 1/s, Ki = {spec.ki:.6g} 1/s^2"
     else:
         result["shape"] = list(spec.schedule.shape)
         gains_text = f"schedule {spec.schedule.shape[0]} x {spec.schedule.shape[1]} nodes"
+    if not json_output:
+        for words in spec.overrides:
+            typer.echo(f"note: exported despite a mismatch: {words}", err=True)
     if json_output:
         typer.echo(dumps_json(result), nl=False)
     elif not quiet:
         typer.echo(f"wrote {', '.join(str(p) for p in written)} ({generated.variant.value}; {gains_text}, "
                    f"Tc = {spec.control_period:g} s, clamp {spec.heading_limit:g} rad/s)")
+
+
+def override_comment(overrides: tuple[str, ...]) -> str:
+    """A C comment recording every mismatch exported anyway ('' when none): it heads both files."""
+    if not overrides:
+        return ""
+    body = "\n".join(f" * {words.replace('*/', '* /')}" for words in overrides)
+    return f"/* EXPORTED DESPITE A MISMATCH (robust-pi export-c --allow-mismatch):\n{body}\n */\n"

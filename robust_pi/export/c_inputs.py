@@ -7,6 +7,14 @@ before any other check. The heading
 clamp and the control period T_c come from the scenario (``firmware.heading_limit``,
 ``firmware.control_period``); a gains file tuned for another T_c is refused naming
 ``control_period`` (its Ki T_c would be wrong).
+
+Files that do not belong together are refused naming both (``robust_pi.io.belonging``, exit 2):
+gains whose provenance names another scenario than the one given (or the default), and fixed
+gains whose named certificate exists but is about other gains (system.controller), fails the
+solver-free check, or proves a claim short of its goal. With ``allow_mismatch`` they are
+exported anyway and the words are kept in ``ExportSpec.overrides`` for the output to record.
+A schedule's certificate is not checked here (system.controller names fixed gains only), nor
+whether the gains simulate stably.
 """
 
 from __future__ import annotations
@@ -17,6 +25,8 @@ from pathlib import Path
 
 from robust_pi import __version__ as TOOL_VERSION
 from robust_pi.errors import BadInputError
+from robust_pi.io.belonging import ScenarioFile, controller_mismatch, named_certificate, refuse_unless, \
+    scenario_mismatch
 from robust_pi.io.digest import sha256_file
 from robust_pi.io.jsonio import check_schema, load_json
 from robust_pi.export.c_example import Integration, integration_of
@@ -47,6 +57,7 @@ class ExportSpec:
     tool_version: str = TOOL_VERSION
     schedule: ScheduleTable | None = None   #: the gain table, for a document of kind "scheduled"
     integration: Integration | None = None  #: geometry and wheel loops of the scenario (worked example)
+    overrides: tuple[str, ...] = ()         #: mismatches exported anyway (--allow-mismatch), in words
 
     @property
     def ki_t(self) -> float:
@@ -54,8 +65,12 @@ class ExportSpec:
         return self.ki * self.control_period
 
 
-def read_export_spec(gains_path: str | Path, scenario_path: str | Path | None = None) -> ExportSpec:
-    """Validate the gains file against the scenario; ``BadInputError`` names file and key."""
+def read_export_spec(gains_path: str | Path, scenario_path: str | Path | None = None, *,
+                     allow_mismatch: bool = False) -> ExportSpec:
+    """Validate the gains file against the scenario; ``BadInputError`` names file and key.
+
+    Files that do not belong together (see the module doc) are refused naming both, unless
+    ``allow_mismatch``: the words then go to ``ExportSpec.overrides``."""
     source = str(gains_path)
     document = load_json(gains_path)
     check_schema(document, "gains", (1,), source)
@@ -75,7 +90,14 @@ def read_export_spec(gains_path: str | Path, scenario_path: str | Path | None = 
         raise BadInputError(f"expected a positive finite clamp, got {limit!r}", source=str(scenario_file),
                             key="firmware.heading_limit")
     provenance = document.get("provenance", {})
+    overrides = [refuse_unless(scenario_mismatch(gains_path, ScenarioFile(
+        path=scenario_file, name=scenario.name, sha256=scenario.sha256)), allow_mismatch, source=source,
+        key="provenance")]
+    if gains is not None:
+        overrides += certificate_ties(gains_path, gains.kp, gains.ki, period, allow_mismatch)
+    named = (gains_path, scenario_file, named_certificate(gains_path))
     return ExportSpec(
+        overrides=tuple(_names_only(words, named) for words in overrides if words is not None),
         kp=gains.kp if gains else None, ki=gains.ki if gains else None, schedule=table,
         control_period=period, heading_limit=limit, integration=integration_of(scenario),
         gains_source=source, gains_name=Path(gains_path).name, gains_sha256=sha256_file(gains_path),
@@ -84,6 +106,42 @@ def read_export_spec(gains_path: str | Path, scenario_path: str | Path | None = 
         margin=_scalar(document, "margin"), mu_peak=_scalar(document, "mu_peak"),
         tuned_on=_text(provenance, "scenario"), tuned_on_sha256=_text(provenance, "scenario_sha256"),
     )
+
+
+def certificate_ties(gains_path: str | Path, kp: float, ki: float, period: float, allow: bool) -> list[str | None]:
+    """Refuse fixed gains whose named certificate is about other gains, invalid, or short of its goal.
+
+    The certificate named by the gains document (key ``certificate``, relative to its folder) is
+    checked only if it exists, by the solver-free checker (``robust_pi.certificate.check``,
+    exact rational arithmetic). A malformed certificate is exit 2 whatever the override."""
+    from robust_pi.certificate.check import check_certificate
+    from robust_pi.certificate.check.schema import certificate_from_json
+
+    path = named_certificate(gains_path)
+    if path is None:
+        return []
+    try:
+        doc = load_json(path)
+        report = check_certificate(doc, str(path))
+        controller = certificate_from_json(doc, str(path)).system.controller
+    except BadInputError as exc:
+        raise BadInputError(f"the certificate named by the gains file cannot be read: {exc}", source=str(gains_path),
+                            key="certificate") from None
+    words = [controller_mismatch(controller, kp, ki, period, certificate=path, gains=gains_path)]
+    if not report.valid:
+        words.append(f"certificate {path} named by gains {gains_path} is INVALID "
+                     f"({'; '.join(report.failures[:1])})")
+    elif not report.goal_met:
+        words.append(f"certificate {path} named by gains {gains_path} proves a claim short of its goal "
+                     f"({report.verdict(report.lines, report.failures)})")
+    return [refuse_unless(w, allow, source=str(gains_path), key="certificate") for w in words]
+
+
+def _names_only(words: str, paths) -> str:
+    """``words`` with each path replaced by its file name: the generated bytes name no folder."""
+    for path in sorted((str(p) for p in paths if p is not None), key=len, reverse=True):
+        words = words.replace(path, Path(path).name)
+    return words
 
 
 def _scalar(document: dict, key: str) -> float | None:

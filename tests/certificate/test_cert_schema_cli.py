@@ -70,8 +70,9 @@ def test_cli_check_scenario_hash(siso_cert, tmp_path, capsys):
     path.write_text(json.dumps(doc))
     assert run(["check", str(path), "--scenario", str(scenario), "--quiet"]) == 0
     scenario.write_text("name = 'y'\n")
-    assert run(["check", str(path), "--scenario", str(scenario), "--quiet"]) == 1
-    assert "INVALID" in capsys.readouterr().out
+    assert run(["check", str(path), "--scenario", str(scenario), "--quiet"]) == 2   # another scenario: both named
+    err = capsys.readouterr().err
+    assert str(path) in err and str(scenario) in err
 
 
 def test_checker_imports_no_solver(siso_cert, tmp_path):

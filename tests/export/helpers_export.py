@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 
 from robust_pi.export.c_fixed import wrap_q
+from robust_pi.io.digest import sha256_file
+from robust_pi.scenario import default_scenario_path
 from robust_pi.export.c_float import INV_TWO_PI_F, PI_F, TWO_PI_F
 from robust_pi.model.engine import layout as L
 from robust_pi.model.firmware import heading_pi
@@ -26,7 +28,7 @@ HALF_LSB = 2.0 ** -17
 GAINS = {"schema": "robust-pi/gains@1", "kind": "fixed", "kp": 28.57, "ki": 204.1, "control_period": 0.005,
          "form": "incremental", "units": {"kp": "1/s", "ki": "1/s^2"}, "mu_peak": 0.93, "margin": 1.0752,
          "certificate": "certificate.json",
-         "provenance": {"scenario": "mecanum-heading-v1", "scenario_sha256": "ab" * 32, "formulation": "robust-pi-v1",
+         "provenance": {"scenario": "mecanum-heading-v1", "scenario_sha256": sha256_file(default_scenario_path()), "formulation": "robust-pi-v1",
                         "formulation_sha256": "cd" * 32, "tool_version": "0.1.0", "seed": 0}}
 
 FLOAT_HARNESS = r"""#include <stdio.h>

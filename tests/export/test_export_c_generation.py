@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from helpers_export import write_gains
+from helpers_export import GAINS, write_gains
 from robust_pi import __version__
 from robust_pi.cli.main import run
 from robust_pi.errors import BadInputError
@@ -37,9 +37,9 @@ def test_export_is_deterministic_across_runs_and_directories(tmp_path, fixed):
 
 
 def test_export_provenance_names_hashes_certificate_and_version(tmp_path):
-    gains = write_gains(tmp_path)
+    gains = write_gains(tmp_path, {"provenance": {**GAINS["provenance"], "scenario_sha256": "ab" * 32}})
     out = tmp_path / "fw"
-    assert run(["export-c", str(gains), "--out", str(out), "--quiet"]) == 0
+    assert run(["export-c", str(gains), "--out", str(out), "--quiet", "--allow-mismatch"]) == 0
     scenario = load_scenario(default_scenario_path())
     for name in NAMES:
         text = (out / name).read_text()
@@ -47,7 +47,8 @@ def test_export_provenance_names_hashes_certificate_and_version(tmp_path):
         assert f"{scenario.name} sha256 {scenario.sha256}" in text
         assert "certificate.json, margin 1.0752" in text and f"robust-pi {__version__}" in text
         assert str(tmp_path) not in text          # no directories: bytes independent of where it ran
-        assert "NOTE: the gains name scenario sha256 " + "ab" * 32 in text    # GAINS carries a foreign hash
+        assert "NOTE: the gains name scenario sha256 " + "ab" * 32 in text    # a foreign hash, exported with the override
+        assert "EXPORTED DESPITE A MISMATCH" in text
 
 
 def test_export_json_result_and_variants_differ(tmp_path, capsys):
@@ -140,11 +141,12 @@ def test_export_uses_the_named_scenario_period_and_clamp(tmp_path, capsys):
     gains = write_gains(tmp_path)
     assert run(["export-c", str(gains), "--out", str(tmp_path / "fw"), "--scenario", str(slow)]) == 2
     assert f"{gains}: control_period:" in capsys.readouterr().err and not (tmp_path / "fw").exists()
-    gains10 = write_gains(tmp_path, {"control_period": 0.01}, name="g10.json")
+    gains10 = write_gains(tmp_path, {"control_period": 0.01, "provenance": {}}, name="g10.json")   # hand-written for S: no provenance tie
     assert run(["export-c", str(gains10), "--out", str(tmp_path / "fw"), "--scenario", str(slow), "--quiet"]) == 0
     assert "Tc = 0.01 s" in (tmp_path / "fw" / HEADER_NAME).read_text()
     wide = _scenario_variant(tmp_path, "wide.toml", 'heading_limit = { value = 3.0, unit = "rad/s" }',
                              'heading_limit = { value = 40000.0, unit = "rad/s" }')
+    gains = write_gains(tmp_path, {"provenance": {}}, name="g5.json")   # hand-written for S: no provenance tie
     assert run(["export-c", str(gains), "--out", str(tmp_path / "q"), "--scenario", str(wide), "--fixed-point"]) == 2
     assert f"{wide}: firmware.heading_limit:" in capsys.readouterr().err and not (tmp_path / "q").exists()
 
