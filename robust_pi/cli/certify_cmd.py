@@ -70,6 +70,7 @@ def certify(
     from robust_pi.tuning.certify_gains import certify_gains, refuse_solver_failures
     from robust_pi.formulation import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import build_problem, grid_mu, with_performance_level
+    from robust_pi.tuning.nominal import nominal_poles
     from robust_pi.tuning.run import CACHE_WORDS
     from robust_pi.export.gains_reader import read_gains
     from robust_pi.io.belonging import ScenarioFile, refuse_unless, scenario_mismatch
@@ -102,7 +103,7 @@ def certify(
         problem = with_performance_level(problem, level.value)
     goal = form.objective.goal
     summary = {"kp": fixed.kp, "ki": fixed.ki, "performance_level": problem.level, "goal": goal}
-    poles = _nominal_poles(problem, fixed.kp, fixed.ki)
+    poles = nominal_poles(problem, fixed.kp, fixed.ki)
     if max(abs(poles)) >= 1.0:
         _unstable(summary, poles, period, json_out, tell)
     mu = float(grid_mu(problem, fixed.kp, fixed.ki).max()) if problem.stable(fixed.kp, fixed.ki) else float("inf")
@@ -151,35 +152,15 @@ def certificate_target(out: Path) -> tuple[Path, str | None]:
     return out / CERTIFICATE_NAME, None
 
 
-def _nominal_poles(problem, kp: float, ki: float):
-    """Poles (z-plane) of the nominal discrete feedback loop: the identified plant at delta = 0
-    (with its delay states) closed by the incremental PI, u = -(Kp + Ki T/(1 - z^-1)) e."""
-    import control
-    import numpy as np
-
-    from robust_pi.tuning.genplant import pi_controller
-
-    loop = control.feedback(problem.loop.nominal, pi_controller(kp, ki, problem.loop.period), sign=+1)
-    return np.linalg.eigvals(np.asarray(loop.A, dtype=float))
-
-
 def _unstable(summary: dict, poles, period: float, json_out: bool, say) -> None:
     """Report nominally unstable gains (closed-loop poles outside the unit circle) and exit 1."""
-    import numpy as np
+    from robust_pi.tuning.nominal import sorted_poles, unstable_words
 
-    order = np.argsort(-np.abs(poles))
-    listed = ", ".join(_pole(p) for p in poles[order])
-    unstable = [p for p in poles[order] if abs(p) >= 1.0]
+    ordered = sorted_poles(poles)
     summary |= {"nominally_stable": False, "mu_grid": None, "mu_certified": None, "goal_met": False,
-                "closed_loop_poles": {"re": [float(p.real) for p in poles[order]],
-                                      "im": [float(p.imag) for p in poles[order]]}}
+                "closed_loop_poles": {"re": [float(p.real) for p in ordered],
+                                      "im": [float(p.imag) for p in ordered]}}
     if json_out:
         typer.echo(dumps_json(summary), nl=False)
-    say(f"nominally unstable: {len(unstable)} closed-loop pole(s) of the nominal loop outside the unit circle "
-        f"(z-plane, T = {period:g} s; largest |z| = {abs(unstable[0]):.6g}); nothing certified. "
-        f"Closed-loop poles: {listed}")
+    say(unstable_words(poles, period))
     raise typer.Exit(1)
-
-
-def _pole(p: complex) -> str:
-    return f"{p.real:.6g}" if p.imag == 0 else f"{p.real:.6g}{p.imag:+.6g}j"

@@ -15,6 +15,7 @@ from robust_pi.io.atomic import dumps_json
 from robust_pi.tuning.certify_gains import certify_gains, refuse_solver_failures
 from robust_pi.validation.outcome import OutcomeOptions, run_outcome
 from robust_pi.tuning.margins import corner_margins
+from robust_pi.tuning.nominal import require_nominally_stable
 from robust_pi.tuning.outcome import TuneOutcome
 from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
 from robust_pi.tuning.report import CACHE_WORDS, plots, report_markdown
@@ -53,6 +54,7 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     say(f"identified plant: {CACHE_WORDS[problem.plant_cache]}")
     say("structured mu-synthesis (D-K) ...")
     problem, d, level = design_problem(problem, seed=seed, log=say)
+    require_nominally_stable(problem, d.kp, d.ki, "the designed gains")   # exit 1 with the poles, nothing written
     mu_tuned = grid_mu(problem, d.kp, d.ki) if d.musyn is None else d.musyn.upper
     mu_grid = float(np.max(mu_tuned))
     reuse = d.musyn is not None and d.musyn.starts[0] == problem.baseline   # first D step was at the baseline
