@@ -10,10 +10,14 @@ formulation's own weight (α = 1) is used, and the output says which.
 
 The certificate names what it proves (the gains, scenario, formulation, α, and the goal 1/goal as
 claim.goal) and is written whatever the verdict (it states the level β it proves; margin 1/β < 1
-is "not robust"); exit 1 when the formulation's goal is not proven. Gains whose provenance names another scenario (``provenance.scenario_sha256``, or the name when
-no sha256 is recorded, differs from the scenario file's) are refused with exit 2 naming both files
-before any work (``robust_pi.io.belonging``), unless ``--allow-mismatch``: the certificate then
-records the mismatch in ``system.source.note``. Gains without provenance are accepted. If no level at all can be
+is "not robust"); exit 1 when the formulation's goal is not proven.
+
+Gains whose provenance names another scenario (``provenance.scenario_sha256``, or the name when
+no sha256 is recorded, differs from the scenario file's) are refused with exit 2 naming both
+files before any work (``robust_pi.io.belonging``), unless ``--allow-mismatch``: the certificate
+then records the mismatch in ``system.source.note``. Gains without provenance are accepted.
+
+If no level at all can be
 certified, or the gains do not stabilise the nominal loop (reported as "nominally unstable" with
 the closed-loop poles), nothing is written and the exit code is 1 with the reason, or 3 when every
 level failed numerically (a solver status other than optimal: that is no verdict on the gains).
