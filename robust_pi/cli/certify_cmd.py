@@ -10,7 +10,14 @@ formulation's own weight (α = 1) is used, and the output says which.
 
 The certificate names what it proves (the gains, scenario, formulation, α, and the goal 1/goal as
 claim.goal) and is written whatever the verdict (it states the level β it proves; margin 1/β < 1
-is "not robust"); exit 1 when the formulation's goal is not proven. If no level at all can be
+is "not robust"); exit 1 when the formulation's goal is not proven.
+
+Gains whose provenance names another scenario (``provenance.scenario_sha256``, or the name when
+no sha256 is recorded, differs from the scenario file's) are refused with exit 2 naming both
+files before any work (``robust_pi.io.belonging``), unless ``--allow-mismatch``: the certificate
+then records the mismatch in ``system.source.note``. Gains without provenance are accepted.
+
+If no level at all can be
 certified, or the gains do not stabilise the nominal loop (reported as "nominally unstable" with
 the closed-loop poles), nothing is written and the exit code is 1 with the reason, or 3 when every
 level failed numerically (a solver status other than optimal: that is no verdict on the gains).
@@ -52,6 +59,9 @@ def certify(
     seed: Annotated[Optional[int], typer.Option(help="Seed of the identification runs (default: the formulation's).")] = None,
     quiet: QuietProgress = False,
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
+    allow_mismatch: Annotated[bool, typer.Option(
+        "--allow-mismatch", help="Certify gains whose provenance names another scenario (recorded in "
+                                 "the certificate's system.source.note).")] = False,
 ) -> None:
     """Certify robust performance of given heading-PI gains on the scenario."""
     single_threaded_blas()
@@ -64,10 +74,14 @@ def certify(
     from robust_pi.tuning.certify_gains import certify_gains, refuse_solver_failures
     from robust_pi.formulation import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import build_problem, grid_mu, with_performance_level
+    from robust_pi.tuning.nominal import nominal_poles
     from robust_pi.tuning.run import CACHE_WORDS
     from robust_pi.export.gains_reader import read_gains
+    from robust_pi.io.belonging import ScenarioFile, refuse_unless, scenario_mismatch
 
     sc = load_scenario(scenario)
+    mismatch = refuse_unless(scenario_mismatch(gains, ScenarioFile(path=scenario, name=sc.name, sha256=sc.sha256)),
+                             allow_mismatch, source=gains, key="provenance")
     formulation_path = formulation or default_formulation_path()
     form = load_formulation(formulation_path)
     period = float(sc.firmware.control_period.value)
@@ -93,13 +107,16 @@ def certify(
         problem = with_performance_level(problem, level.value)
     goal = form.objective.goal
     summary = {"kp": fixed.kp, "ki": fixed.ki, "performance_level": problem.level, "goal": goal}
-    poles = _nominal_poles(problem, fixed.kp, fixed.ki)
+    poles = nominal_poles(problem, fixed.kp, fixed.ki)
     if max(abs(poles)) >= 1.0:
         _unstable(summary, poles, period, json_out, tell)
     mu = float(grid_mu(problem, fixed.kp, fixed.ki).max()) if problem.stable(fixed.kp, fixed.ki) else float("inf")
     source = {"scenario": sc.name, "scenario_sha256": hashes["scenario_sha256"], "gains": str(gains.name),
               "gains_sha256": sha256_file(gains), "formulation": form.name,
               "formulation_sha256": hashes["formulation_sha256"], "performance_level": problem.level}
+    if mismatch is not None:
+        source["note"] = mismatch
+        say(f"note: {mismatch}")
     outcome = certify_gains(problem, fixed.kp, fixed.ki, mu_grid=mu, source=source) if mu < float("inf") else None
     if outcome is not None and outcome.certificate is None:
         refuse_solver_failures(outcome.tried, "certify")
@@ -139,35 +156,15 @@ def certificate_target(out: Path) -> tuple[Path, str | None]:
     return out / CERTIFICATE_NAME, None
 
 
-def _nominal_poles(problem, kp: float, ki: float):
-    """Poles (z-plane) of the nominal discrete feedback loop: the identified plant at delta = 0
-    (with its delay states) closed by the incremental PI, u = -(Kp + Ki T/(1 - z^-1)) e."""
-    import control
-    import numpy as np
-
-    from robust_pi.tuning.genplant import pi_controller
-
-    loop = control.feedback(problem.loop.nominal, pi_controller(kp, ki, problem.loop.period), sign=+1)
-    return np.linalg.eigvals(np.asarray(loop.A, dtype=float))
-
-
 def _unstable(summary: dict, poles, period: float, json_out: bool, say) -> None:
     """Report nominally unstable gains (closed-loop poles outside the unit circle) and exit 1."""
-    import numpy as np
+    from robust_pi.tuning.nominal import sorted_poles, unstable_words
 
-    order = np.argsort(-np.abs(poles))
-    listed = ", ".join(_pole(p) for p in poles[order])
-    unstable = [p for p in poles[order] if abs(p) >= 1.0]
+    ordered = sorted_poles(poles)
     summary |= {"nominally_stable": False, "mu_grid": None, "mu_certified": None, "goal_met": False,
-                "closed_loop_poles": {"re": [float(p.real) for p in poles[order]],
-                                      "im": [float(p.imag) for p in poles[order]]}}
+                "closed_loop_poles": {"re": [float(p.real) for p in ordered],
+                                      "im": [float(p.imag) for p in ordered]}}
     if json_out:
         typer.echo(dumps_json(summary), nl=False)
-    say(f"nominally unstable: {len(unstable)} closed-loop pole(s) of the nominal loop outside the unit circle "
-        f"(z-plane, T = {period:g} s; largest |z| = {abs(unstable[0]):.6g}); nothing certified. "
-        f"Closed-loop poles: {listed}")
+    say(unstable_words(poles, period))
     raise typer.Exit(1)
-
-
-def _pole(p: complex) -> str:
-    return f"{p.real:.6g}" if p.imag == 0 else f"{p.real:.6g}{p.imag:+.6g}j"
