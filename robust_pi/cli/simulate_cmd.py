@@ -3,7 +3,8 @@
 A thin adapter: load the scenario (default: the packaged one), take the scenario's baseline PI
 or a ``robust-pi/gains@1`` file, run the manoeuvres (``robust_pi.validation.runner``), and write
 DIR/metrics.json, DIR/traces.csv, DIR/plots/heading.png (and DIR/runs.csv with ``--runs`` > 1)
-all at the end. Exit 1 (after writing) when a run was flagged unstable or in sustained oscillation
+all at the end. A job over ``--max-runs`` or too large for the memory available is refused before it starts
+(exit 2, with the estimate of robust_pi.validation.cost). Exit 1 (after writing) when a run was flagged unstable or in sustained oscillation
 (robust_pi.model.metrics): both are "not robust".
 """
 
@@ -22,6 +23,8 @@ from robust_pi.cli.options import (DrawSeed, ManoeuvreOpt, OutDir, ScenarioArg, 
                                 chosen_manoeuvres, default_out)
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
+from robust_pi.io.limits import refuse_beyond
+from robust_pi.validation.cost import simulate_estimate
 from robust_pi.scenario import default_scenario_path, load_scenario
 from robust_pi.validation.executors import job_executor
 from robust_pi.export.gains_reader import read_gains
@@ -29,6 +32,11 @@ from robust_pi.validation.metrics_doc import FIELDS, cell_text, metrics_document
 from robust_pi.validation.plots import heading_png
 from robust_pi.validation.runner import run_validation
 from robust_pi.validation.tables import runs_csv, traces_csv
+
+
+#: Runs accepted without ``--max-runs``: about 10 min of kernel time and 6 GB with every manoeuvre
+#: (robust_pi.validation.cost).
+DEFAULT_MAX_RUNS = 10000
 
 
 def register(app: typer.Typer) -> None:
@@ -43,6 +51,7 @@ def simulate(
     heading_loop: Annotated[bool, typer.Option("--heading-loop/--no-heading-loop", help="Run with the heading PI (default) or without it (the open-loop comparison).")] = True,
     runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges (Monte Carlo) and reports the worst.")] = 1,
     seed: DrawSeed = 0,
+    max_runs: Annotated[int, typer.Option("--max-runs", min=1, help="Refuse more --runs than this (exit 2, with the estimated time and memory); raise it to run a larger job. A job that would not fit in memory is refused whatever this says.")] = DEFAULT_MAX_RUNS,
     workers: Workers = 1,
     scheduler: Scheduler = None,
     out: OutDir = default_out("simulate"),
@@ -65,6 +74,8 @@ def simulate(
         fixed = read_gains(gains, control_period=period)
         kp, ki = fixed.kp, fixed.ki
     names = chosen_manoeuvres(loaded, manoeuvre, scenario_path)
+    refuse_beyond(simulate_estimate(loaded, names, runs), within_budget=runs <= max_runs,
+                  override=f"--max-runs (now {max_runs})", source="simulate", key="--runs")
     with job_executor(workers=workers, scheduler=scheduler) as executor, _progress(quiet, len(names)) as advance:
         result = run_validation(loaded, kp=kp, ki=ki, manoeuvres=names, runs=runs, seed=seed, progress=advance,
                                 executor=executor, heading_enabled=heading_loop)

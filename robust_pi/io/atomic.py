@@ -5,20 +5,64 @@ Files are written to a temporary name in the destination directory and renamed i
 user's umask, as ``open()`` would create the file itself (``tempfile.mkstemp`` would make it 0600,
 unreadable to the user's group whatever the umask says). ``OutputSet`` stages several files and commits them only
 when the whole computation succeeded, so a failure leaves no output at all.
+
+Termination: a SIGTERM (or SIGINT) that arrives while files are being written is held until the
+write (a whole ``OutputSet``) is finished, then delivered with the disposition the process had
+before (``_held_signals``): a killed run leaves each output either the previous complete file or
+the new complete one, the set from one run, and no temporary file. A SIGTERM during the
+computation, before any write, kills the process with the outputs untouched. SIGKILL cannot be
+caught: it may leave a ``.NAME.<random>.tmp`` temporary, never a partial file under NAME.
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import secrets
+import signal
+import threading
 from pathlib import Path
 from typing import Any
 
 
+#: Signals held back while outputs are written.
+_HELD = (signal.SIGTERM, signal.SIGINT)
+
+
+@contextlib.contextmanager
+def _held_signals():
+    """Hold SIGTERM/SIGINT for the duration of the block, then deliver them.
+
+    A Python-level handler records the signal (CPython runs it in the main thread between bytecodes,
+    whichever thread the kernel picked). On exit the previous handlers are restored and a recorded
+    signal is re-raised with ``signal.raise_signal``, so the process ends as it would have (exit
+    status 128 + 15 = 143 for SIGTERM under the default disposition). Only in the main thread
+    (signal handlers cannot be installed elsewhere); nested blocks defer to the outermost.
+    """
+    if threading.current_thread() is not threading.main_thread() or getattr(_held_signals, "active", False):
+        yield
+        return
+    received: list[int] = []
+    previous = {sig: signal.signal(sig, lambda signum, frame: received.append(signum)) for sig in _HELD}
+    _held_signals.active = True
+    try:
+        yield
+    finally:
+        _held_signals.active = False
+        for sig, handler in previous.items():
+            signal.signal(sig, signal.SIG_DFL if handler is None else handler)
+        for sig in dict.fromkeys(received):
+            signal.raise_signal(sig)
+
+
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     """Write ``data`` to ``path`` through a temporary file and an atomic rename."""
-    target = Path(path)
+    with _held_signals():
+        return _write_through_temporary(Path(path), data)
+
+
+def _write_through_temporary(target: Path, data: bytes) -> Path:
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = _create_temporary(target)
     try:
@@ -85,5 +129,6 @@ class OutputSet:
         return list(self._files)
 
     def commit(self) -> list[Path]:
-        """Write every staged file atomically; returns their paths."""
-        return [atomic_write_bytes(self.directory / name, data) for name, data in self._files.items()]
+        """Write every staged file atomically (SIGTERM held until all are in place); returns their paths."""
+        with _held_signals():
+            return [atomic_write_bytes(self.directory / name, data) for name, data in self._files.items()]

@@ -1,0 +1,78 @@
+"""Resource limits: refuse a job whose estimated time or memory is out of bounds, before starting it.
+
+A verb whose cost grows with its input (Monte Carlo runs, plant order) estimates the cost from
+per-unit costs measured on the package's own kernels (the constants live beside each estimate,
+with how they were measured) and refuses, with exit 2, a job whose estimate exceeds
+
+* the memory available to the process (``MemAvailable`` of /proc/meminfo, else the physical
+  memory): such a job would be killed by the kernel, so no flag overrides this refusal;
+* a budget the user can raise with the flag the message names (the override).
+
+The refusal message gives the estimated time and memory, so the user can decide.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+from robust_pi.errors import BadInputError
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """Estimated wall time (s) and peak memory (bytes) of a job, and what it is made of."""
+
+    seconds: float
+    memory_bytes: float
+    what: str
+
+    def describe(self) -> str:
+        return f"{self.what}: estimated {format_seconds(self.seconds)} and {format_bytes(self.memory_bytes)} of memory"
+
+
+def format_seconds(seconds: float) -> str:
+    """``12 s``, ``3.4 min``, ``2.1 h``."""
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.1f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def format_bytes(count: float) -> str:
+    """``512 MB``, ``3.2 GB`` (decimal units)."""
+    return f"{count / 1e6:.0f} MB" if count < 1e9 else f"{count / 1e9:.1f} GB"
+
+
+def available_memory() -> float | None:
+    """Bytes the process may still allocate: ``MemAvailable`` (Linux), else physical memory, else None."""
+    try:
+        with open("/proc/meminfo") as handle:
+            for line in handle:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def refuse_beyond(estimate: Estimate, *, within_budget: bool, override: str, source: str, key: str,
+                  memory: float | None = None) -> None:
+    """Raise ``BadInputError`` (exit 2) if the job would not fit in memory, or is over the budget.
+
+    ``within_budget``: the caller's test of the user's budget (e.g. ``runs <= max_runs``);
+    ``override``: the flag that raises that budget, named in the message; ``memory``: the bytes
+    available (default: ``available_memory()``).
+    """
+    free = available_memory() if memory is None else memory
+    if free is not None and estimate.memory_bytes > free:
+        raise BadInputError(f"refused: {estimate.describe()}, more than the {format_bytes(free)} available "
+                            f"(the process would be killed; {override} does not override this): make the job smaller",
+                            source=source, key=key)
+    if not within_budget:
+        raise BadInputError(f"refused: {estimate.describe()}; raise {override} to run it anyway",
+                            source=source, key=key)
