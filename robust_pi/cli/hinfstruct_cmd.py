@@ -18,6 +18,8 @@ import typer
 
 from robust_pi.errors import NumericalFailure, RobustPiError
 from robust_pi.io.atomic import atomic_write_json, dumps_json
+from robust_pi.io.limits import refuse_beyond
+from robust_pi.synthesis.cost import hinfstruct_estimate
 from robust_pi.synthesis.blocks import make_block
 from robust_pi.synthesis.plant_io import load_plant
 from robust_pi.synthesis.solve import HinfstructResult, SynthesisStatus, hinfstruct
@@ -39,9 +41,13 @@ def hinfstruct_verb(
                                "folder; nothing is written without --out).")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary on standard error.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result document on standard output.")] = False,
+    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Refuse a plant whose estimated synthesis time (a lower estimate from measured eigenproblem costs) is longer (exit 2); raise it to run anyway.")] = 60.0,
 ) -> None:
     """Minimise the closed-loop H∞ norm w -> z over a static, PI or PID controller u = K y."""
     loaded = load_plant(plant)
+    estimate = hinfstruct_estimate(loaded.nx, restarts)
+    refuse_beyond(estimate, within_budget=estimate.seconds <= 60.0 * max_minutes,
+                  override=f"--max-minutes (now {max_minutes:g})", source=str(plant), key="A")
     block = make_block(structure, nu=loaded.nu, ny=loaded.ny, dt=loaded.dt)
     if not quiet:
         typer.echo(f"hinfstruct: {plant} (nx={loaded.nx}, nu={loaded.nu}, ny={loaded.ny}, dt={loaded.dt}), "

@@ -31,10 +31,13 @@ def mu(
     seed: Annotated[int, typer.Option(help="Seed of the lower-bound restarts.")] = 0,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary on standard error.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result document on standard output.")] = False,
+    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Refuse a system whose estimated sweep time (a lower estimate from measured eigenproblem costs) is longer (exit 2); raise it to run anyway.")] = 60.0,
 ) -> None:
     """Structured singular value bounds with the scalings and the perturbation that prove them."""
     loaded = load_mu_problem(problem)
     options = MuOptions(seed=seed)
+    if loaded.matrix is None:
+        _refuse_if_too_long(loaded, max_minutes, problem)
     if loaded.matrix is not None:
         result = mu_bounds(loaded.matrix, loaded.structure, options)
         summary = f"mu upper {result.upper:.6g} ({result.upper_method}), lower {result.lower:.6g}"
@@ -50,6 +53,18 @@ def mu(
         typer.echo(summary, err=True)
     if loaded.matrix is None and result.peak_upper is None:
         raise typer.Exit(1)
+
+
+def _refuse_if_too_long(loaded, max_minutes: float, problem: Path) -> None:
+    """Exit 2 before the sweep when its lower time estimate (robust_pi.mu.cost) exceeds the budget."""
+    from robust_pi.io.limits import refuse_beyond
+    from robust_pi.mu.cost import sweep_estimate
+
+    states = loaded.system.a.shape[0]
+    points = SweepOptions().points if loaded.frequencies is None else len(loaded.frequencies)
+    estimate = sweep_estimate(states, points, SweepOptions().max_insertions)
+    refuse_beyond(estimate, within_budget=estimate.seconds <= 60.0 * max_minutes,
+                  override=f"--max-minutes (now {max_minutes:g})", source=str(problem), key="system.A")
 
 
 def _sweep_summary(result: MuSweep) -> str:

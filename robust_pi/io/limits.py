@@ -76,3 +76,25 @@ def refuse_beyond(estimate: Estimate, *, within_budget: bool, override: str, sou
     if not within_budget:
         raise BadInputError(f"refused: {estimate.describe()}; raise {override} to run it anyway",
                             source=source, key=key)
+
+
+def eig_seconds(order: int, *, seed: int = 0) -> float:
+    """Measured wall time (s) of one dense nonsymmetric eigenvalue problem of ``order`` on this
+    machine (numpy.linalg.eigvals of a seeded Gaussian matrix; the best of two when it is quick).
+
+    This is the per-unit cost of the Hamiltonian / imaginary-axis tests of mu coverage and of the
+    H-inf norm (order 2n for an n-state system): O(order^3), so measured rather than assumed.
+    """
+    import time
+
+    import numpy as np
+
+    matrix = np.random.default_rng(seed).standard_normal((max(order, 1), max(order, 1)))
+    best = float("inf")
+    for _ in range(2):
+        start = time.perf_counter()
+        np.linalg.eigvals(matrix)
+        best = min(best, time.perf_counter() - start)
+        if best > 0.5:
+            break
+    return best
