@@ -5,7 +5,9 @@ A thin adapter over ``robust_pi.synthesis.hinfstruct``: read a ``robust-pi/plant
 ``robust-pi/hinfstruct-result@1`` document (docs/formats.md §hinfstruct-result). Exit 1 (after writing) when no
 stabilising controller of that structure was found (the document carries the best spectral
 abscissa); exit 3 on a numerical failure (the message names the step), including an evaluation
-that raised inside CasADi or LAPACK (e.g. on a NaN).
+that raised inside CasADi or LAPACK (e.g. on a NaN). A plant whose synthesis is estimated
+(robust_pi.synthesis.cost, a lower estimate) to take longer than ``--max-minutes`` is refused
+before it starts (exit 2, with the estimate).
 """
 
 from __future__ import annotations
@@ -41,7 +43,7 @@ def hinfstruct_verb(
                                "folder; nothing is written without --out).")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary on standard error.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result document on standard output.")] = False,
-    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Refuse a plant whose estimated synthesis time (a lower estimate from measured eigenproblem costs) is longer (exit 2); raise it to run anyway.")] = 60.0,
+    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Refuse a plant whose estimated synthesis time (a lower estimate from measured eigenproblem costs) is longer (exit 2); raise it to run anyway.")] = 10.0,
 ) -> None:
     """Minimise the closed-loop H∞ norm w -> z over a static, PI or PID controller u = K y."""
     loaded = load_plant(plant)

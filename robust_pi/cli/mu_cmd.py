@@ -3,7 +3,9 @@
 A thin adapter over ``robust_pi.mu``: read a robust-pi/mu-problem@1 file (problem.py), compute
 ``mu_bounds`` or ``mu_sweep``, write the robust-pi/mu-result@1 document atomically (only after
 everything succeeded) and/or print it. A system whose peak upper bound is not proven at every
-frequency exits 1 (the result lists the unproven intervals). Bad input exits 2, numerical failure
+frequency exits 1 (the result lists the unproven intervals). A system whose sweep is estimated
+(robust_pi.mu.cost, a lower estimate) to take longer than ``--max-minutes`` is refused before it
+starts (exit 2, with the estimate). Bad input exits 2, numerical failure
 exits 3 (main.py).
 """
 
@@ -31,7 +33,7 @@ def mu(
     seed: Annotated[int, typer.Option(help="Seed of the lower-bound restarts.")] = 0,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary on standard error.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result document on standard output.")] = False,
-    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Refuse a system whose estimated sweep time (a lower estimate from measured eigenproblem costs) is longer (exit 2); raise it to run anyway.")] = 60.0,
+    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Refuse a system whose estimated sweep time (a lower estimate from measured eigenproblem costs) is longer (exit 2); raise it to run anyway.")] = 10.0,
 ) -> None:
     """Structured singular value bounds with the scalings and the perturbation that prove them."""
     loaded = load_mu_problem(problem)
