@@ -3,7 +3,9 @@
 A thin adapter over ``robust_pi.mu``: read a robust-pi/mu-problem@1 file (problem.py), compute
 ``mu_bounds`` or ``mu_sweep``, write the robust-pi/mu-result@1 document atomically (only after
 everything succeeded) and/or print it. A system whose peak upper bound is not proven at every
-frequency exits 1 (the result lists the unproven intervals). Bad input exits 2, numerical failure
+frequency exits 1 (the result lists the unproven intervals). A system whose sweep is estimated
+(robust_pi.mu.cost, a lower estimate) to take longer than ``--max-minutes`` is refused before it
+starts (exit 2, with the estimate). Bad input exits 2, numerical failure
 exits 3 (main.py).
 """
 
@@ -31,10 +33,13 @@ def mu(
     seed: Annotated[int, typer.Option(help="Seed of the lower-bound restarts.")] = 0,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary on standard error.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result document on standard output.")] = False,
+    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Refuse a system whose estimated sweep time (a lower estimate from measured eigenproblem costs) is longer (exit 2); raise it to run anyway.")] = 10.0,
 ) -> None:
     """Structured singular value bounds with the scalings and the perturbation that prove them."""
     loaded = load_mu_problem(problem)
     options = MuOptions(seed=seed)
+    if loaded.matrix is None:
+        _refuse_if_too_long(loaded, max_minutes, problem)
     if loaded.matrix is not None:
         result = mu_bounds(loaded.matrix, loaded.structure, options)
         summary = f"mu upper {result.upper:.6g} ({result.upper_method}), lower {result.lower:.6g}"
@@ -50,6 +55,18 @@ def mu(
         typer.echo(summary, err=True)
     if loaded.matrix is None and result.peak_upper is None:
         raise typer.Exit(1)
+
+
+def _refuse_if_too_long(loaded, max_minutes: float, problem: Path) -> None:
+    """Exit 2 before the sweep when its lower time estimate (robust_pi.mu.cost) exceeds the budget."""
+    from robust_pi.io.limits import refuse_beyond
+    from robust_pi.mu.cost import sweep_estimate
+
+    states = loaded.system.a.shape[0]
+    points = SweepOptions().points if loaded.frequencies is None else len(loaded.frequencies)
+    estimate = sweep_estimate(states, points, SweepOptions().max_insertions)
+    refuse_beyond(estimate, within_budget=estimate.seconds <= 60.0 * max_minutes,
+                  override=f"--max-minutes (now {max_minutes:g})", source=str(problem), key="system.A")
 
 
 def _sweep_summary(result: MuSweep) -> str:
