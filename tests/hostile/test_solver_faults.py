@@ -206,8 +206,6 @@ def test_tune_with_inaccurate_clarabel_states_no_certified_level(tune_with_inacc
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="robust_pi/tuning/run.py names certificate.json in gains.json even when "
-                   "no certificate was written")
 def test_tune_with_inaccurate_clarabel_names_no_missing_certificate(tune_with_inaccurate_clarabel):
     _, _, out = tune_with_inaccurate_clarabel
     named = json.loads((out / "gains.json").read_text()).get("certificate") if (out / "gains.json").exists() else None
@@ -215,8 +213,6 @@ def test_tune_with_inaccurate_clarabel_names_no_missing_certificate(tune_with_in
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="robust_pi/tuning/run.py records a numerical failure at every "
-                   "certification level as 'not certified' and exits 1 (goal not met) instead of 3")
 def test_tune_with_inaccurate_clarabel_exits_3(tune_with_inaccurate_clarabel):
     code, err, out = tune_with_inaccurate_clarabel
     assert code == 3 and err.strip().startswith("robust-pi: error: numerical failure in ")
