@@ -68,6 +68,10 @@ def fit_frequency(G: np.ndarray, omega: np.ndarray, Tc: float, start: RunFit) ->
     With g = G_model/|G| and h = G/|G| (complex vectors), the best real k is Re(g^H h)/(g^H g).
     ``residual`` = RMS over f of |k G_model - G|/|G|.
     """
+    if not np.all(np.isfinite(G)) or not np.all(np.abs(G) > 0.0):
+        # no measurable response at some frequency (the run did not move, e.g. traction lost): the
+        # relative misfit is unbounded there, so the run is an outlier (residual = inf) and is left out
+        return RunFit(k=start.k, tau=start.tau, delay=start.delay, residual=float("inf"))
     scale = 1.0 / np.abs(G)
     h = G * scale
 

@@ -9,6 +9,8 @@ status and proven/open frequency pieces). Floats are plain Python floats so that
 
 from __future__ import annotations
 
+import numpy as np
+
 from dataclasses import asdict
 
 
@@ -87,6 +89,7 @@ def _left_out_reason(ranges, i: int) -> str:
     from robust_pi.uncertain.identify import FREQUENCY_RESIDUAL_LIMIT
 
     what = (f"step-fit residual {step.residual:.3f} > {ranges.residual_limit}" if step.residual > ranges.residual_limit
+            else "no measurable response at some sine frequency (the run did not move)" if fit.residual == float("inf")
             else f"frequency-fit residual {fit.residual:.3f} > {FREQUENCY_RESIDUAL_LIMIT}")
     where = (" with the front-left wheel on the low-mu patch: the wheel slides at its mu N traction limit, a "
              "nonlinear effect validated by simulation only" if ranges.data.low_mu[i] else
@@ -103,7 +106,8 @@ def identification_evidence(ranges) -> dict:
     """
     labels = ranges.data.labels
     fits = [{"label": labels[i] if labels else str(i), "k": f.k, "tau": f.tau, "delay": f.delay,
-             "residual": f.residual, "step_residual": s.residual, "in_set": i not in ranges.outliers}
+             "residual": f.residual if np.isfinite(f.residual) else None, "step_residual": s.residual,
+             "in_set": i not in ranges.outliers}
             for i, (f, s) in enumerate(zip(ranges.fits, ranges.step_fits))]
     left_out = [{"label": fits[i]["label"], "parameters": dict(ranges.data.conditions[i]),
                  "reason": _left_out_reason(ranges, i)} for i in ranges.outliers]
