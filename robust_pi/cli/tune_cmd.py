@@ -47,6 +47,7 @@ def tune(
     require_folder(out)
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.formulation.loader import default_formulation_path, load_formulation
+    from robust_pi.tuning.pipeline import check_grid_below_nyquist
     from robust_pi.tuning.run import run_tune
 
     scenario_path = scenario or default_scenario_path()
@@ -60,7 +61,9 @@ def tune(
         from robust_pi.uncertain.heading_model import load_heading_model
 
         model = load_heading_model(plant)
-    result = run_tune(load_scenario(scenario_path), form, scenario_path=scenario_path, plant=model,
+    sc = load_scenario(scenario_path)
+    check_grid_below_nyquist(form, float(sc.firmware.control_period.value))   # before any work
+    result = run_tune(sc, form, scenario_path=scenario_path, plant=model,
                       formulation_path=formulation_path, seed=form.solver.seed if seed is None else seed,
                       log=None if quiet else (lambda text: typer.echo(text, err=True)))
     announce(out, result.files, "tune", earlier_own=TUNE_NAMES)

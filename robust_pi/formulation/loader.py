@@ -230,6 +230,18 @@ def _frequency(t: dict, source: str) -> FrequencySpec:
     return FrequencySpec(lo=lo, hi=hi, points=T.integer(t["points"], T.at(source, "frequency.points"), lo=8, hi=2000))
 
 
+#: Relative tolerances below this are not attainable in double precision (about 1e4 eps: the
+#: rounding of the O(100)-term sums in a D-K step or an LMI solve), so they are typing errors.
+MIN_TOLERANCE = 1e-12
+
+
+def _attainable(value: float, source: str, key: str) -> float:
+    if value < MIN_TOLERANCE:
+        raise BadInputError(f"{value:g} is below {MIN_TOLERANCE:g}, which double precision cannot reach", source=source,
+                            key=key)
+    return value
+
+
 def _solver(t: dict, source: str) -> SolverSpec:
     names = ("restarts", "seed", "dk_iterations", "tolerance", "certificate_eps")
     T.keys(t, names, names, T.at(source, "solver"))
@@ -237,8 +249,9 @@ def _solver(t: dict, source: str) -> SolverSpec:
         restarts=T.integer(t["restarts"], T.at(source, "solver.restarts"), lo=0, hi=100),
         seed=T.integer(t["seed"], T.at(source, "solver.seed"), lo=0, hi=2**32 - 1),
         dk_iterations=T.integer(t["dk_iterations"], T.at(source, "solver.dk_iterations"), lo=1, hi=50),
-        tolerance=T.fraction(t["tolerance"], T.at(source, "solver.tolerance")),
-        certificate_eps=T.fraction(t["certificate_eps"], T.at(source, "solver.certificate_eps")),
+        tolerance=_attainable(T.fraction(t["tolerance"], T.at(source, "solver.tolerance")), source, "solver.tolerance"),
+        certificate_eps=_attainable(T.fraction(t["certificate_eps"], T.at(source, "solver.certificate_eps")), source,
+                                    "solver.certificate_eps"),
     )
 
 

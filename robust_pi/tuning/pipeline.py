@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from robust_pi.errors import BadInputError
 from robust_pi.formulation.loader import Formulation
 from robust_pi.tuning.freqdata import closed_loop_response, design_grid, frequency_data
 from robust_pi.tuning.genplant import GeneralisedPlant, build_generalised_plant, closed_loop
@@ -46,6 +47,16 @@ class Design:
     musyn: MusynResult | None
 
 
+def check_grid_below_nyquist(formulation: Formulation, period: float) -> None:
+    """The design grid of the discrete loop ends at or below the Nyquist frequency pi/T_c: above it
+    the sampled loop's response repeats, so such a grid point is a typing error, not a design."""
+    nyquist = np.pi / period
+    if formulation.frequency.hi > nyquist * (1 + 1e-9):
+        raise BadInputError(f"frequency.max = {formulation.frequency.hi:g} rad/s exceeds the Nyquist frequency pi/T = "
+                            f"{nyquist:.6g} rad/s of the scenario's control period {period:g} s",
+                            source=formulation.source, key="frequency.max")
+
+
 def build_problem(scenario, formulation: Formulation, *, seed: int,
                   scenario_sha256: str | None = None, plant=None) -> TuneProblem:
     """Identify and assemble everything the design needs (see the module docstring).
@@ -55,6 +66,7 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
     ``plant`` (a robust_pi.uncertain.heading_model.HeadingModel, identified from a robot's log)
     its ranges replace the identification on the slip plant (``plant_cache`` = "log").
     """
+    check_grid_below_nyquist(formulation, float(scenario.firmware.control_period.value))
     runs, corners = formulation.identification.runs, formulation.identification.corners
     use = None
     if plant is not None:

@@ -226,13 +226,9 @@ def formulation_cases() -> list[Case]:
              r"expected 'robust-pi/formulation@1', got 'robust-pi/formulation@2'",
              "a schema version this tool does not know"),
         Case("formulation", "huge-frequency.toml", once(f, "max = 628.0", "max = 1e308"), "frequency.max", r"Nyquist|pi/T",
-             "a design grid up to 1e308 rad/s (beyond the control period's Nyquist frequency)",
-             known_failure="accepted: frequency.max is not checked against the Nyquist frequency pi/T of the "
-                           "scenario's control period; tune runs to the end"),
+             "a design grid up to 1e308 rad/s (beyond the control period's Nyquist frequency)"),
         Case("formulation", "tiny-tolerance.toml", once(f, "tolerance = 1e-3", "tolerance = 1e-308"),
-             "solver.tolerance", r"", "a solver tolerance of 1e-308 (below double precision)",
-             known_failure="accepted: a tolerance below double-precision rounding (2.2e-16) is not refused; tune "
-                           "runs"),
+             "solver.tolerance", r"double precision cannot reach", "a solver tolerance of 1e-308 (below double precision)"),
     ]
 
 
