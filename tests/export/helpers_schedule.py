@@ -11,9 +11,10 @@ from pathlib import Path
 
 import numpy as np
 
-from robust_pi.export.c_float import INV_TWO_PI_F, PI_F, TWO_PI_F
 from robust_pi.export.gains import schedule_document
 from robust_pi.model.heading_law import scheduled_step, wrap_angle
+
+from helpers_export import wrap_float32
 
 E_BP = [0.0, 0.05, 0.2, 0.6]          # rad
 DE_BP = [0.0, 0.002, 0.01]            # rad per period
@@ -47,18 +48,6 @@ def reference(yaw, setpoint, table, *, limit):
     return out, clipped
 
 
-def _wrap32(x):
-    f = np.float32
-    pi, two_pi, inv = f(PI_F), f(TWO_PI_F), f(INV_TWO_PI_F)
-    if x > pi or x <= -pi:
-        x = f(x - f(float(int(f(x * inv)))) * two_pi)
-        if x > pi:
-            x = f(x - two_pi)
-        elif x <= -pi:
-            x = f(x + two_pi)
-    return x
-
-
 def emulate_schedule_float(yaw, setpoint, ft):
     """numpy float32 transcription of the generated scheduled float C (same order, no FMA)."""
     f = np.float32
@@ -86,7 +75,7 @@ def emulate_schedule_float(yaw, setpoint, ft):
 
     value, e_prev, started, out = f(0.0), f(0.0), False, []
     for y, s in zip(yaw, setpoint):
-        e = _wrap32(f(f(y) - f(s)))
+        e = wrap_float32(f(f(y) - f(s)))
         de = f(e - e_prev) if started else f(0.0)
         i, t = axis(abs(e), e_bp)
         j, w = axis(abs(de), de_bp)
