@@ -154,14 +154,16 @@ static int64_t rpi_round_q16(int64_t x)
 }
 """ + "\n" + FIXED_WRAP
 
-FIXED_SOURCE_BODY = FIXED_HELPERS + """
-void robust_pi_heading_init(robust_pi_heading_state *state)
+#: The state's reset, shared by the fixed-gain and the scheduled Q16.16 controllers.
+FIXED_INIT = """void robust_pi_heading_init(robust_pi_heading_state *state)
 {
     state->value = 0;
     state->e_prev = 0;
     state->started = 0;
 }
+"""
 
+FIXED_SOURCE_BODY = FIXED_HELPERS + "\n" + FIXED_INIT + """
 int32_t robust_pi_heading_update(robust_pi_heading_state *state, int32_t yaw_meas_q16, int32_t setpoint_q16)
 {
     int32_t e = rpi_wrap_q16(yaw_meas_q16, setpoint_q16);

@@ -118,14 +118,16 @@ static float rpi_wrap(float x)
 }
 """
 
-FLOAT_SOURCE_BODY = FLOAT_WRAP + """
-void robust_pi_heading_init(robust_pi_heading_state *state)
+#: The state's reset, shared by the fixed-gain and the scheduled float controllers.
+FLOAT_INIT = """void robust_pi_heading_init(robust_pi_heading_state *state)
 {
     state->value = 0.0f;
     state->e_prev = 0.0f;
     state->started = 0;
 }
+"""
 
+FLOAT_SOURCE_BODY = FLOAT_WRAP + "\n" + FLOAT_INIT + """
 float robust_pi_heading_update(robust_pi_heading_state *state, float yaw_meas_rad, float setpoint_rad)
 {
     float e = rpi_wrap(yaw_meas_rad - setpoint_rad);

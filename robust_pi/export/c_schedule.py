@@ -39,8 +39,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from robust_pi.errors import BadInputError
-from robust_pi.export.c_fixed import FIXED_HELPERS, FRAC_BITS, ONE, WRAP_DEFINES as FIXED_WRAP_DEFINES, quantise
-from robust_pi.export.c_float import FLOAT_WRAP, UNIT_ROUNDOFF, c_float_literal, float32, wrap_defines
+from robust_pi.export.c_fixed import FIXED_HELPERS, FIXED_INIT, FRAC_BITS, ONE, WRAP_DEFINES as FIXED_WRAP_DEFINES, quantise
+from robust_pi.export.c_float import FLOAT_INIT, FLOAT_WRAP, UNIT_ROUNDOFF, c_float_literal, float32, wrap_defines
 from robust_pi.export.c_inputs import ExportSpec
 from robust_pi.export.schedule import ScheduleTable
 
@@ -297,13 +297,7 @@ static float rpi_bilinear(const float T[][{n}], int i, float t, int j, float s)
 {{
 {decl}{unused}{_bilinear_c(m, n, lerp)}}}
 
-void robust_pi_heading_init(robust_pi_heading_state *state)
-{{
-    state->value = 0.0f;
-    state->e_prev = 0.0f;
-    state->started = 0;
-}}
-
+{FLOAT_INIT}
 float robust_pi_heading_update(robust_pi_heading_state *state, float yaw_meas_rad, float setpoint_rad)
 {{
     float e = rpi_wrap(yaw_meas_rad - setpoint_rad);
@@ -404,13 +398,7 @@ static int32_t rpi_bilinear_q(const int32_t T[][{n}], int i, int32_t t, int j, i
 {{
 {decl}{unused}{_bilinear_c(m, n, lerp)}}}
 
-void robust_pi_heading_init(robust_pi_heading_state *state)
-{{
-    state->value = 0;
-    state->e_prev = 0;
-    state->started = 0;
-}}
-
+{FIXED_INIT}
 int32_t robust_pi_heading_update(robust_pi_heading_state *state, int32_t yaw_meas_q16, int32_t setpoint_q16)
 {{
     int32_t e = rpi_wrap_q16(yaw_meas_q16, setpoint_q16);
