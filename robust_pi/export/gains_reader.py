@@ -76,6 +76,11 @@ def _optional_fields(document: dict, source: str) -> None:
     if document.get("certificate") is not None and not isinstance(document["certificate"], str):
         raise BadInputError("expected a file name (string), or null when nothing was certified", source=source,
                             key="certificate")
+    check_provenance(document, source)
+
+
+def check_provenance(document: dict, source: str) -> None:
+    """The optional ``provenance`` object of a gains@1 document (fixed or scheduled): known keys only."""
     provenance = document.get("provenance", {})
     if not isinstance(provenance, dict):
         raise BadInputError("expected an object", source=source, key="provenance")

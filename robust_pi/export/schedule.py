@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from robust_pi.errors import BadInputError
+from robust_pi.export.gains_reader import check_provenance
 from robust_pi.io.jsonio import check_keys, check_schema, load_json
 from robust_pi.model.heading_law import scheduled_gains
 
@@ -39,7 +40,6 @@ REQUIRED = ("schema", "kind", "axes", "kp", "ki", "control_period")
 AXES = ("e_y", "de_y")
 UNITS = {"kp": "1/s", "ki": "1/s^2", "e_y": "rad", "de_y": "rad"}
 INTERPOLATION = "bilinear-clamped"
-PROVENANCE_KEYS = ("scenario", "scenario_sha256", "formulation", "formulation_sha256", "tool_version", "seed")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -149,7 +149,4 @@ def _optional_fields(document: dict, source: str) -> None:
         raise BadInputError(f"expected {UNITS}, got {document['units']!r}", source=source, key="units")
     if "certificate" in document and not isinstance(document["certificate"], str):
         raise BadInputError("expected a file name (string)", source=source, key="certificate")
-    provenance = document.get("provenance", {})
-    if not isinstance(provenance, dict):
-        raise BadInputError("expected an object", source=source, key="provenance")
-    check_keys(provenance, PROVENANCE_KEYS, (), source, "provenance")
+    check_provenance(document, source)
