@@ -106,9 +106,8 @@ def test_mixed_margin_is_certified_on_every_frequency_and_tight(seed, dt):
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", range(10))
 def test_many_real_parametric_margins(seed):
-    system = _random_loop(seed)
-    if not system.stable():
-        pytest.skip("nominally unstable draw")
+    # the first nominally stable loop of the seed's sequence (seed, seed + 100, ...): every case asserts
+    system = next(s for s in (_random_loop(seed + 100 * i) for i in range(50)) if s.stable())
     result = mu_sweep(system, BlockStructure.from_blk([[-1, 0], [-1, 0]]))
     k = brute_margin(system, ["real", "real"])
     assert result.peak_upper is None or 1.0 / result.peak_upper <= k
