@@ -37,7 +37,6 @@ import typer
 
 from robust_pi.cli.out_folder import announce, require_folder
 from robust_pi.cli.options import FormulationOpt, QuietProgress, default_out
-from robust_pi.errors import NumericalFailure
 from robust_pi.io.atomic import OutputSet, dumps_json
 from robust_pi.tuning.threads import single_threaded_blas
 

@@ -41,9 +41,9 @@ def wrap_error(raw: float) -> float:
     return (abs(raw) / (2 * math.pi) + 1) * abs(2 * math.pi - TWO_PI_F) + UNIT_ROUNDOFF * (abs(raw) + 3 * math.pi)
 
 
-WRAP_DEFINES = f"""#define ROBUST_PI_HEADING_PI {{pi}}   /* pi rounded to float: the error is wrapped to (-PI, PI] */
-#define ROBUST_PI_HEADING_TWO_PI {{two_pi}}
-#define ROBUST_PI_HEADING_INV_TWO_PI {{inv_two_pi}}
+WRAP_DEFINES = """#define ROBUST_PI_HEADING_PI {pi}   /* pi rounded to float: the error is wrapped to (-PI, PI] */
+#define ROBUST_PI_HEADING_TWO_PI {two_pi}
+#define ROBUST_PI_HEADING_INV_TWO_PI {inv_two_pi}
 """
 
 

@@ -245,7 +245,7 @@ def test_export_schedule_fixed_point_is_the_q16_model_bit_for_bit(tmp_path, seed
     dl = abs(fixed_table(spec).limit / 65536 - LIMIT)
     bound, b, e_prev = [], 0.0, e[0]
     for k in range(len(e)):
-        wk, wp = abs(w[k]), (abs(w[k - 1]) if k else 0.0)
+        wk = abs(w[k])
         dw = abs(w[k] - w[k - 1]) if k else 0.0
         d = (abs(e[k] - e_prev) if k else 0.0) + dw
         shift_kp = s_kp.s_e * wk + s_kp.s_de * dw    # gains looked up at a wrap-shifted (|e|, |Δe|)
