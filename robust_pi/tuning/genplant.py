@@ -26,19 +26,48 @@ import control
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
+from robust_pi.synthesis.plant import PartitionedPlant
 from robust_pi.tuning.loop import UncertainLoop
 from robust_pi.tuning.weights import TransferWeight
 
 
+DELTA_PREFIX = "delta:"     # channel-name prefix of the uncertainty channels w_Δ / z_Δ
+
+
 @dataclass(frozen=True, kw_only=True)
 class GeneralisedPlant:
-    """G with inputs [w_Δ (n_wd); d; u] and outputs [z_Δ (n_zd); z_p; z_u; e], dt = period."""
+    """The heading loop's partitioned plant with its Δ structure, at dt = period.
 
-    system: control.StateSpace
+    ``plant`` is synthesis/'s partitioned plant (one plant type for the project) with named channels:
+    w = [delta:w0, …; d], u = [u], z = [delta:z0, …; z_p; z_u], y = [e]. The uncertainty channels are
+    the ones named with ``DELTA_PREFIX``; ``blk_uncertainty`` is their mussv BLK list.
+    """
+
+    plant: PartitionedPlant
     blk_uncertainty: tuple[tuple[int, int], ...]
-    n_wd: int
-    n_zd: int
     period: float
+
+    @property
+    def system(self) -> control.StateSpace:
+        """G as a python-control StateSpace: inputs [w; u], outputs [z; y] (named)."""
+        P = self.plant
+        return control.ss(P.A, np.hstack([P.B1, P.B2]), np.vstack([P.C1, P.C2]),
+                          np.block([[P.D11, P.D12], [P.D21, P.D22]]), self.period,
+                          inputs=list(P.w_names + P.u_names), outputs=list(P.z_names + P.y_names))
+
+    @property
+    def delta_inputs(self) -> list[int]:
+        """Indices of the w_Δ channels among w (by name)."""
+        return [i for i, name in enumerate(self.plant.w_names) if name.startswith(DELTA_PREFIX)]
+
+    @property
+    def delta_outputs(self) -> list[int]:
+        """Indices of the z_Δ channels among z (by name)."""
+        return [i for i, name in enumerate(self.plant.z_names) if name.startswith(DELTA_PREFIX)]
+
+    def uncertainty_part(self, M: np.ndarray) -> np.ndarray:
+        """The z_Δ ← w_Δ part of closed-loop data whose last two axes are (z, w)."""
+        return M[..., self.delta_outputs, :][..., self.delta_inputs]
 
     @property
     def blk_robust_performance(self) -> tuple[tuple[int, int], ...]:
@@ -55,8 +84,8 @@ def build_generalised_plant(loop: UncertainLoop, w_p: TransferWeight, w_u: Trans
     """Wire the uncertain loop and the weights by signal names (python-control ``interconnect``)."""
     T = loop.period
     n_wd, n_zd = loop.n_delta
-    w = [f"w{i}" for i in range(n_wd)]
-    z = [f"z{i}" for i in range(n_zd)]
+    w = [f"{DELTA_PREFIX}w{i}" for i in range(n_wd)]
+    z = [f"{DELTA_PREFIX}z{i}" for i in range(n_zd)]
     lft = _scaled(loop, uncertainty_scale)
     plant = control.ss(lft.A, lft.B, lft.C, lft.D, T, inputs=w + ["v"], outputs=z + ["y"], name="plant")
     junction = control.summing_junction(inputs=["u", "d"], output="v", dt=T, name="sum")
@@ -65,7 +94,9 @@ def build_generalised_plant(loop: UncertainLoop, w_p: TransferWeight, w_u: Trans
     feed = control.ss([], [], [], [[1.0]], T, inputs="y", outputs="e", name="meas")
     system = control.interconnect([plant, junction, wp, wu, feed], inplist=w + ["d", "u"],
                                   outlist=z + ["zp", "zu", "e"], dt=T)
-    return GeneralisedPlant(system=system, blk_uncertainty=tuple(loop.blk), n_wd=n_wd, n_zd=n_zd, period=T)
+    plant = PartitionedPlant.from_statespace(system, nw=n_wd + 1, nz=n_zd + 2, w_names=tuple(w) + ("d",),
+                                             u_names=("u",), z_names=tuple(z) + ("zp", "zu"), y_names=("e",))
+    return GeneralisedPlant(plant=plant, blk_uncertainty=tuple(loop.blk), period=T)
 
 
 def pi_controller(kp: float, ki: float, period: float) -> control.StateSpace:

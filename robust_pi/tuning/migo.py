@@ -51,9 +51,8 @@ def rs_peaks(problem, pairs, *, performance: bool = False) -> np.ndarray:
     from robust_pi.mu.grid_dstep import fast_dg_step
 
     fd = frequency_data(problem.gp.system, problem.omega, problem.gp.period)
-    nz, nw = problem.gp.n_zd, problem.gp.n_wd
     Ms = [closed_loop_response(fd, kp, ki) for kp, ki in pairs]
-    Ms = np.concatenate(Ms if performance else [M[:, :nz, :nw] for M in Ms])
+    Ms = np.concatenate(Ms if performance else [problem.gp.uncertainty_part(M) for M in Ms])
     upper = fast_dg_step(Ms, problem.gp.blocks(performance)).upper
     return upper.reshape(len(pairs), -1).max(axis=1)
 

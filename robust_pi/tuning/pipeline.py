@@ -182,8 +182,7 @@ def grid_mu(problem: TuneProblem, kp: float, ki: float, *, performance: bool = T
 
     fd = frequency_data(problem.gp.system, problem.omega, problem.gp.period)
     Ms = closed_loop_response(fd, kp, ki)
-    nz, nw = problem.gp.n_zd, problem.gp.n_wd
-    Ms = Ms if performance else Ms[:, :nz, :nw]
+    Ms = Ms if performance else problem.gp.uncertainty_part(Ms)
     structure = problem.gp.blocks(performance)
     if method == "fast":
         return fast_dg_step(Ms, structure, after if performance else None).upper
@@ -196,5 +195,6 @@ def closed_loop_matrices(problem: TuneProblem, kp: float, ki: float, *, performa
     M = closed_loop(problem.gp, kp, ki)
     A, B, C, D = (np.asarray(x, dtype=float) for x in (M.A, M.B, M.C, M.D))
     if not performance:
-        B, C, D = B[:, : problem.gp.n_wd], C[: problem.gp.n_zd, :], D[: problem.gp.n_zd, : problem.gp.n_wd]
+        rows, cols = problem.gp.delta_outputs, problem.gp.delta_inputs
+        B, C, D = B[:, cols], C[rows, :], D[np.ix_(rows, cols)]
     return A, B, C, D

@@ -58,7 +58,7 @@ def test_scaled_performance_weight_scales_the_performance_channel():
     assert scaled.level == 2.5 and scaled_weight(w.performance, 2.5).num == tuple(2.5 * c for c in w.performance.num)
     M1 = closed_loop_response(frequency_data(gp.system, problem.omega, gp.period), 5.0, 2.0)
     M2 = closed_loop_response(frequency_data(scaled.gp.system, problem.omega, gp.period), 5.0, 2.0)
-    zp = gp.n_zd
+    zp = gp.plant.z_names.index("zp")
     assert np.allclose(M2[:, zp, :], 2.5 * M1[:, zp, :], rtol=1e-9, atol=1e-12)
     others = [i for i in range(M1.shape[1]) if i != zp]
     assert np.allclose(M2[:, others, :], M1[:, others, :], rtol=1e-9, atol=1e-12)
