@@ -33,6 +33,7 @@ from robust_pi.model.kinematics import inverse_jacobian
 from robust_pi.validation.runner import run_validation
 from robust_pi.uncertain import identified_plant
 from robust_pi.mu import BlockStructure, StateSpace, SweepOptions, mu_sweep
+from robust_pi.uncertain.discrete import discretise
 
 scenario = load_scenario(default_scenario_path())
 Tc = float(scenario.firmware.control_period.value)
@@ -63,7 +64,7 @@ print(f"k in [{plant.k.lo:.3f}, {plant.k.hi:.3f}], tau in [{plant.tau.lo*1e3:.1f
       f"delay in [{plant.delay_lo*1e3:.2f}, {plant.delay_hi*1e3:.2f}] ms")
 print("W_m(s) =", control.tf(plant.W_m))
 print("cover of W_m:", plant.cover.status, "-", plant.cover.method)
-dplant = plant.discrete(Tc)
+dplant = discretise(plant, Tc)
 G = dplant.lft()                       # inputs [w_delta; u], outputs [z_delta; y]
 structure = BlockStructure.from_blk([list(b) for b in dplant.blocks])
 print("discrete LFT blocks (mussv BLK):", structure.to_blk())"""),

@@ -22,6 +22,7 @@ import control
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
+from robust_pi.uncertain.discrete import discretise
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -78,7 +79,7 @@ def uncertain_loop(disc, *, evidence: dict | None = None) -> UncertainLoop:
 
 def adapt_uncertain_plant(plant, period: float, **options) -> UncertainLoop:
     """``uncertain_loop`` of a continuous ``UncertainHeadingPlant`` discretised at ``period``."""
-    return uncertain_loop(plant.discrete(period, **options))
+    return uncertain_loop(discretise(plant, period, **options))
 
 
 def block_names(channel_names: tuple[str, ...], structure: BlockStructure) -> tuple[str, ...]:

@@ -170,10 +170,12 @@ def prove_continuous_cover(weight: ContinuousWeight, envelope: Envelope) -> Cove
         pieces.append(CoverPiece(lo=hi, hi=None, condition="|W| > 2 + c (N - (2 + c)^2 Q > 0)",
                                  proven=positive_on(polys["cap"], w_b, None)))
     margin, witness = grid_margin(weight.response, envelope, envelope.grid())
-    return _proof(pieces, margin, witness, envelope, method="sturm-fmpq", domain="continuous, w in [0, inf)")
+    return cover_proof(pieces, margin, witness, envelope, method="sturm-fmpq", domain="continuous, w in [0, inf)")
 
 
-def _proof(pieces, margin, witness, envelope, *, method, domain, sampled=None) -> CoverProof:
+def cover_proof(pieces, margin, witness, envelope, *, method, domain, sampled=None) -> CoverProof:
+    """The proof record of a frequency cover: PROVEN when every piece is proven, REFUTED when a witness
+    frequency violates the bound, UNDECIDED otherwise."""
     if all(p.proven for p in pieces):
         status = CoverStatus.PROVEN
     else:

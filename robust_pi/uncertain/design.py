@@ -30,7 +30,7 @@ import numpy as np
 
 from robust_pi.errors import NumericalFailure
 from robust_pi.uncertain.bisection import discrete_response, prove_on_interval
-from robust_pi.uncertain.cover import (CoverPiece, CoverProof, CoverStatus, Envelope, _proof, grid_margin,
+from robust_pi.uncertain.cover import (CoverPiece, CoverProof, CoverStatus, Envelope, cover_proof, grid_margin,
                                       prove_continuous_cover)
 from robust_pi.uncertain.sampled_claim import with_sampled_claim
 from robust_pi.uncertain.rate_error import reference_response
@@ -158,7 +158,7 @@ def prove_discrete_cover(weight: DiscreteWeight, envelope: Envelope, sampled=Non
     if sampled is not None:
         need = sampled_need(sampled, envelope.creep)   # the class misfit c included (rate_error.py)
         ratio = float(np.max(need / np.abs(weight.response(sampled[0]))))
-    return _proof([piece], margin, witness, envelope, method="arb-bisection",
+    return cover_proof([piece], margin, witness, envelope, method="arb-bisection",
                   domain=f"discrete, w in [0, pi/Tc], Tc = {weight.dt}", sampled=ratio)
 
 

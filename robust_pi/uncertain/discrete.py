@@ -56,7 +56,7 @@ import control
 import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
-from robust_pi.uncertain.heading import DELTA_NAMES, Corner, UncertainHeadingPlant, _keep_states
+from robust_pi.uncertain.heading import DELTA_NAMES, Corner, UncertainHeadingPlant, keep_states
 from robust_pi.uncertain.lft import Realisation, upper_lft
 from robust_pi.uncertain.parameters import UncertainParameter
 from robust_pi.uncertain.rate_error import rate_bound_holds
@@ -171,7 +171,7 @@ class DiscreteUncertainHeadingPlant:
     def at(self, delta_k: float, delta_a: float, delta_c: float = 0.0) -> control.StateSpace:
         """Real discrete plant; with delta_c = 0 the weight state is dropped."""
         system = self.closed(delta_k, delta_a, delta_c).to_statespace()
-        return system if delta_c != 0 else _keep_states(system, 2 + self.delay_samples)
+        return system if delta_c != 0 else keep_states(system, 2 + self.delay_samples)
 
     def nominal(self) -> control.StateSpace:
         """k nominal, pole at the exact ZOH pole of the nominal tau, Delta_c = 0."""

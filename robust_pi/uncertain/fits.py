@@ -17,6 +17,15 @@ from scipy.optimize import least_squares
 from robust_pi.errors import NumericalFailure
 from robust_pi.uncertain.sampled import sampled_response
 
+#: a run whose step fit leaves more than 10 % RMS of its yaw-rate response unexplained is not
+#: described by the first-order class (seen at the mu N traction limit and at the fastest corners)
+RESIDUAL_LIMIT = 0.1
+#: a run whose frequency fit misses its measured response by more than 25 % RMS (relative, complex)
+#: is not described either: on the shipped scenarios the random draws reach 0.17 at most, while a
+#: light robot with its front-left wheel on the low-mu patch at the fast corner, sliding at the
+#: wheel's mu N limit, misses by 0.41 (the yaw-rate response then depends on the excitation)
+FREQUENCY_RESIDUAL_LIMIT = 0.25
+
 #: (tau, T) starts of the bounded least squares, s: a fast (10 ms), a medium (30 ms, no delay) and
 #: a slow (60 ms, 10 ms delay) wheel loop, spanning the yaw-rate step t63 of 12-43 ms measured on a
 #: prototype of this plant over mass 3-6 kg and mu 0.15-0.6

@@ -45,7 +45,7 @@ def heading_model(k: float, tau: float) -> control.StateSpace:
     return control.ss([[-1.0 / tau, 0.0], [1.0, 0.0]], [[1.0 / tau], [0.0]], [[0.0, k]], [[0.0]])
 
 
-def _keep_states(system: control.StateSpace, n: int) -> control.StateSpace:
+def keep_states(system: control.StateSpace, n: int) -> control.StateSpace:
     """The first n states of a system whose remaining states are unobservable and decoupled."""
     return control.ss(system.A[:n, :n], system.B[:n, :], system.C[:, :n], system.D, system.dt)
 
@@ -127,7 +127,7 @@ class UncertainHeadingPlant:
         With delta_c = 0 the weight's states are unobservable and are dropped (2 states left).
         """
         system = self.closed(delta_k, delta_tau, delta_c).to_statespace()
-        return system if delta_c != 0 else _keep_states(system, 2)
+        return system if delta_c != 0 else keep_states(system, 2)
 
     def nominal(self) -> control.StateSpace:
         """The plant at the nominal k and tau (not the range midpoints), Delta_c = 0."""
@@ -140,9 +140,3 @@ class UncertainHeadingPlant:
             values = {"k": self.k.value(dk), "tau": self.tau.value(dt)}
             out.append(Corner(deltas=(dk, dt), values=values, system=self.at(dk, dt)))
         return tuple(out)
-
-    def discrete(self, Tc: float, **options):
-        """The discrete-time plant at control period Tc (see ``discrete.py``)."""
-        from robust_pi.uncertain.discrete import discretise
-
-        return discretise(self, Tc, **options)

@@ -25,6 +25,7 @@ from robust_pi.errors import BadInputError
 from robust_pi.io.digest import sha256_file
 from robust_pi.io.jsonio import check_keys, check_schema, load_json
 from robust_pi.uncertain.fits import LOWER, UPPER, RunFit
+from robust_pi.uncertain.discrete import discretise
 
 SCHEMA = "robust-pi/heading-model@1"
 REQUIRED = ("schema", "k", "tau_s", "delay_s", "period_s", "residual", "source")
@@ -180,4 +181,4 @@ def evidence(model: HeadingModel, creep: float) -> dict:
 def discrete_with_evidence(model: HeadingModel, scenario) -> tuple[object, dict]:
     """(discrete uncertain plant at the scenario's period, evidence): what tune --plant designs on."""
     plant, creep = uncertain_plant(model, scenario)
-    return plant.discrete(scenario.firmware.control_period.value), evidence(model, creep)
+    return discretise(plant, scenario.firmware.control_period.value), evidence(model, creep)

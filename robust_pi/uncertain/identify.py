@@ -56,10 +56,12 @@ from robust_pi.uncertain.corners import Corner, Sensitivity, directional_corners
 from robust_pi.uncertain.experiments import (ExperimentSet, FrequencyData, SineOptions, StepData, StepOptions,
                                              experiment_set, plain_set, run_sine_experiments, run_step_experiments,
                                              step_frequency_response)
-from robust_pi.uncertain.fits import RunFit, fit_frequency, fit_run, step_shape  # noqa: F401 (re-exported)
+from robust_pi.uncertain.fits import (FREQUENCY_RESIDUAL_LIMIT, RESIDUAL_LIMIT, RunFit, fit_frequency,  # noqa: F401
+                                      fit_run, step_shape)  # (RunFit, limits re-exported)
 from robust_pi.uncertain.heading import UncertainHeadingPlant
 from robust_pi.uncertain.membership import membership_ratios
 from robust_pi.uncertain.parameters import UncertainParameter
+from robust_pi.uncertain.discrete import discretise
 
 #: rad/s, taken from the step responses (experiments.step_frequency_response): below the sine
 #: experiments' lowest harmonic (2 pi / 1 s = 6.3 rad/s), where the step has its energy
@@ -102,14 +104,6 @@ class IdentifiedRanges:
 #: step-fit window, s: 7x the slowest t63 of fits.STARTS' prototype range (43 ms), so the fit sees the
 #: whole rise, and short enough that the speed PI's slow creep does not dominate (identify.py)
 WINDOW = 0.3
-#: a run whose step fit leaves more than 10 % RMS of its yaw-rate response unexplained is not
-#: described by the first-order class (seen at the mu N traction limit and at the fastest corners)
-RESIDUAL_LIMIT = 0.1
-#: a run whose frequency fit misses its measured response by more than 25 % RMS (relative, complex)
-#: is not described either: on the shipped scenarios the random draws reach 0.17 at most, while a
-#: light robot with its front-left wheel on the low-mu patch at the fast corner, sliding at the
-#: wheel's mu N limit, misses by 0.41 (the yaw-rate response then depends on the excitation)
-FREQUENCY_RESIDUAL_LIMIT = 0.25
 
 
 def measure_frequency_response(scenario, data: StepData, experiments: ExperimentSet, *, seed: int,
@@ -222,10 +216,10 @@ def calibrate(ranges: IdentifiedRanges, *, headroom: float = 1.1) -> Calibration
     rows = inlier_rows(ranges)
     for tried, (creep, lag) in enumerate(candidates, start=1):
         plant = plant_with(ranges, creep, lag)
-        discrete = plant.discrete(freq.Tc, prove_sampled=False)  # screening: the grid design only
+        discrete = discretise(plant, freq.Tc, prove_sampled=False)  # screening: the grid design only
         ratios = membership_ratios(discrete, freq.omega, freq.G[rows])
         if np.all(ratios <= 1.0 / headroom):
-            discrete = plant.discrete(freq.Tc)  # the chosen one: sampled-data cover proven (sampled_claim.py)
+            discrete = discretise(plant, freq.Tc)  # the chosen one: sampled-data cover proven (sampled_claim.py)
             ratios = membership_ratios(discrete, freq.omega, freq.G[rows])
             return Calibration(plant=plant, discrete=discrete, ratios=ratios, tried=tried)
     raise NumericalFailure("uncertain plant calibration", "no candidate weight holds every identified run",

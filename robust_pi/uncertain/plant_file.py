@@ -4,7 +4,7 @@ Identification is deterministic but takes seconds; a tool may store the document
 ``summary.identification_document`` and load the plant from it. Nothing in the file is trusted:
 the parameters are validated, and the weight's cover is *re-proven* on load (cover.py, exact);
 a weight that does not cover its stated envelope is bad input. The discrete plant is rebuilt
-from the continuous one by ``plant.discrete(Tc)`` (its weight designed and checked again).
+from the continuous one by ``discrete.discretise(plant, Tc)`` (its weight designed and checked again).
 Only the "continuous" section is read; "identification", "calibration" and "discrete" are
 provenance, checked for presence only.
 """

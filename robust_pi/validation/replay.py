@@ -84,6 +84,7 @@ from robust_pi.validation.replay_linear import (RealWitness, linear_radius, phys
                                             real_destabiliser)
 from robust_pi.validation.replay_realise import ParameterRealisation, realise, with_values
 from robust_pi.formulation.loader import IdentificationSpec
+from robust_pi.uncertain.discrete import discretise
 
 if TYPE_CHECKING:
     from robust_pi.model.lti import LtiStage
@@ -182,7 +183,7 @@ def worst_case(plant, period: float, kp: float, ki: float, omega: np.ndarray | N
                             f"mu in [{peak.lower:.4g}, {peak.upper:.4g}] at {peak.frequency:.4g} rad/s", key="gains")
     d = np.diag(peak.perturbation)
     k, tau = physical_values(plant, period, float(d[0].real), float(d[1].real))
-    disc = plant.discrete(period)
+    disc = discretise(plant, period)
     a, c = disc.curve(float(d[1].real))
     z = np.exp(1j * peak.frequency * period)
     w = disc.weight.response(np.array([peak.frequency]))[0] * (z - a) / ((1.0 - c) * z + (c - a))
@@ -284,7 +285,7 @@ def _complex_part(plant, period: float, witness: Witness):
                                                  witness_filter)
 
     interpolant = all_pass_interpolant(witness.delta_c, witness.frequency, period)
-    disc = plant.discrete(period)
+    disc = discretise(plant, period)
     filt = witness_filter(disc.weight, interpolant, disc.curve(witness.delta_pole))
     loop = adapt_uncertain_plant(plant, period)
     real = close_upper(loop.lft, np.diag([witness.delta_k, witness.delta_pole, witness.delta_pole, 0.0]))

@@ -17,6 +17,7 @@ from robust_pi.uncertain.cache import CacheUse, cache_dir, cache_key, entry_path
 from robust_pi.uncertain.cover import Envelope
 from robust_pi.uncertain.design import design_continuous_weight
 from robust_pi.uncertain.summary import continuous_summary, discrete_summary
+from robust_pi.uncertain.discrete import discretise
 
 TC = 0.005
 
@@ -29,7 +30,7 @@ def plant_doc():
                                   tau=UncertainParameter(name="tau", nominal=0.03, lo=0.02, hi=0.04, unit="s"),
                                   delay_lo=0.005, delay_hi=0.009, neglected_lag=0.004, creep=0.05,
                                   weight=weight, cover=proof)
-    disc = plant.discrete(TC, prove_sampled=False)
+    disc = discretise(plant, TC, prove_sampled=False)
     doc = {"schema": "robust-pi/uncertain-plant@1", "identification": {"evidence": {"plants": 1}}, "calibration": {},
            "continuous": continuous_summary(plant), "discrete": discrete_summary(disc)}
     return disc, doc

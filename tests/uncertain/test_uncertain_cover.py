@@ -11,6 +11,7 @@ from robust_pi.uncertain.bisection import continuous_response, prove_on_interval
 from robust_pi.uncertain.cover import CoverStatus, Envelope, prove_continuous_cover
 from robust_pi.uncertain.design import design_continuous_weight, prove_discrete_cover, sampled_errors
 from robust_pi.uncertain.weights import ContinuousWeight
+from robust_pi.uncertain.discrete import discretise
 
 #: Delay deviation and neglected lag of docs/math.md §reference-prototype (T in [5, 15] ms, contact pole <= 8 ms).
 ENVELOPE = Envelope(delay_deviation=0.015, neglected_lag=0.008)
@@ -62,7 +63,7 @@ def test_delay_weight_trap():
 
 
 def test_discrete_cover(plant):
-    d = plant.discrete(0.005, prove_sampled=False)
+    d = discretise(plant, 0.005, prove_sampled=False)
     proof = d.cover
     assert proof.proven and proof.method == "arb-bisection"
     assert proof.sampled_data_status is None and not proof.fully_proven  # not attempted: not claimed
@@ -100,7 +101,7 @@ def test_discrete_weight_covers_sampled_error_off_the_design_grid(plant):
     (discrete.py's rate-additive form, G_ref = Tc z^-n/(z - 1)) is below |W_d| (evidence, not proof)."""
     from robust_pi.uncertain.sampled import sampled_responses
 
-    d = plant.discrete(0.005, prove_sampled=False)
+    d = discretise(plant, 0.005, prove_sampled=False)
     rng = np.random.default_rng(7)
     cases = [(rng.uniform(0.01, 0.05), rng.uniform(0.0, 0.008), rng.uniform(0.005, 0.015)) for _ in range(200)]
     omega = np.sort(rng.uniform(1e-2, np.pi / 0.005, 300))

@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robust_pi.errors import BadInputError
-from robust_pi.uncertain.discrete import discrete_heading_model
+from robust_pi.uncertain.discrete import discrete_heading_model, discretise
 from robust_pi.uncertain.heading import heading_model
 
 DELTAS = [(0.0, 0.0, 0.0), (1.0, -1.0, 0.0), (0.3, -0.7, 0.5), (1.0, 1.0, -1.0), (-1.0, -1.0, 0.6 + 0.8j),
@@ -50,7 +50,7 @@ def test_delta_outside_unit_ball_rejected(plant):
 @pytest.mark.parametrize("dk, da, dc", DELTAS)
 def test_discrete_lft_equals_direct_model(plant, n, dk, da, dc):
     Tc = 0.005
-    d = plant.discrete(Tc, weight=plant.weight.tustin(Tc), delay_samples=n)
+    d = discretise(plant, Tc, weight=plant.weight.tustin(Tc), delay_samples=n)
     omega = np.linspace(0.05, np.pi / Tc, 80)
     a, c = d.curve(da)
     direct = discrete_heading_model(d.k.value(dk), a, c, Tc, n)(np.exp(1j * omega * Tc))
@@ -62,7 +62,7 @@ def test_discrete_lft_equals_direct_model(plant, n, dk, da, dc):
 
 def test_discrete_corners_are_exact_zoh_with_integer_delay(plant):
     Tc = 0.005
-    d = plant.discrete(Tc, weight=plant.weight.tustin(Tc))
+    d = discretise(plant, Tc, weight=plant.weight.tustin(Tc))
     assert d.blocks == [[-1, 0], [-2, 0], [1, 1]]
     assert d.delay_samples == 2 and d.residual_delay == pytest.approx((-0.005, 0.005))
     z = np.exp(1j * np.linspace(0.05, np.pi / Tc, 60) * Tc)

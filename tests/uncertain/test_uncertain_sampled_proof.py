@@ -10,6 +10,7 @@ from robust_pi.uncertain.sampled import sampled_response
 from robust_pi.uncertain.sampled_claim import constants_of, with_sampled_claim
 from robust_pi.uncertain.sampled_proof import check_box, delay_pieces
 from robust_pi.uncertain.sampled_terms import shifted, true_numerator, unit_q
+from robust_pi.uncertain.discrete import discretise
 
 TC = 0.005
 
@@ -20,7 +21,7 @@ def _complex(ball) -> complex:
 
 def test_closed_form_equals_the_matrix_exponential_model(plant):
     """N_t of sampled_terms.py reproduces sampled.py (expm) to 1e-9, with and without extra lag."""
-    d = plant.discrete(TC, prove_sampled=False)
+    d = discretise(plant, TC, prove_sampled=False)
     k = constants_of(d)
     rng = np.random.default_rng(3)
     for _ in range(40):
@@ -56,7 +57,7 @@ def _need_and_weight(d, weight, w, tau, tau_x, T):
 def test_box_verdicts_agree_with_independent_numerics(plant):
     """Small random boxes (some with tau_x from 0): 'proven' boxes hold at random inner points,
     'refuted' boxes fail at their centre (sampled.py, matrix exponentials)."""
-    d = plant.discrete(TC, prove_sampled=False)
+    d = discretise(plant, TC, prove_sampled=False)
     k, rng = constants_of(d), np.random.default_rng(11)
     verdicts = set()
     for i in range(60):
@@ -87,7 +88,7 @@ def test_shift_by_negative_powers_is_the_inverse():
 
 def test_budget_exhaustion_is_reported_as_undecided_pieces(plant):
     """With a tiny box budget nothing is claimed: every frequency piece is marked only sampled."""
-    d = plant.discrete(TC, prove_sampled=False)
+    d = discretise(plant, TC, prove_sampled=False)
     proof = with_sampled_claim(d.cover, d, d.weight, bands=4, band_boxes=20, max_boxes=200)
     assert proof.sampled_data_status is CoverStatus.UNDECIDED and not proof.fully_proven
     assert proof.proven  # the envelope part is unaffected
