@@ -17,6 +17,7 @@ import numpy as np
 from robust_pi.errors import BadInputError
 from robust_pi.formulation.loader import Formulation
 from robust_pi.tuning.freqdata import closed_loop_response, design_grid, frequency_data
+from robust_pi.scenario.wheel_loops import require_stable_wheel_loops
 from robust_pi.tuning.genplant import GeneralisedPlant, build_generalised_plant, closed_loop
 from robust_pi.tuning.level import LEVEL_HEADROOM, LevelResult, maximise_level, scaled_weight
 from robust_pi.tuning.loop import UncertainLoop, uncertain_loop
@@ -67,6 +68,7 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
     its ranges replace the identification on the slip plant (``plant_cache`` = "log").
     """
     check_grid_below_nyquist(formulation, float(scenario.firmware.control_period.value))
+    require_stable_wheel_loops(scenario)
     runs, corners = formulation.identification.runs, formulation.identification.corners
     use = None
     if plant is not None:
