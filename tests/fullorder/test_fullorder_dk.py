@@ -15,7 +15,7 @@ from robust_pi.errors import BadInputError
 from robust_pi.export.controller import controller_document, read_controller, write_controller
 from robust_pi.io.atomic import dumps_json
 from robust_pi.mu import mu_bounds
-from robust_pi.tuning.dev_heading import dev_loop
+from dev_heading import dev_loop
 from robust_pi.fullorder.iteration import DkOptions, full_order_controller, w_frequency, w_plane
 from robust_pi.mu.grid import osborne
 from robust_pi.fullorder.hinf import HinfOptions, hinf_bisection

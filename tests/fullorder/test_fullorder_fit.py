@@ -7,7 +7,7 @@ import control
 import numpy as np
 import pytest
 
-from robust_pi.tuning.dev_heading import dev_loop
+from dev_heading import dev_loop
 from robust_pi.fullorder.fit import fit_magnitude
 from robust_pi.fullorder.iteration import w_frequency, w_plane
 from robust_pi.fullorder.scale import _objective, channels_of, d_data, fit_scalings, fitted_bound, scaled_plant

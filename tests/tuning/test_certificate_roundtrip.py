@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from robust_pi.certificate import certificate_to_json, certify_cover, check_certificate
-from robust_pi.tuning.dev_heading import dev_loop
+from dev_heading import dev_loop
 from robust_pi.tuning.genplant import build_generalised_plant, closed_loop
 from robust_pi.tuning.weights import TransferWeight
 

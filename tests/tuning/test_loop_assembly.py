@@ -7,7 +7,7 @@ import control
 import numpy as np
 import pytest
 
-from robust_pi.tuning.dev_heading import dev_loop
+from dev_heading import dev_loop
 from robust_pi.tuning.freqdata import closed_loop_response, design_grid, frequency_data
 from robust_pi.tuning.genplant import build_generalised_plant, closed_loop, pi_controller
 from robust_pi.tuning.loop import close_upper

@@ -14,7 +14,7 @@ import pytest
 
 from robust_pi.certificate import certify_all_frequencies
 from robust_pi.errors import NegativeVerdict, NumericalFailure
-from robust_pi.tuning.dev_heading import dev_loop
+from dev_heading import dev_loop
 from robust_pi.tuning.genplant import build_generalised_plant, closed_loop
 from robust_pi.tuning.stability import StabilityTest
 from robust_pi.tuning.weights import TransferWeight

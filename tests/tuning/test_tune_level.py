@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from robust_pi.errors import BadInputError
-from robust_pi.tuning.dev_heading import dev_loop
+from dev_heading import dev_loop
 from robust_pi.formulation.loader import load_formulation, parse_formulation
 from robust_pi.tuning.freqdata import closed_loop_response, design_grid, frequency_data
 from robust_pi.tuning.genplant import build_generalised_plant

@@ -5,7 +5,7 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from robust_pi.tuning.dev_heading import dev_loop
+from dev_heading import dev_loop
 from robust_pi.tuning.margins import corner_margins
 
 

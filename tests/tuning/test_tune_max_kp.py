@@ -10,7 +10,7 @@ import pytest
 
 from robust_pi.errors import BadInputError
 from robust_pi.formulation.loader import load_formulation, parse_formulation
-from robust_pi.tuning.dev_heading import dev_loop
+from dev_heading import dev_loop
 from robust_pi.tuning.freqdata import design_grid
 from robust_pi.tuning.genplant import build_generalised_plant
 from robust_pi.tuning.migo import _choose, max_gain_design, rs_peaks

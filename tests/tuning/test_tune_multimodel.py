@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from robust_pi.tuning.dev_heading import dev_loop
+from dev_heading import dev_loop
 from robust_pi.tuning.genplant import lower_lft, pi_controller
 from robust_pi.tuning.multimodel import corner_plants, exact_gamma
 from robust_pi.tuning.weights import TransferWeight

@@ -1,4 +1,4 @@
-"""A small self-contained discrete uncertain heading model (development model and test oracle).
+"""A small self-contained discrete uncertain heading model (a test oracle; tests import it from tests/).
 
 The heading plant of docs/math.md §heading-plant, P(s) = k e^{−sT}/(s(τs + 1)), written directly at the control
 period T_c as a sample-level model (not the ZOH-exact one; that is robust_pi.uncertain's job):
@@ -12,8 +12,8 @@ period T_c as a sample-level model (not the ZOH-exact one; that is robust_pi.unc
 with k = k0 + s_k δ_k and p = p0 + s_p δ_p (|δ| ≤ 1, midpoint normalisation). Pulled out as an
 upper LFT (Zhou, Doyle & Glover 1996, ch. 10): δ_k and δ_p each enter once (1×1 real blocks) and
 Δ_c is a 1×1 complex block, so the structure is [[-1,0],[-1,0],[1,1]]. Inputs [w_k, w_p, w_c, u],
-outputs [z_k, z_p, z_c, y]; Δ closes z → w. Used while the identified plant (robust_pi.uncertain)
-is not available, and in tests as an independent model of the same loop.
+outputs [z_k, z_p, z_c, y]; Δ closes z → w. Tests use it as an independent model of the same loop as the identified
+plant (robust_pi.uncertain), small enough to check by hand.
 """
 
 from __future__ import annotations
