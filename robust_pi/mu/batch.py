@@ -1,7 +1,7 @@
 """Upper bounds of mu for many matrices with one structure (e.g. a frequency grid): ``mixed_bounds_batch``.
 
 For structures of 1x1 scalars and full blocks the whole per-matrix pipeline (Osborne balancing,
-normalisation, BFGS on the smoothed D-G objective, mapping back; jit_bfgs.py) runs in one
+normalisation, BFGS on the smoothed D-G objective, mapping back; jit/bfgs.py) runs in one
 compiled loop; other structures (repeated scalars) go through the Python path matrix by matrix.
 Either way every returned value is ``certified_upper`` of the returned scalings on the original
 matrix, and never worse than the certified Osborne-balanced complex D bound (G = 0), which is
@@ -16,7 +16,7 @@ from robust_pi.errors import BadInputError, NumericalFailure
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.complex_bound import complex_upper_bound
 from robust_pi.mu.fast_dg import fast_mixed_bound
-from robust_pi.mu.jit_bound import COMPLEX_TEMPERATURES, MIXED_TEMPERATURES, compiled_batch, diagonal_layout
+from robust_pi.mu.jit.bound import COMPLEX_TEMPERATURES, MIXED_TEMPERATURES, compiled_batch, diagonal_layout
 from robust_pi.mu.scalings import Scalings, certified_upper
 
 

@@ -7,7 +7,7 @@ value sigma_max(F_L M F_R^{-1}) is an upper bound of mu (also of mixed mu: real 
 subset of complex ones), so the optimiser needs no care for soundness: it is re-checked.
 
 Algorithm: Osborne balancing of the block-norm matrix (start), then BFGS on the parameters of F
-(compiled in numba, jit_bound.py / jit_general.py, where it minimises
+(compiled in numba, jit/bound.py / jit/general.py, where it minimises
 lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) = sigma^2 over the same parameters; the numpy BFGS of
 batched_bfgs.py with ``compiled=False``, which is the reference the compiled path is tested against).
 Gradient at a simple top singular value sigma with singular vectors u, v of S = F_L M F_R^{-1}:
@@ -23,7 +23,7 @@ import numpy as np
 
 from robust_pi.mu.batched_bfgs import batched_bfgs
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.mu.jit_bound import (COMPLEX_TEMPERATURES, compiled_complex_d, compiled_general, diagonal_layout,
+from robust_pi.mu.jit.bound import (COMPLEX_TEMPERATURES, compiled_complex_d, compiled_general, diagonal_layout,
                                    general_layout, osborne_d2)
 from robust_pi.mu.scalings import Scalings, certified_upper, well_conditioned
 
@@ -44,7 +44,7 @@ def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tupl
                         max_iter: int = 200, optimise: bool = True, compiled: bool = True) -> ComplexBound:
     """Best D found by Osborne balancing then BFGS (optionally warm-started from ``start``);
     ``optimise=False`` stops after balancing (still a valid, usually looser, bound).
-    ``compiled``: the BFGS runs in numba (jit_bound.py; jit_general.py with repeated scalars);
+    ``compiled``: the BFGS runs in numba (jit/bound.py; jit/general.py with repeated scalars);
     False forces the numpy reference path (batched_bfgs.py). Either way ``upper`` is certified_upper on M."""
     layout = _Layout(structure)
     diagonal = diagonal_layout(structure) if compiled and optimise and layout.size > 1 else None
@@ -77,7 +77,7 @@ def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tupl
 
 def _compiled_general(m: np.ndarray, structure: BlockStructure, x0: np.ndarray, max_iter: int) -> np.ndarray | None:
     """Repeated scalars, compiled: BFGS on lambda_max of (M^* D_L M, D_R) = sigma^2 of the scaled
-    matrix (jit_general.py without G; same packing as _Layout), M normalised by sigma_max(M)."""
+    matrix (jit/general.py without G; same packing as _Layout), M normalised by sigma_max(M)."""
     norm = float(np.linalg.norm(m, 2))
     if not norm > 0.0:
         return None
@@ -92,7 +92,7 @@ def osborne_factors(m: np.ndarray, structure: BlockStructure, sweeps: int = 20) 
     """Scalar per-block factors minimising the Frobenius norm of the scaled block-norm matrix
     (Osborne 1960): d_i^2 = sqrt(sum_j d_j^2 B_ji^2 / sum_j B_ij^2 / d_j^2), j != i, B_ij = ||M_ij||_F,
     in Gauss-Seidel sweeps, the geometric mean of d^2 normalised to 1 after each sweep."""
-    d2 = osborne_d2(m, structure, sweeps)  # the iteration above, compiled (jit_kernels.osborne_d2)
+    d2 = osborne_d2(m, structure, sweeps)  # the iteration above, compiled (jit.kernels.osborne_d2)
     return tuple(np.sqrt(v) * np.eye(1 if not blk.is_scalar else blk.rows, dtype=complex)
                  for v, blk in zip(d2, structure.blocks))
 

@@ -17,8 +17,8 @@ Parameters: D_i = exp(2 a_i) for 1x1 and full blocks, D_i = F_i^* F_i (F_i compl
 Hermitian D) for k x k repeated scalars; G_i Hermitian k x k (full blocks for repeated reals).
 M is pre-balanced by the complex-bound factors and normalised, as in mixed_bound.py.
 The Python objective is smoothed_dg.SmoothedDG (with a batch axis; the packing is its docstring's),
-minimised by batched_bfgs.py; by default the same objective runs compiled (jit_kernels.py for 1x1
-scalars and full blocks, jit_general.py with repeated scalars) with the numba BFGS of jit_bfgs.py.
+minimised by batched_bfgs.py; by default the same objective runs compiled (jit/kernels.py for 1x1
+scalars and full blocks, jit/general.py with repeated scalars) with the numba BFGS of jit/bfgs.py.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from robust_pi.errors import NumericalFailure
 from robust_pi.mu.batched_bfgs import batched_bfgs
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.complex_bound import ComplexBound
-from robust_pi.mu.jit_bound import (MIXED_TEMPERATURES, balanced_normalised, compiled_dg, compiled_general,
+from robust_pi.mu.jit.bound import (MIXED_TEMPERATURES, balanced_normalised, compiled_dg, compiled_general,
                                    diagonal_layout, general_layout, mapped_back)
 from robust_pi.mu.mixed_bound import MixedBound, map_back
 from robust_pi.mu.scalings import Scalings, certified_upper, well_conditioned
@@ -44,8 +44,8 @@ def fast_dg_scalings(m_tilde: np.ndarray, structure: BlockStructure, *, max_iter
                      temperatures: tuple[float, ...] | None = None, compiled: bool = True) -> Scalings:
     """D, G for the (pre-balanced, normalised) matrix ``m_tilde`` found by BFGS on f_t with
     decreasing t. Only a candidate: callers certify it with ``certified_upper``.
-    ``compiled`` (default): numba BFGS (jit_bfgs.py) on the diagonal objective (1x1 scalars and
-    full blocks, jit_kernels.py) or on the general one (repeated scalars, jit_general.py), with
+    ``compiled`` (default): numba BFGS (jit/bfgs.py) on the diagonal objective (1x1 scalars and
+    full blocks, jit/kernels.py) or on the general one (repeated scalars, jit/general.py), with
     temperatures MIXED_TEMPERATURES = (1e-2, 1e-4, 1e-6) unless given (t = 0 is lambda_max
     itself); ``compiled=False`` (or a failure of the compiled linear algebra): the numpy BFGS
     (batched_bfgs.py) on the objective of smoothed_dg.py, a batch of one, with TEMPERATURES (which
@@ -55,7 +55,7 @@ def fast_dg_scalings(m_tilde: np.ndarray, structure: BlockStructure, *, max_iter
         d, g = compiled_dg(m_tilde, diagonal, MIXED_TEMPERATURES if temperatures is None else temperatures, max_iter)
         return diagonal.scalings(d, g, structure.matrix_shape)
     layout = SmoothedDG(structure)
-    if compiled:  # repeated scalars: the same objective compiled (jit_general.py), same packing
+    if compiled:  # repeated scalars: the same objective compiled (jit/general.py), same packing
         x = compiled_general(m_tilde, general_layout(structure), layout.identity(),
                              MIXED_TEMPERATURES if temperatures is None else temperatures, max_iter)
         if x is not None and np.all(np.isfinite(x)):

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.mu.jit_power import power_iteration
+from robust_pi.mu.jit.power import power_iteration
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -45,7 +45,7 @@ def complex_power_lower(m: np.ndarray, structure: BlockStructure, *, restarts: i
                         rng: np.random.Generator | None = None, compiled: bool = False) -> LowerBound:
     """Power iteration with restarts on a structure whose real blocks are treated as complex
     (valid as a mu lower bound only if the structure has no real blocks). ``compiled``: the numba
-    iteration (jit_power.py; same updates, equal to rounding, used by the cheap sweep bound);
+    iteration (jit/power.py; same updates, equal to rounding, used by the cheap sweep bound);
     the default Python iteration keeps the full lower-bound search reproducible bit for bit."""
     rng = rng or np.random.default_rng(0)
     structure = structure.complexified()
@@ -86,7 +86,7 @@ def verify_witness(m: np.ndarray, structure: BlockStructure, delta: np.ndarray, 
 
 def _power_iteration(m: np.ndarray, structure: BlockStructure, b: np.ndarray,
                      iterations: int, compiled: bool = True) -> tuple[np.ndarray, np.ndarray]:
-    """(Delta, final b): the compiled iteration (jit_power.py) or the Python one below."""
+    """(Delta, final b): the compiled iteration (jit/power.py) or the Python one below."""
     if not compiled:
         return _power_iteration_python(m, structure, b, iterations)
     a, w, b_out = power_iteration(np.ascontiguousarray(m, dtype=complex), np.ascontiguousarray(b, dtype=complex),

@@ -2,8 +2,8 @@
 
 The one Python/numpy implementation of this objective in robust_pi: the grid D/G step
 (``grid_dstep``) evaluates a whole frequency grid per call, the single-matrix reference path of
-``fast_dg`` evaluates a batch of one; the compiled kernels (``jit_kernels.smoothed_objective``,
-``jit_general.general_objective``) are the same objective, in the same packing, tested equal to it
+``fast_dg`` evaluates a batch of one; the compiled kernels (``jit.kernels.smoothed_objective``,
+``jit.general.general_objective``) are the same objective, in the same packing, tested equal to it
 (tests/mu/test_mu_compiled.py).
 
 For D ≻ 0 commuting with the structure and Hermitian G on the real blocks, β(D, G)² = λ_max of

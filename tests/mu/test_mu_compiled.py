@@ -12,9 +12,9 @@ from robust_pi.mu.bounds import mu_bounds
 from robust_pi.mu.complex_bound import complex_upper_bound, osborne_factors
 from robust_pi.mu.fast_dg import fast_dg_scalings
 from robust_pi.mu.smoothed_dg import SmoothedDG
-from robust_pi.mu.jit_bound import diagonal_layout, general_layout
-from robust_pi.mu.jit_general import general_objective
-from robust_pi.mu.jit_kernels import smoothed_objective
+from robust_pi.mu.jit.bound import diagonal_layout, general_layout
+from robust_pi.mu.jit.general import general_objective
+from robust_pi.mu.jit.kernels import smoothed_objective
 from robust_pi.mu import lower
 from robust_pi.mu.mixed_lower import mixed_lower_bound
 from robust_pi.mu.scalings import certified_upper, lmi_matrix, structure_violation
@@ -161,7 +161,7 @@ REPEATED = [[-2, 0], [2, 0], [2, 1], [-1, 0]]
 
 @pytest.mark.parametrize("blk", [REPEATED, [[-3, 0], [-2, 0], [1, 1]]])
 def test_compiled_general_objective_equals_the_python_reference(blk):
-    """Repeated scalars (full Hermitian D = F^*F and G blocks): jit_general vs smoothed_dg.SmoothedDG."""
+    """Repeated scalars (full Hermitian D = F^*F and G blocks): jit.general vs smoothed_dg.SmoothedDG."""
     structure = BlockStructure.from_blk(blk)
     rng = np.random.default_rng(61)
     m, reference = _matrix(rng, structure), SmoothedDG(structure)

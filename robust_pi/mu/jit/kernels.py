@@ -16,7 +16,7 @@ log-sum-exp smoothing f_t = lambda_max + t log sum_k exp((lambda_k - lambda_max)
 With no G this is sigma_max(D_L^{1/2} M D_R^{-1/2})^2 smoothed: the complex D-scaling bound.
 
 Maintenance: numba's cache is keyed by each function's source file; after editing this file,
-stale caches of callers in other files (jit_bfgs.py) may need clearing (__pycache__/jit_bfgs*.nbi,
+stale caches of callers in other files (jit/bfgs.py) may need clearing (__pycache__/jit_bfgs*.nbi,
 *.nbc); tests/mu/test_mu_compiled.py compares the compiled results with the Python reference.
 """
 

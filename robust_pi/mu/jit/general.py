@@ -11,7 +11,7 @@ S = F^{-*} A F^{-1}; its eigenvectors u_k give the D_R-orthonormal x_k = F^{-1} 
 whether it is real, the size of its D block (1 for 1x1 and full blocks), its rows and columns of
 M, and where its D and G parameters start in x (g_offset = -1 without G).
 
-Maintenance: as for jit_kernels.py, numba's cache is keyed by each function's own file; after
+Maintenance: as for jit/kernels.py, numba's cache is keyed by each function's own file; after
 editing this file clear robust_pi/mu/__pycache__/jit_bfgs*.nbi/.nbc (its callers) as well.
 """
 
@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from robust_pi.mu.jit_kernels import LOG_CLIP, smoothed_max
+from robust_pi.mu.jit.kernels import LOG_CLIP, smoothed_max
 
 
 @njit(cache=True)

@@ -1,4 +1,4 @@
-"""Compiled (numba) quasi-Newton driver of the diagonal-D bounds (layout: jit_kernels.py).
+"""Compiled (numba) quasi-Newton driver of the diagonal-D bounds (layout: jit/kernels.py).
 
 ``diagonal_bound`` runs, for one matrix M, the same steps as the Python path (fast_dg.py,
 complex_bound.py): Osborne balancing F (d0 = F^2), normalisation by s = sigma_max(F_L M F_R^{-1}),
@@ -17,19 +17,19 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from robust_pi.mu.jit_general import general_objective
-from robust_pi.mu.jit_kernels import LOG_CLIP, osborne_d2, pencil_eig, smoothed_objective
+from robust_pi.mu.jit.general import general_objective
+from robust_pi.mu.jit.kernels import LOG_CLIP, osborne_d2, pencil_eig, smoothed_objective
 
 ARMIJO = 1e-4
 MAX_BACKTRACKS = 30
 FTOL = 1e-14
-DIAGONAL, GENERAL = 0, 1  # which objective: jit_kernels.smoothed_objective or jit_general.general_objective
+DIAGONAL, GENERAL = 0, 1  # which objective: jit.kernels.smoothed_objective or jit.general.general_objective
 
 
 @njit(cache=True)
 def objective(kind, x, m, lay_d, lay_g, t):
     """(f_t, gradient) of the diagonal objective (layout tuple ``lay_d`` = (row_block, col_block,
-    g_rows, g_cols, nb)) or of the general one (``lay_g``, jit_general.py). One dispatching
+    g_rows, g_cols, nb)) or of the general one (``lay_g``, jit/general.py). One dispatching
     function rather than a function argument: numba cannot cache code that takes compiled
     functions as values."""
     if kind == DIAGONAL:

@@ -1,4 +1,4 @@
-"""Python side of the compiled diagonal-D bounds (kernels: jit_kernels.py, jit_bfgs.py).
+"""Python side of the compiled diagonal-D bounds (kernels: jit/kernels.py, jit/bfgs.py).
 
 For structures whose blocks are all 1x1 scalars or full complex blocks (``diagonal_layout`` is
 not None), the complex D-scaling bound and the mixed D-G bound are optimised inside numba;
@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.mu.jit_bfgs import DIAGONAL, GENERAL, balance, diagonal_bounds_batch, map_back, optimise
-from robust_pi.mu.jit_kernels import osborne_d2 as osborne_kernel
+from robust_pi.mu.jit.bfgs import DIAGONAL, GENERAL, balance, diagonal_bounds_batch, map_back, optimise
+from robust_pi.mu.jit.kernels import osborne_d2 as osborne_kernel
 from robust_pi.mu.scalings import Scalings
 
 #: temperatures of the compiled mixed D-G path (relative to the normalised level 1): the bound at
@@ -43,7 +43,7 @@ class DiagonalLayout:
     blocks: int
 
     def kernel_args(self) -> tuple:
-        """The layout tuple of jit_bfgs.diagonal_objective."""
+        """The layout tuple of jit.bfgs.diagonal_objective."""
         return (self.row_block, self.col_block, self.g_rows, self.g_cols, self.blocks)
 
     def without_g(self) -> "DiagonalLayout":
@@ -141,7 +141,7 @@ def mapped_back(layout: DiagonalLayout, d: np.ndarray, g: np.ndarray, d0: np.nda
 
 
 def general_layout(structure: BlockStructure, with_g: bool = True) -> tuple:
-    """The layout tuple of jit_general.general_objective, in smoothed_dg.SmoothedDG's parameter order
+    """The layout tuple of jit.general.general_objective, in smoothed_dg.SmoothedDG's parameter order
     (all D parameters block by block, then the G parameters of the real blocks)."""
     return _cached_general(tuple(tuple(r) for r in structure.to_blk()), with_g)
 
@@ -165,7 +165,7 @@ def _cached_general(blk: tuple[tuple[int, ...], ...], with_g: bool) -> tuple:
 
 def compiled_general(m: np.ndarray, lay: tuple, x0: np.ndarray, temperatures: tuple[float, ...],
                      max_iter: int = MAX_ITER) -> np.ndarray | None:
-    """BFGS on jit_general.general_objective from x0; None if the compiled linear algebra failed
+    """BFGS on jit.general.general_objective from x0; None if the compiled linear algebra failed
     (a singular F_i met on the way), so that callers fall back to the Python path."""
     try:
         return optimise(GENERAL, np.ascontiguousarray(m, dtype=complex), _EMPTY_DIAGONAL, lay,
