@@ -16,6 +16,9 @@ CACHE_WORDS = {
     None: "identified now (disk cache not used).",
     "hit": "loaded from the disk cache (robust_pi.uncertain.cache; key, continuous and discrete envelope covers "
            "re-proven, sampled-data cover claim taken from the entry).",
+    "shipped": "loaded from the package's shipped entry for this scenario (robust_pi/data/plants/, identified when "
+               "the package was built from the same source; key, continuous and discrete envelope covers re-proven, "
+               "sampled-data cover claim taken from the entry).",
     "miss": "identified now (no disk cache entry; one was written).",
     "rejected": "identified now (the disk cache entry failed validation and was overwritten).",
     "log": "from a heading model identified on a robot log (tune --plant; the log and its sha256 are in the "

@@ -15,6 +15,10 @@ and c interpolation and the proof's region text. Only the rigorous sampled-data 
 (sampled_proof.py, the slow part) is taken from the file, and only when its status is not
 REFUTED and everything it is about matched. Any mismatch, parse error or corrupt file means
 "recompute" (the entry is then overwritten), never an error.
+
+The package ships entries for its default scenario and formulations (``SHIPPED_DIR``, written by
+``python -m robust_pi.uncertain.ship``), so a first run on a fresh machine skips identification;
+they are validated exactly as above and used only when the key, source hash included, matches.
 """
 
 from __future__ import annotations
@@ -34,6 +38,7 @@ SCHEMA = "robust-pi/plant-cache@1"
 
 class CacheUse(str, enum.Enum):
     HIT = "hit"            # loaded and validated
+    SHIPPED = "shipped"    # loaded from the package's own entries (robust_pi/data/plants/) and validated
     MISS = "miss"          # no entry: computed and stored
     REJECTED = "rejected"  # an entry existed but failed validation: recomputed and overwritten
 
@@ -67,9 +72,19 @@ def cache_key(*, scenario_sha256: str, runs: int, seed: int, period: float, corn
             "version": __version__, "code_sha256": code_sha256()}
 
 
+def entry_name(key: dict) -> str:
+    """``plant-<first 32 hex digits of sha256(key JSON)>.json``."""
+    return f"plant-{hashlib.sha256(dumps_json(key).encode()).hexdigest()[:32]}.json"
+
+
 def entry_path(key: dict) -> Path:
-    digest = hashlib.sha256(dumps_json(key).encode()).hexdigest()[:32]
-    return cache_dir() / f"plant-{digest}.json"
+    return cache_dir() / entry_name(key)
+
+
+#: entries identified when the package was built, for its shipped scenarios and formulations; read
+#: only, validated like the user's cache, and used only when their key (with the source hash of
+#: CODE_PACKAGES) matches exactly, so an edited package never reads a stale one
+SHIPPED_DIR = Path(__file__).resolve().parents[1] / "data" / "plants"
 
 
 def store(key: dict, document: dict) -> Path:
@@ -80,12 +95,21 @@ def store(key: dict, document: dict) -> Path:
 
 
 def load(key: dict):
-    """(discrete plant, CacheUse.HIT, evidence) if a valid entry exists; (None, MISS | REJECTED, None) otherwise.
+    """(discrete plant, CacheUse.HIT | SHIPPED, evidence) if a valid entry exists in the user's cache
+    or among the package's shipped entries; (None, MISS | REJECTED, None) otherwise.
 
     ``evidence`` is the entry's ``identification.evidence`` (summary.identification_evidence):
     descriptive, taken from the entry whose key matched.
     """
-    path = entry_path(key)
+    disc, use, evidence = _load_entry(entry_path(key), key, CacheUse.HIT)
+    if disc is None and (SHIPPED_DIR / entry_name(key)).exists():
+        shipped = _load_entry(SHIPPED_DIR / entry_name(key), key, CacheUse.SHIPPED)
+        if shipped[0] is not None:
+            return shipped
+    return disc, use, evidence
+
+
+def _load_entry(path: Path, key: dict, found: CacheUse):
     if not path.exists():
         return None, CacheUse.MISS, None
     try:
@@ -93,7 +117,7 @@ def load(key: dict):
         if doc.get("schema") != SCHEMA or doc.get("key") != key:
             return None, CacheUse.REJECTED, None
         disc = discrete_from_document(doc["plant"], str(path), key["period"])
-        return disc, CacheUse.HIT, doc["plant"]["identification"]["evidence"]
+        return disc, found, doc["plant"]["identification"]["evidence"]
     except Exception:  # noqa: BLE001 -- any failure to validate means recompute (module docstring)
         return None, CacheUse.REJECTED, None
 

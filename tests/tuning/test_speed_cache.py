@@ -96,13 +96,19 @@ def test_tampered_entry_is_rejected(key, plant_doc, edit):
 def test_tune_cold_then_warm_cache_same_gains(tmp_path, monkeypatch):
     from robust_pi.cli.main import run
 
+    import robust_pi.uncertain.cache as cache
+
+    monkeypatch.setenv("ROBUST_PI_CACHE", str(tmp_path / "shipped-cache"))
+    assert run(["tune", "--quiet", "--out", str(tmp_path / "shipped")]) == 0     # the package's entry
     monkeypatch.setenv("ROBUST_PI_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setattr(cache, "SHIPPED_DIR", tmp_path / "no-shipped-plants")
     assert run(["tune", "--quiet", "--out", str(tmp_path / "cold")]) == 0
     assert run(["tune", "--quiet", "--out", str(tmp_path / "warm")]) == 0
-    cold, warm = ((tmp_path / d / "gains.json").read_bytes() for d in ("cold", "warm"))
-    assert cold == warm
+    cold, warm, shipped = ((tmp_path / d / "gains.json").read_bytes() for d in ("cold", "warm", "shipped"))
+    assert cold == warm == shipped
     assert "no disk cache entry" in (tmp_path / "cold" / "report.md").read_text()
     assert "loaded from the disk cache" in (tmp_path / "warm" / "report.md").read_text()
+    assert "shipped entry" in (tmp_path / "shipped" / "report.md").read_text()
 
 
 def test_key_changes_with_the_identification_code(key, monkeypatch):
