@@ -12,6 +12,7 @@ import numpy as np
 from robust_pi.export.gains import gains_csv, gains_document
 from robust_pi.io.digest import sha256_file
 from robust_pi.io.atomic import dumps_json
+from robust_pi.io.kernel_cache import first_run_note
 from robust_pi.tuning.certify_gains import certify_gains, refuse_solver_failures
 from robust_pi.validation.outcome import OutcomeOptions, run_outcome
 from robust_pi.tuning.margins import corner_margins
@@ -47,6 +48,9 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     from robust_pi.certificate.solve.certificate import describe
 
     say = log or (lambda text: None)
+    note = first_run_note()
+    if note:
+        say(note)
     say("identifying the uncertain heading plant on the slip plant ..." if plant is None else
         f"uncertain heading plant from the heading model {plant.path} (log {plant.log}) ...")
     scenario_sha256 = sha256_file(scenario_path)
