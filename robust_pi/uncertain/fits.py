@@ -54,6 +54,9 @@ def fit_run(y: np.ndarray, Tc: float, window: float) -> RunFit:
     m = int(round(window / Tc))
     t = np.arange(m + 1) * Tc
     rate = np.diff(y[: m + 1]) / Tc
+    if not (np.all(np.isfinite(rate)) and np.any(rate != 0.0)):
+        raise NumericalFailure("heading identification", "the step response has no finite, non-zero yaw rate "
+                               "(the robot did not turn)", "check the scenario's traction and speed-loop settings")
 
     def shape(x):
         return np.diff(step_shape(t, *x)) / Tc
