@@ -68,6 +68,23 @@ def check_certificate(doc: dict, source: str = "<certificate>") -> CheckReport:
                        goal=c.goal, goal_met=goal_met(c), summary=claim_summary(c))
 
 
+def check_certificate_on(doc: dict, matrices, source: str = "<certificate>") -> CheckReport:
+    """The certificate's proof (scalings, KYP and Lyapunov matrices, pieces) checked exactly against
+    another closed loop (A, B, C, D) of the same shapes, e.g. the loop with the gains the firmware
+    really runs (quantised). Valid means the same inequalities hold, exactly, for that loop."""
+    cert = certificate_from_json(doc, source)
+    shapes = [getattr(cert.system, k).shape for k in "ABCD"]
+    given = [tuple(getattr(m, "shape", ())) for m in matrices]
+    if given != [tuple(x) for x in shapes]:
+        raise ValueError(f"{source}: closed loop of shapes {given}, the certificate's are {shapes}")
+    results = list(_check(cert, matrices))
+    lines = tuple(("proven: " if ok else "NOT PROVEN: ") + text for ok, text in results)
+    failures = tuple(text for ok, text in results if not ok)
+    c = cert.claim
+    return CheckReport(valid=not failures, claim=claim_in_words(cert), lines=lines, failures=failures,
+                       goal=c.goal, goal_met=goal_met(c), summary=claim_summary(c))
+
+
 def goal_met(claim: Claim) -> bool:
     """True iff no goal is stated, or the claim covers every frequency with margin >= goal (exact)."""
     if claim.goal is None:
@@ -91,7 +108,7 @@ def _ratio(margin: float, goal: float | None) -> str:
     return repr(margin)
 
 
-def _check(cert: Certificate):
+def _check(cert: Certificate, matrices=None):
     claim, system = cert.claim, cert.system
     discrete = claim.domain is TimeDomain.DISCRETE
     blocks = parse_blk([list(b) for b in claim.blocks], "<certificate>", "claim.uncertainty.blocks")
@@ -99,7 +116,8 @@ def _check(cert: Certificate):
     yield to_fmpq(claim.margin) * beta <= 1, f"margin * beta = {claim.margin!r} * {claim.beta!r} <= 1"
     if claim.kind is ClaimKind.ROBUST_PERFORMANCE:
         yield blocks[-1].kind == "full", "the last block (performance block) is a full complex block"
-    A, B, C, Dm = (real_cmat(getattr(system, k)) for k in "ABCD")
+    stored = [getattr(system, k) for k in "ABCD"] if matrices is None else list(matrices)
+    A, B, C, Dm = (real_cmat(m) for m in stored)
     yield from check_stability(A, cert.proof.lyapunov, discrete)
     dt = None if claim.dt is None else to_fmpq(claim.dt)
     for index, piece in enumerate(cert.proof.pieces):
