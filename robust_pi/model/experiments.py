@@ -83,16 +83,26 @@ def _run(packed: Packed, noise: np.ndarray, u_ext: np.ndarray, heading_on: bool,
 
 def simulate(plant: PlantParams, firmware: FirmwareParams, sensors: SensorParams,
              floor: FloorMap, manoeuvre: ManoeuvreSpec, *, seed: int, batch: int | None = None,
-             options: IntegratorOptions | None = None) -> Trajectory:
+             options: IntegratorOptions | None = None, noise_rows: tuple[int, np.ndarray] | None = None) -> Trajectory:
     """Closed-loop manoeuvre (heading PI as ``firmware.heading_enabled`` says) for a batch.
 
     The batch size is that of the array-valued parameters (or ``batch`` to repeat scalar ones,
     e.g. for gyro-noise Monte Carlo). Deterministic for a given seed and batch size.
+    ``noise_rows = (n, rows)``: run j gets row ``rows[j]`` of the noise a batch of n runs with this seed
+    gets (``gyro_noise(seed, n, steps)``), e.g. so that several gain sets in one batch see the same noise.
     """
     packed = pack(plant, firmware, sensors, floor, manoeuvre, batch)
     nb, steps = packed.par.shape[0], packed.t.size
-    return _run(packed, gyro_noise(seed, nb, steps), np.zeros((nb, steps)),
-                firmware.heading_enabled, options or IntegratorOptions())
+    if noise_rows is None:
+        noise = gyro_noise(seed, nb, steps)
+    else:
+        n, rows = noise_rows
+        rows = np.asarray(rows, dtype=np.int64)
+        if rows.shape != (nb,) or rows.min() < 0 or rows.max() >= n:
+            raise BadInputError(f"need {nb} row indices in [0, {n}), got shape {rows.shape}",
+                                source="engine inputs", key="noise_rows")
+        noise = np.ascontiguousarray(gyro_noise(seed, n, steps)[rows])
+    return _run(packed, noise, np.zeros((nb, steps)), firmware.heading_enabled, options or IntegratorOptions())
 
 
 def open_loop_yaw_experiment(plant: PlantParams, firmware: FirmwareParams,

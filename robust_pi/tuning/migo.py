@@ -40,6 +40,7 @@ class MaxGainResult:
     bound: float
     feasible: bool                     # False: no evaluated pair met the bound (the least-μ pair is returned)
     evaluated: int                     # pairs whose μ_RS was computed (those with every corner loop stable)
+    pool: tuple = ()                   # ((kp, ki), μ_RS) of every evaluated pair (robust_pi.tuning.front reuses them)
 
 
 def rs_peaks(problem, pairs, *, performance: bool = False) -> np.ndarray:
@@ -62,7 +63,9 @@ def _grid(lo: float, hi: float, points: int) -> np.ndarray:
     return np.geomspace(lo, hi, points)
 
 
-def _choose(pairs, peaks, stable, bound: float, kp_slack: float):
+def choose(pairs, peaks, stable, bound: float, kp_slack: float):
+    """Index of the chosen pair (the largest Kp with μ_RS <= bound and stable corners, then the largest Ki
+    within ``kp_slack`` of it) and whether any pair met the bound (if none: the least-μ pair)."""
     ok = [i for i, (pair, mu) in enumerate(zip(pairs, peaks)) if mu <= bound and stable[i]]
     if not ok:
         return int(np.argmin(peaks)), False
@@ -76,7 +79,7 @@ def max_gain_design(problem, *, bound: float, kp_slack: float, points: int) -> M
     c = problem.formulation.controller
     kps, kis = _grid(*c.kp_range, points), _grid(*c.ki_range, points)
     pairs = [(float(kp), float(ki)) for kp in kps for ki in kis]
-    evaluated = 0
+    evaluated, pool = 0, []
     for stage in range(2):
         stable = [problem.stable(kp, ki) for kp, ki in pairs]
         peaks = np.full(len(pairs), np.inf)      # an unstable corner loop is infeasible whatever its μ bound
@@ -84,11 +87,13 @@ def max_gain_design(problem, *, bound: float, kp_slack: float, points: int) -> M
         if kept:
             peaks[kept] = rs_peaks(problem, [pairs[i] for i in kept])
         evaluated += len(kept)
-        best, feasible = _choose(pairs, peaks, stable, bound, kp_slack)
+        pool += [(pairs[i], float(peaks[i])) for i in kept]
+        best, feasible = choose(pairs, peaks, stable, bound, kp_slack)
         kp, ki = pairs[best]
         if stage == 0:
             step_p, step_i = (kps[1] / kps[0]), (kis[1] / kis[0])
             lo_p, hi_p = max(c.kp_range[0], kp / step_p), min(c.kp_range[1], kp * step_p)
             lo_i, hi_i = max(c.ki_range[0], ki / step_i), min(c.ki_range[1], ki * step_i)
             pairs = [(kp, ki)] + [(float(a), float(b)) for a in _grid(lo_p, hi_p, 5) for b in _grid(lo_i, hi_i, 5)]
-    return MaxGainResult(kp=kp, ki=ki, mu_rs=float(peaks[best]), bound=bound, feasible=feasible, evaluated=evaluated)
+    return MaxGainResult(kp=kp, ki=ki, mu_rs=float(peaks[best]), bound=bound, feasible=feasible, evaluated=evaluated,
+                          pool=tuple(pool))

@@ -30,6 +30,7 @@ class TuneOutcome:
     cover: object | None                   # the identified plant's W_d cover proof (CoverProof or None)
     certificate: str | None                # certificate file name, None if nothing was certified
     validation: object | None = None       # robust_pi.validation.outcome.Outcome of both PIs, or None
+    front: object | None = None            # robust_pi.tuning.front.MarginFront (launch peak vs margin), or None
 
     @property
     def goal_met(self) -> bool:

@@ -45,6 +45,7 @@ class Design:
     objective: str
     value: float                  # peak μ upper bound on the grid, or the verified multi-model H∞ norm
     musyn: MusynResult | None
+    rs_pool: tuple = ()           # ((kp, ki), grid μ_RS) the design computed (robust-stability-max-kp), for the front
 
 
 def check_grid_below_nyquist(formulation: Formulation, period: float) -> None:
@@ -157,7 +158,7 @@ def _max_gain_problem(problem: TuneProblem, *, log=None) -> tuple[TuneProblem, D
 
     def design_at(level, starts=()):
         mu = float(np.max(grid_mu(with_performance_level(problem, level), m.kp, m.ki)))
-        return Design(kp=m.kp, ki=m.ki, objective=o.kind, value=mu, musyn=None)
+        return Design(kp=m.kp, ki=m.ki, objective=o.kind, value=mu, musyn=None, rs_pool=m.pool)
 
     if o.performance != "maximise":
         return problem, design_at(problem.level), None

@@ -8,6 +8,7 @@ import control
 import numpy as np
 
 from robust_pi.tuning.cover_words import cover_sentence
+from robust_pi.tuning.front_report import front_markdown
 from robust_pi.tuning.outcome import TuneOutcome
 from robust_pi.validation.outcome_report import outcome_markdown
 
@@ -44,6 +45,8 @@ def report_markdown(o: TuneOutcome) -> str:
     report = "\n".join(lines)
     if o.validation is not None:
         report += "\n" + outcome_markdown(o.validation)
+    if o.front is not None:
+        report += "\n" + front_markdown(o.front)
     report += f"\nIdentified uncertain plant: {CACHE_WORDS[o.plant_cache]}\n"
     if o.level is not None:
         report += f"\n{level_sentence(o.level)}\n"

@@ -13,6 +13,8 @@ from robust_pi.export.gains import gains_csv, gains_document
 from robust_pi.io.digest import sha256_file
 from robust_pi.io.atomic import dumps_json
 from robust_pi.tuning.certify_gains import certify_gains, refuse_solver_failures
+from robust_pi.tuning.front import margin_front
+from robust_pi.tuning.front_report import front_plot
 from robust_pi.validation.outcome import OutcomeOptions, run_outcome
 from robust_pi.tuning.margins import corner_margins
 from robust_pi.tuning.nominal import require_nominally_stable
@@ -70,6 +72,9 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     say(f"validating on the nonlinear slip plant ({VALIDATION_RUNS} draws and the heavy corner, +0/+1 latency) ...")
     validation = run_outcome(scenario, {"robust (tuned)": (d.kp, d.ki), "traditional (scenario baseline)":
                                         tuple(problem.baseline)}, OutcomeOptions(runs=VALIDATION_RUNS, seed=seed))
+    say(f"launch-vs-margin front (max-Kp family; {VALIDATION_RUNS} draws and the heavy corner) ...")
+    front = margin_front(problem, (d.kp, d.ki), options=OutcomeOptions(runs=VALIDATION_RUNS, seed=seed),
+                         design_pool=d.rs_pool)
     gains = gains_document(kp=d.kp, ki=d.ki, period=problem.loop.period, mu_peak=mu_grid, certified_beta=outcome.beta,
                            scenario_name=scenario.name, scenario_path=str(scenario_path),
                            formulation_name=formulation.name, formulation_path=str(formulation_path), seed=seed,
@@ -83,7 +88,8 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
                       (("robust (tuned)", (d.kp, d.ki)), ("traditional (scenario baseline)", problem.baseline))),
         k_steps=tuple(d.musyn.k_steps) if d.musyn is not None else None,
         dk_runs=tuple(d.musyn.runs) if d.musyn is not None else None, cover=problem.loop.cover,
-        certificate=CERTIFICATE_NAME if outcome.certificate is not None else None, validation=validation)
+        certificate=CERTIFICATE_NAME if outcome.certificate is not None else None, validation=validation,
+        front=front)
     files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
              "report.md": report_markdown(result).encode()}
     if outcome.certificate is not None:
@@ -91,4 +97,5 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
                          controller=FixedGains(kp=d.kp, ki=d.ki, control_period=problem.loop.period))
         files[CERTIFICATE_NAME] = dumps_json(certificate_to_json(named)).encode()
     files.update(plots(problem, d.kp, d.ki, problem.omega, mu_tuned, mu_base))
+    files.update(front_plot(front))
     return TuneRun(files=files, outcome=result)

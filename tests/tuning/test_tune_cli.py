@@ -17,11 +17,12 @@ def test_tune_writes_everything_is_deterministic_and_check_agrees(tmp_path):
     code_b = run(["tune", "--out", str(b), "--quiet", "--seed", "0"])
     assert code_a == code_b and code_a in (0, 1)
     assert (a / "gains.json").read_bytes() == (b / "gains.json").read_bytes()
-    for name in ("gains.csv", "report.md", "plots/mu.png", "plots/sensitivity.png", "plots/step.png"):
+    for name in ("gains.csv", "report.md", "plots/mu.png", "plots/sensitivity.png", "plots/step.png", "plots/front.png"):
         assert (a / name).exists()
     gains = json.loads((a / "gains.json").read_text())
     assert gains["schema"] == "robust-pi/gains@1" and gains["kind"] == "fixed" and gains["form"] == "incremental"
     report = (a / "report.md").read_text()
+    assert "## What each degree of margin costs" in report and "| **chosen (tuned)** |" in report
     if code_a == 0:
         assert run(["check", str(a / "certificate.json"), "--quiet"]) == 0
         assert gains["margin"] >= 1.0

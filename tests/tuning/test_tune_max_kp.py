@@ -13,7 +13,7 @@ from robust_pi.formulation.loader import load_formulation, parse_formulation
 from robust_pi.tuning.dev_heading import dev_loop
 from robust_pi.tuning.freqdata import design_grid
 from robust_pi.tuning.genplant import build_generalised_plant
-from robust_pi.tuning.migo import _choose, max_gain_design, rs_peaks
+from robust_pi.tuning.migo import choose, max_gain_design, rs_peaks
 from robust_pi.tuning.pipeline import TuneProblem, design_problem, grid_mu
 from robust_pi.tuning.stability import StabilityTest
 
@@ -35,12 +35,12 @@ def test_choice_takes_the_largest_ki_near_the_largest_feasible_kp():
     pairs = [(10.0, 1.0), (10.0, 50.0), (19.0, 2.0), (19.5, 8.0), (20.0, 3.0), (40.0, 1.0)]
     peaks = np.array([0.5, 0.5, 0.9, 0.9, 0.9, 1.2])       # (40, 1) violates the bound
     stable = [True] * 6
-    best, ok = _choose(pairs, peaks, stable, 0.95, 0.05)
+    best, ok = choose(pairs, peaks, stable, 0.95, 0.05)
     assert ok and pairs[best] == (19.5, 8.0)               # within 5 % of Kp 20, largest Ki
-    assert pairs[_choose(pairs, peaks, stable, 0.95, 0.0)[0]] == (20.0, 3.0)
+    assert pairs[choose(pairs, peaks, stable, 0.95, 0.0)[0]] == (20.0, 3.0)
     unstable = [True, True, True, True, False, True]
-    assert pairs[_choose(pairs, peaks, unstable, 0.95, 0.0)[0]] == (19.5, 8.0)   # an unstable corner loop is out
-    best, ok = _choose(pairs, np.full(6, 2.0) + np.arange(6), stable, 0.95, 0.05)
+    assert pairs[choose(pairs, peaks, unstable, 0.95, 0.0)[0]] == (19.5, 8.0)   # an unstable corner loop is out
+    best, ok = choose(pairs, np.full(6, 2.0) + np.arange(6), stable, 0.95, 0.05)
     assert not ok and best == 0                            # none feasible: the least-mu pair, flagged
 
 
