@@ -77,7 +77,7 @@ def main() -> None:
     for r in rows:
         say(f"| {r.name} | {r.kp:.4g} | {r.ki:.4g} | {r.mu_rs:.3f} | {r.set_margin:.3f} | {r.proven.words()} | "
             f"{r.linear.words()} | {r.nonlinear.words()} | {r.corner.words() if r.corner else '—'} | "
-            f"{r.ratio:.3g} | {r.nonlinear.margin / r.set_margin:.3g} |")
+            f"{'—' if r.ratio is None else f'{r.ratio:.3g}'} | {r.nonlinear.margin / r.set_margin:.3g} |")
     if args.json:
         args.json.write_text(json.dumps([{
             "name": r.name, "kp": r.kp, "ki": r.ki, "mu_rs": r.mu_rs, "proven": [r.proven.passes, r.proven.fails],

@@ -44,9 +44,9 @@ class Conservatism:
         return 1.0 / self.mu_rs
 
     @property
-    def ratio(self) -> float:
-        """nonlinear / proven loop-gain margin (bracket midpoints)."""
-        return self.nonlinear.margin / self.proven.margin
+    def ratio(self) -> float | None:
+        """nonlinear / proven loop-gain margin (bracket midpoints); None when μ proves nothing at g = lo."""
+        return None if self.proven.passes == 0.0 else self.nonlinear.margin / self.proven.margin
 
 
 def mu_gain_margins(problem, gains, *, lo: float, hi: float, steps: int) -> tuple[GainBracket, ...]:
@@ -86,17 +86,18 @@ def linear_margins(problem, gains, *, lo: float, hi: float, steps: int) -> tuple
 
 def conservatism(problem, gains: dict[str, tuple[float, float]], *, seed: int, manoeuvres, lo: float = 1.0,
                  hi: float = 16.0, steps: int = 7, corner: bool = True, log=None) -> tuple[Conservatism, ...]:
-    """The three margins of the module docstring for each named gain set: the linear ones bisected on
-    [lo / hi, hi] (μ can prove less than the gains themselves), the nonlinear ones on [lo, hi] (scaling the
-    gains down makes a slow loop that the outcome's rules may flag for not recovering, not for instability)."""
+    """The three margins of the module docstring for each named gain set, each bisected on [lo, hi]: upward
+    only, since scaling a PI down is not monotone either (with Ki/Kp fixed, a low enough crossover loses
+    the phase the PI's zero gives: grid μ_RS of the SIMC PI is above 1 at 1/32 of its gains), and
+    the outcome's rules flag a slow loop that does not recover from the launch as unstable."""
     from robust_pi.tuning.migo import rs_peaks
 
     say = log or (lambda text: None)
     scenario, names = problem.scenario, list(gains)
     pairs = [tuple(map(float, gains[n])) for n in names]
     mus = [float(m) for m in rs_peaks(problem, pairs)]
-    proven = mu_gain_margins(problem, pairs, lo=lo / hi, hi=hi, steps=steps + 1)
-    linear = linear_margins(problem, pairs, lo=lo / hi, hi=hi, steps=steps + 1)
+    proven = mu_gain_margins(problem, pairs, lo=lo, hi=hi, steps=steps)
+    linear = linear_margins(problem, pairs, lo=lo, hi=hi, steps=steps)
     plants = set_parameter_sets(scenario, runs=problem.formulation.identification.runs, seed=seed)
     say(f"  nonlinear bisection over {plants.n} parameter sets x {len(manoeuvres)} manoeuvres ...")
     nonlinear = bisect_gain(nonlinear_failure_test(scenario, pairs, plants, manoeuvres=manoeuvres, seed=seed),

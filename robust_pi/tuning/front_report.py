@@ -60,7 +60,12 @@ def front_reading(front: MarginFront) -> str:
     if not fam:
         return "No pair of the pool meets any required margin: there is no front to show."
     text = (f"Along the family, the margin goes from {fam[0].margin:.3f} to {fam[-1].margin:.3f} and the worst launch "
-            f"peak from {_deg(fam[0].launch_peak_deg)} to {_deg(fam[-1].launch_peak_deg)}.")
+            f"peak from {_deg(fam[0].launch_peak_deg)} to {_deg(fam[-1].launch_peak_deg)}")
+    span = fam[0].margin - fam[-1].margin
+    if span > 0 and all(math.isfinite(p.launch_peak_deg) for p in (fam[0], fam[-1])):
+        text += (f": each 0.01 of margin costs {0.01 * (fam[0].launch_peak_deg - fam[-1].launch_peak_deg) / span:.2f}° "
+                 "of launch peak on average")
+    text += "."
     c = front.chosen
     rivals = [p for p in fam if p.margin >= c.margin and not p.corner_failures]
     if rivals:
