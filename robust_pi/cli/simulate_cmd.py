@@ -3,7 +3,9 @@
 A thin adapter: load the scenario (default: the packaged one), take the scenario's baseline PI
 or a ``robust-pi/gains@1`` file, run the manoeuvres (``robust_pi.validation.runner``), and write
 DIR/metrics.json, DIR/traces.csv, DIR/plots/heading.png (and DIR/runs.csv with ``--runs`` > 1)
-all at the end. A job over ``--max-runs`` or too large for the memory available is refused before it starts
+all at the end. With ``--runs`` > 1 the runs go in chunks (robust_pi.validation.chunks) whose
+results are kept in a checkpoint until the outputs are written, so a rerun of an interrupted job
+resumes (robust_pi.validation.checkpoint). A job over ``--max-runs`` or too large for the memory available is refused before it starts
 (exit 2, with the estimate of robust_pi.validation.cost). Exit 1 (after writing) when a run was flagged unstable or in sustained oscillation
 (robust_pi.model.metrics): both are "not robust".
 """
@@ -30,13 +32,18 @@ from robust_pi.validation.executors import job_executor
 from robust_pi.export.gains_reader import read_gains
 from robust_pi.validation.metrics_doc import FIELDS, cell_text, metrics_document
 from robust_pi.validation.plots import heading_png
-from robust_pi.validation.runner import run_validation
+from robust_pi.io.digest import sha256_file
+from robust_pi.validation.checkpoint import Checkpoint
+from robust_pi.validation.chunks import Job
+from robust_pi.validation.job import run_job
 from robust_pi.validation.tables import runs_csv, traces_csv
 
 
 #: Runs accepted without ``--max-runs``: about 10 min of kernel time and 6 GB with every manoeuvre
 #: (robust_pi.validation.cost).
 DEFAULT_MAX_RUNS = 10000
+#: Runs per chunk (one engine batch of one manoeuvre; about 150 MB at 3000 steps per run).
+DEFAULT_CHUNK_RUNS = 250
 
 
 def register(app: typer.Typer) -> None:
@@ -51,6 +58,7 @@ def simulate(
     heading_loop: Annotated[bool, typer.Option("--heading-loop/--no-heading-loop", help="Run with the heading PI (default) or without it (the open-loop comparison).")] = True,
     runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges (Monte Carlo) and reports the worst.")] = 1,
     seed: DrawSeed = 0,
+    chunk_runs: Annotated[int, typer.Option("--chunk-runs", min=1, help="Runs per chunk: with --runs > 1 each finished chunk is kept in DIR/.simulate-checkpoint/ and a rerun of the same job resumes from it (the results do not depend on the chunking).")] = DEFAULT_CHUNK_RUNS,
     max_runs: Annotated[int, typer.Option("--max-runs", min=1, help="Refuse more --runs than this (exit 2, with the estimated time and memory); raise it to run a larger job. A job that would not fit in memory is refused whatever this says.")] = DEFAULT_MAX_RUNS,
     workers: Workers = 1,
     scheduler: Scheduler = None,
@@ -74,13 +82,19 @@ def simulate(
         fixed = read_gains(gains, control_period=period)
         kp, ki = fixed.kp, fixed.ki
     names = chosen_manoeuvres(loaded, manoeuvre, scenario_path)
-    refuse_beyond(simulate_estimate(loaded, names, runs), within_budget=runs <= max_runs,
-                  override=f"--max-runs (now {max_runs})", source="simulate", key="--runs")
-    with job_executor(workers=workers, scheduler=scheduler) as executor, _progress(quiet, len(names)) as advance:
-        result = run_validation(loaded, kp=kp, ki=ki, manoeuvres=names, runs=runs, seed=seed, progress=advance,
-                                executor=executor, heading_enabled=heading_loop)
+    refuse_beyond(simulate_estimate(loaded, names, runs, chunk_runs=chunk_runs, workers=workers),
+                  within_budget=runs <= max_runs, override=f"--max-runs (now {max_runs})", source="simulate",
+                  key="--runs")
+    job = Job(scenario=loaded, kp=kp, ki=ki, manoeuvres=names, runs=runs, seed=seed, heading_enabled=heading_loop,
+              chunk_runs=chunk_runs)
+    checkpoint = Checkpoint(out, job, sha256_file(scenario_path)) if runs > 1 else None
+    with job_executor(workers=workers, scheduler=scheduler) as executor, \
+            _progress(quiet, len(job.chunks())) as advance:
+        result = run_job(job, checkpoint=checkpoint, executor=executor, progress=advance, note=_note)
     document = metrics_document(result)
     _write(out, document, result)
+    if checkpoint is not None:
+        checkpoint.discard()
     if json_output:
         typer.echo(dumps_json(document), nl=False)
     elif not quiet:
@@ -102,6 +116,13 @@ def _write(out: Path, document: dict, result) -> None:
     except OSError as exc:
         raise BadInputError(f"cannot write the outputs ({exc.strerror}: {exc.filename})", source=str(out),
                             key="--out") from None
+    if files.removed:
+        _note(f"removed {len(files.removed)} temporary file(s) an interrupted earlier write left: "
+              f"{', '.join(str(p) for p in files.removed)}")
+
+
+def _note(line: str) -> None:
+    typer.echo(f"robust-pi: note: {line}", err=True)
 
 
 class _progress:

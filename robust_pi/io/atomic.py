@@ -11,7 +11,9 @@ write (a whole ``OutputSet``) is finished, then delivered with the disposition t
 before (``_held_signals``): a killed run leaves each output either the previous complete file or
 the new complete one, the set from one run, and no temporary file. A SIGTERM during the
 computation, before any write, kills the process with the outputs untouched. SIGKILL cannot be
-caught: it may leave a ``.NAME.<random>.tmp`` temporary, never a partial file under NAME.
+caught: it may leave a ``.NAME.<pid>-<random>.tmp`` temporary, never a partial file under NAME;
+the next ``OutputSet`` that writes NAME there removes such a stale temporary (one whose writing
+process no longer runs, ``remove_stale_temporaries``) and lists it in ``OutputSet.removed``.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import secrets
 import signal
 import threading
@@ -75,17 +78,56 @@ def _write_through_temporary(target: Path, data: bytes) -> Path:
     return target
 
 
+#: ``.NAME.<pid>-<12 hex>.tmp`` (and ``.NAME.<12 hex>.tmp``, the name without the writer's pid).
+_TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?:(?P<pid>[0-9]+)-)?[0-9a-f]{12}\.tmp$")
+
+
 def _create_temporary(target: Path, attempts: int = 100) -> tuple[int, Path]:
-    """A new file ``.NAME.<random>.tmp`` beside ``target``, opened exclusively (O_EXCL: never an
-    existing file) with mode 0666 & ~umask."""
+    """A new file ``.NAME.<pid>-<random>.tmp`` beside ``target``, opened exclusively (O_EXCL: never
+    an existing file) with mode 0666 & ~umask."""
     flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
     for _ in range(attempts):
-        tmp = target.parent / f".{target.name}.{secrets.token_hex(6)}.tmp"
+        tmp = target.parent / f".{target.name}.{os.getpid()}-{secrets.token_hex(6)}.tmp"
         try:
             return os.open(tmp, flags, 0o666), tmp
         except FileExistsError:
             continue
     raise FileExistsError(f"no free temporary name beside {target} after {attempts} attempts")
+
+
+def _running(pid: int) -> bool:
+    """Whether a process ``pid`` exists (``kill(pid, 0)`` succeeds, or is refused: another user's)."""
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except PermissionError:
+        return True
+    except (ProcessLookupError, OverflowError):
+        return False
+    return True
+
+
+def remove_stale_temporaries(directory: str | os.PathLike, names) -> list[Path]:
+    """Remove the temporaries of ``names`` (file names) in ``directory`` that a killed writer left:
+    those whose writer's pid no longer runs, and those without a pid. Returns the removed paths."""
+    directory, wanted, removed = Path(directory), set(names), []
+    try:
+        entries = list(directory.iterdir())
+    except OSError:
+        return removed
+    for entry in entries:
+        match = _TEMPORARY.match(entry.name)
+        if match is None or match["name"] not in wanted:
+            continue
+        if match["pid"] is not None and _running(int(match["pid"])):
+            continue
+        try:
+            entry.unlink()
+        except OSError:
+            continue
+        removed.append(entry)
+    return removed
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
@@ -115,6 +157,7 @@ class OutputSet:
     def __init__(self, directory: str | os.PathLike):
         self.directory = Path(directory)
         self._files: dict[str, bytes] = {}
+        self.removed: list[Path] = []   #: stale temporaries of these files removed by ``commit``
 
     def add_bytes(self, name: str, data: bytes) -> None:
         self._files[name] = data
@@ -129,6 +172,10 @@ class OutputSet:
         return list(self._files)
 
     def commit(self) -> list[Path]:
-        """Write every staged file atomically (SIGTERM held until all are in place); returns their paths."""
+        """Write every staged file atomically (SIGTERM held until all are in place); returns their
+        paths. Stale temporaries of the same names (a killed earlier write) are removed first."""
+        for name in self._files:
+            target = self.directory / name
+            self.removed += remove_stale_temporaries(target.parent, [target.name])
         with _held_signals():
             return [atomic_write_bytes(self.directory / name, data) for name, data in self._files.items()]

@@ -18,6 +18,7 @@ from robust_pi.model.engine.pack import Packed, pack
 from robust_pi.model.metrics import heading_metrics
 from robust_pi.model.params import (FirmwareParams, FloorMap, IntegratorOptions, ManoeuvreSpec,
                                     PlantParams, Profile, SensorParams)
+from robust_pi.model.noise_streams import run_noise
 from robust_pi.model.sensors import gyro_noise
 
 
@@ -83,15 +84,17 @@ def _run(packed: Packed, noise: np.ndarray, u_ext: np.ndarray, heading_on: bool,
 
 def simulate(plant: PlantParams, firmware: FirmwareParams, sensors: SensorParams,
              floor: FloorMap, manoeuvre: ManoeuvreSpec, *, seed: int, batch: int | None = None,
-             options: IntegratorOptions | None = None) -> Trajectory:
+             first_run: int = 0, options: IntegratorOptions | None = None) -> Trajectory:
     """Closed-loop manoeuvre (heading PI as ``firmware.heading_enabled`` says) for a batch.
 
     The batch size is that of the array-valued parameters (or ``batch`` to repeat scalar ones,
-    e.g. for gyro-noise Monte Carlo). Deterministic for a given seed and batch size.
+    e.g. for gyro-noise Monte Carlo). Row i is run ``first_run + i`` of the job seeded ``seed``:
+    its gyro noise is that run's own stream (robust_pi.model.noise_streams), so a run's result
+    depends on its parameters, ``seed`` and its run index only, not on the batch it is part of.
     """
     packed = pack(plant, firmware, sensors, floor, manoeuvre, batch)
     nb, steps = packed.par.shape[0], packed.t.size
-    return _run(packed, gyro_noise(seed, nb, steps), np.zeros((nb, steps)),
+    return _run(packed, run_noise(seed, first_run, nb, steps), np.zeros((nb, steps)),
                 firmware.heading_enabled, options or IntegratorOptions())
 
 
@@ -103,6 +106,8 @@ def open_loop_yaw_experiment(plant: PlantParams, firmware: FirmwareParams,
     """Heading PI off; yaw-rate correction ``u_sequence`` (rad/s, one value per control period,
     (steps,) or (batch, steps)) added to the yaw-rate command while cruising at ``cruise_vx``
     (commanded from t = 0 as a step). For identifying the plant from u to ``psi_measured``.
+    The gyro noise is the batch stream ``sensors.gyro_noise(seed, batch, steps)`` (the identified
+    plants, and the gains tuned on them, are defined by that realisation).
     """
     spec = ManoeuvreSpec(name="open-loop-yaw", duration=duration,
                          vx=Profile.constant(cruise_vx))

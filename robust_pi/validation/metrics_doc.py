@@ -67,10 +67,14 @@ def comparison_document(runs: dict[str, ValidationRun]) -> dict:
             "controllers": {name: {"manoeuvres": metrics_document(run)["manoeuvres"]} for name, run in runs.items()}}
 
 
+def worst_key(run: dict) -> tuple[bool, bool, float]:
+    """How bad one run is: unstable first, then oscillating, then by peak heading deviation."""
+    return bool(run["unstable"]), bool(run["oscillating"]), _finite_or_inf(run["peak_heading_deg"])
+
+
 def worst_run(per_run: tuple[dict, ...]) -> int:
-    """Index of the run with the largest peak heading deviation (unstable runs first, then oscillating)."""
-    return max(range(len(per_run)), key=lambda i: (bool(per_run[i]["unstable"]), bool(per_run[i]["oscillating"]),
-                                                   _finite_or_inf(per_run[i]["peak_heading_deg"])))
+    """Index of the worst run by ``worst_key`` (the first of equally bad ones)."""
+    return max(range(len(per_run)), key=lambda i: worst_key(per_run[i]))
 
 
 def _finite_or_inf(x: float) -> float:

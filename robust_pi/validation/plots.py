@@ -1,7 +1,9 @@
 """``plots/heading.png``: true heading deviation from the set-point versus time, per manoeuvre.
 
-One panel per manoeuvre. With ``--runs`` > 1 every run is drawn thin and grey and the worst run
-(by peak deviation) in colour. The deviation is psi_true - psi_ref in degrees (the quantity
+One panel per manoeuvre. With ``--runs`` > 1 every run is drawn thin and grey (or, for a chunked
+job that keeps one trajectory, robust_pi.validation.chunks, the band between the smallest and
+the largest deviation over all runs at each instant is shaded grey) and the worst run (by peak
+deviation) in colour. The deviation is psi_true - psi_ref in degrees (the quantity
 behind the metrics, ``robust_pi.model.metrics``). Rendered with the Agg backend and no
 timestamp metadata, so the bytes depend only on the data.
 """
@@ -41,11 +43,14 @@ def heading_png(run: ValidationRun) -> bytes:
 def _panel(ax, m, runs: int) -> None:
     trajectory = m.trajectory
     deviation = np.degrees(trajectory.psi_true - trajectory.heading_setpoint[None, :])
-    if runs > 1:
+    if runs > 1 and m.band is not None:
+        lo, hi = np.degrees(m.band)
+        ax.fill_between(trajectory.t, lo, hi, color="0.8", linewidth=0, label=f"all {runs} runs (min to max)")
+    elif runs > 1:
         for j in range(trajectory.batch):
             ax.plot(trajectory.t, deviation[j], color="0.75", linewidth=0.5)
     j = worst_run(m.per_run) if runs > 1 else 0
-    ax.plot(trajectory.t, deviation[j], color="C0", linewidth=1.2, label="worst run" if runs > 1 else "nominal")
+    ax.plot(trajectory.t, deviation[m.row(j)], color="C0", linewidth=1.2, label="worst run" if runs > 1 else "nominal")
     ax.axhline(0.0, color="k", linewidth=0.5)
     ax.set_title(m.name, fontsize=10)
     ax.set_xlabel("t [s]")

@@ -29,11 +29,25 @@ from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
 
 @dataclass(frozen=True, kw_only=True)
 class ManoeuvreRun:
-    """One manoeuvre's batch: the trajectory and the engine's per-run metrics (batch order)."""
+    """One manoeuvre's batch: the trajectory and the engine's per-run metrics (batch order).
+
+    The trajectory holds every run (row j = run j), or, when ``shown`` is set (a chunked job,
+    robust_pi.validation.chunks), only run ``shown``; ``band`` is then the (2, steps) min and max
+    over all runs of the heading deviation psi_true - psi_ref."""
 
     name: str
     trajectory: Trajectory
     per_run: tuple[dict, ...]
+    band: np.ndarray | None = None
+    shown: int | None = None
+
+    def row(self, run: int) -> int:
+        """The trajectory row of run ``run``."""
+        if self.shown is None:
+            return run
+        if run != self.shown:
+            raise ValueError(f"{self.name}: the trajectory holds run {self.shown} only, not run {run}")
+        return 0
 
 
 @dataclass(frozen=True, kw_only=True)

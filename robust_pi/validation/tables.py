@@ -46,8 +46,8 @@ def _csv(header, rows) -> str:
     return buffer.getvalue()
 
 
-def trace_rows(name: str, trajectory, j: int):
-    """Rows of run ``j`` of one manoeuvre's trajectory."""
+def trace_rows(name: str, trajectory, j: int, run: int | None = None):
+    """Rows of row ``j`` of one manoeuvre's trajectory, labelled run ``run`` (default ``j``)."""
     deg = np.degrees
     columns = (trajectory.t, deg(trajectory.psi_true[j]), deg(trajectory.psi_measured[j]),
                deg(trajectory.heading_setpoint), trajectory.yaw_rate[j], trajectory.X[j], trajectory.Y[j],
@@ -55,13 +55,14 @@ def trace_rows(name: str, trajectory, j: int):
                *(trajectory.duty[j, :, w] for w in range(4)), trajectory.pwm_saturated[j],
                trajectory.heading_saturated[j])
     for k in range(trajectory.t.size):
-        yield (name, j, *(column[k] for column in columns))
+        yield (name, j if run is None else run, *(column[k] for column in columns))
 
 
 def traces_csv(run: ValidationRun) -> str:
     rows = []
     for m in run.manoeuvres:
-        rows.extend(trace_rows(m.name, m.trajectory, worst_run(m.per_run) if run.runs > 1 else 0))
+        j = worst_run(m.per_run) if run.runs > 1 else 0
+        rows.extend(trace_rows(m.name, m.trajectory, m.row(j), run=j))
     return _csv(TRACE_COLUMNS, rows)
 
 

@@ -1,9 +1,12 @@
 """`robust-pi simulate` killed mid-run (SIGTERM, SIGKILL) on a folder holding a previous run's
 outputs: every file there is afterwards the previous complete file, or (SIGTERM during the
 final write, which is held until the set is in place) the new complete one from the same run;
-never a partial file, and after SIGTERM no temporary file."""
+never a partial file, and after SIGTERM no temporary file. The resume checkpoint
+(DIR/.simulate-checkpoint/, robust_pi.validation.checkpoint) is not an output: it may remain after
+a kill, and a rerun of the same job resumes from it and writes the bytes of an uninterrupted run."""
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -22,8 +25,13 @@ def _cli(*args: str) -> subprocess.Popen:
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
 
 
+CHECKPOINT = ".simulate-checkpoint"
+
+
 def _files(folder: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+    """The outputs in ``folder`` (the resume checkpoint left out)."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
+            if p.is_file() and CHECKPOINT not in p.relative_to(folder).parts}
 
 
 @pytest.fixture(scope="module")
@@ -91,3 +99,54 @@ def test_sigterm_sweep_over_the_whole_run(runs, tmp_path, delay):
     _, outputs = runs
     _kill_after(tmp_path / "out", outputs[1], delay, signal.SIGTERM)
     assert _check(tmp_path / "out", outputs[1], outputs[2], temporaries_allowed=False) in ("old", "new")
+
+
+RESUME_ARGS = ["simulate", "--manoeuvre", "heading-step", "--runs", "200", "--chunk-runs", "10", "--seed", "4",
+               "--quiet"]
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("simulate-resume") / "reference"
+    done = _cli(*RESUME_ARGS, "--out", str(folder))
+    _, err = done.communicate(timeout=600)
+    assert done.returncode in (0, 1), err.decode()
+    assert not (folder / CHECKPOINT).exists()   # removed once the outputs are written
+    return done.returncode, _files(folder)
+
+
+def _kill_when_chunks_are_saved(folder: Path, sig: int, chunks: int) -> None:
+    """Start the job and kill it once ``chunks`` chunk files are in its checkpoint."""
+    process = _cli(*RESUME_ARGS, "--out", str(folder))
+    deadline = time.monotonic() + 600
+    while process.poll() is None and time.monotonic() < deadline:
+        if len(list((folder / CHECKPOINT).glob("m0-r*.npz"))) >= chunks:
+            break
+        time.sleep(0.02)
+    assert process.poll() is None, "the job ended before it could be interrupted"
+    process.send_signal(sig)
+    process.communicate(timeout=120)
+    assert process.returncode == -sig
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
+def test_interrupted_job_resumes_to_the_uninterrupted_result(uninterrupted, tmp_path, sig):
+    code, reference = uninterrupted
+    out = tmp_path / "out"
+    out.mkdir()
+    previous = {"metrics.json": b"previous metrics\n", "runs.csv": b"previous runs\n"}
+    for name, data in previous.items():
+        (out / name).write_bytes(data)
+    _kill_when_chunks_are_saved(out, sig, chunks=3)
+    assert _files(out) == previous          # killed while computing: the previous files, whole
+    saved = sorted(p.name for p in (out / CHECKPOINT).glob("*.npz"))
+    assert len(saved) >= 3
+
+    rerun = _cli(*RESUME_ARGS, "--out", str(out))
+    _, err = rerun.communicate(timeout=600)
+    assert rerun.returncode == code, err.decode()
+    resumed = re.search(r"resumed from \S+: (\d+) of 20 chunks", err.decode())
+    assert resumed and int(resumed[1]) >= len(saved), err.decode()
+    assert _files(out) == reference         # byte for byte the uninterrupted run's outputs
+    assert not (out / CHECKPOINT).exists()
+    assert not [p for p in out.rglob("*.tmp")]
