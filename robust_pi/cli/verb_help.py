@@ -74,7 +74,9 @@ VERB_HELP = {
                           "spectral abscissa)")),
     "simulate": VerbHelp(
         files=("DIR/metrics.json (robust-pi/metrics@1)", "DIR/traces.csv", "DIR/plots/heading.png",
-               "DIR/runs.csv (with --runs > 1)"),
+               "DIR/runs.csv (with --runs > 1)",
+               "DIR/.simulate-checkpoint/ while a job of --runs > 1 runs (finished chunks, for resuming; removed "
+               "at the end)"),
         exit_codes=_codes("every run is stable and settles without sustained oscillation",
                           "a run was flagged unstable or oscillating; everything is still written")),
     "compare": VerbHelp(

@@ -84,17 +84,21 @@ def _run(packed: Packed, noise: np.ndarray, u_ext: np.ndarray, heading_on: bool,
 
 def simulate(plant: PlantParams, firmware: FirmwareParams, sensors: SensorParams,
              floor: FloorMap, manoeuvre: ManoeuvreSpec, *, seed: int, batch: int | None = None,
-             first_run: int = 0, options: IntegratorOptions | None = None) -> Trajectory:
+             first_run: int | None = None, options: IntegratorOptions | None = None) -> Trajectory:
     """Closed-loop manoeuvre (heading PI as ``firmware.heading_enabled`` says) for a batch.
 
     The batch size is that of the array-valued parameters (or ``batch`` to repeat scalar ones,
-    e.g. for gyro-noise Monte Carlo). Row i is run ``first_run + i`` of the job seeded ``seed``:
-    its gyro noise is that run's own stream (robust_pi.model.noise_streams), so a run's result
-    depends on its parameters, ``seed`` and its run index only, not on the batch it is part of.
+    e.g. for gyro-noise Monte Carlo). Gyro noise: with ``first_run`` an index, row i is run
+    ``first_run + i`` of the job seeded ``seed`` and gets that run's own stream
+    (robust_pi.model.noise_streams), so its result depends on its parameters, ``seed`` and its
+    run index only, not on the batch it is part of; with ``first_run`` None, the batch's one
+    stream ``sensors.gyro_noise(seed, batch, steps)`` (deterministic for a given seed and batch
+    size; what the tune validation, robust_pi.validation.outcome, and its benchmarks use).
     """
     packed = pack(plant, firmware, sensors, floor, manoeuvre, batch)
     nb, steps = packed.par.shape[0], packed.t.size
-    return _run(packed, run_noise(seed, first_run, nb, steps), np.zeros((nb, steps)),
+    noise = gyro_noise(seed, nb, steps) if first_run is None else run_noise(seed, first_run, nb, steps)
+    return _run(packed, noise, np.zeros((nb, steps)),
                 firmware.heading_enabled, options or IntegratorOptions())
 
 

@@ -9,9 +9,11 @@ generator's state, O'Neill's seed-sequence design), and a run's draws depend onl
 on the batch size, not on which other runs share its batch — so a Monte Carlo job split into
 chunks of runs gives every run the same noise as one batch of all runs.
 
-(The open-loop identification experiments keep the batch stream of
-``robust_pi.model.sensors.gyro_noise``: the identified plant, and the gains tuned on it, are
-defined by that realisation.)
+Used by ``simulate`` and ``compare`` (robust_pi.validation.runner, .chunks). The open-loop
+identification experiments keep the batch stream of ``robust_pi.model.sensors.gyro_noise`` (the
+identified plant, and the gains tuned on it, are defined by that realisation), and so do the
+tune report's short validation (robust_pi.validation.outcome: one unchunked batch of cases whose
+figures the benchmarks record) and the log replay.
 """
 
 from __future__ import annotations

@@ -1,6 +1,8 @@
 """Run a scenario's manoeuvres on the nonlinear slip plant for one heading-PI gain set.
 
-``runs == 1``: the nominal parameters, one run per manoeuvre (gyro noise from ``seed``).
+``runs == 1``: the nominal parameters, one run per manoeuvre. Run j's gyro noise is its own stream
+of ``seed`` (robust_pi.model.noise_streams), as in a chunked ``simulate`` job
+(robust_pi.validation.chunks), which therefore gives every run the same result.
 ``runs > 1``: Monte Carlo: ``runs`` parameter sets drawn uniformly from the scenario's ranges
 with ``numpy.random.default_rng(seed)`` (``robust_pi.scenario.sample``), simulated as one batch
 per manoeuvre; the same draw is used for every manoeuvre. Deterministic for a given seed.
@@ -77,7 +79,8 @@ def simulate_manoeuvre(scenario: Scenario, name: str, *, kp: float, ki: float, r
     inputs = engine_inputs(scenario, kp=kp, ki=ki, heading_enabled=heading_enabled, draw=draw)
     firmware = inputs.firmware if controller is None else replace(inputs.firmware, heading_controller=controller)
     spec = manoeuvre_spec(scenario.manoeuvre(name))
-    trajectory = simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=draw.n)
+    trajectory = simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=draw.n,
+                          first_run=0)
     return ManoeuvreRun(name=name, trajectory=trajectory, per_run=tuple(metrics(trajectory, spec)))
 
 

@@ -5,10 +5,7 @@ robust_pi.model.experiments: a batched split-friction launch with gyro noise (pa
 a single-run heading step (single-run path) and an open-loop yaw step. The arrays it returns
 were saved to tests/data/model_engine_golden.npz by ``python tests/model/helpers_model.py`` at
 commit f1e4f0d (before the optional heading-loop LTI stage was added), so the test shows that
-the engine without that stage still gives bit-identical results to that commit. The closed-loop
-runs are fed the gyro noise ``simulate`` drew then (one batch stream, ``sensors.gyro_noise``)
-through the engine's runner: ``simulate`` now gives each run its own stream
-(robust_pi.model.noise_streams), a change of the input, not of the engine.
+the engine without that stage still gives bit-identical results to that commit.
 """
 
 from __future__ import annotations
@@ -18,22 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
-from robust_pi.model.engine.pack import pack
-from robust_pi.model.experiments import _run, open_loop_yaw_experiment
-from robust_pi.model.params import (FirmwareParams, FloorMap, FloorPatch, IntegratorOptions, ManoeuvreSpec,
-                                    PlantParams, Profile, SensorParams)
-from robust_pi.model.sensors import gyro_noise
+from robust_pi.model.experiments import open_loop_yaw_experiment, simulate
+from robust_pi.model.params import (FirmwareParams, FloorMap, FloorPatch, ManoeuvreSpec, PlantParams,
+                                    Profile, SensorParams)
 
 GOLDEN = Path(__file__).resolve().parents[1] / "data" / "model_engine_golden.npz"
 CHANNELS = ("psi_true", "psi_measured", "yaw_rate", "heading_output", "duty", "wheel_speed", "X", "Y")
-
-
-def simulate(plant, firmware, sensors, floor, manoeuvre, *, seed: int):
-    """The closed-loop run as ``experiments.simulate`` made it at f1e4f0d: batch-stream gyro noise."""
-    packed = pack(plant, firmware, sensors, floor, manoeuvre, None)
-    nb, steps = packed.par.shape[0], packed.t.size
-    return _run(packed, gyro_noise(seed, nb, steps), np.zeros((nb, steps)), firmware.heading_enabled,
-                IntegratorOptions())
 
 
 def golden_runs(firmware: FirmwareParams | None = None) -> dict[str, np.ndarray]:
