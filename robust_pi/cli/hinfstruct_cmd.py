@@ -7,7 +7,8 @@ stabilising controller of that structure was found (the document carries the bes
 abscissa); exit 3 on a numerical failure (the message names the step), including an evaluation
 that raised inside CasADi or LAPACK (e.g. on a NaN). A plant whose synthesis is estimated
 (robust_pi.synthesis.cost, a lower estimate) to take longer than ``--max-minutes`` is refused
-before it starts (exit 2, with the estimate).
+before it starts (exit 2, with the estimate), and one still running after ``--max-minutes`` of
+wall-clock time is stopped (exit 2, nothing written; robust_pi.io.limits.wall_clock_limit).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import typer
 
 from robust_pi.errors import NumericalFailure, RobustPiError
 from robust_pi.io.atomic import atomic_write_json, dumps_json
-from robust_pi.io.limits import refuse_beyond
+from robust_pi.io.limits import refuse_beyond, wall_clock_limit
 from robust_pi.synthesis.cost import hinfstruct_estimate
 from robust_pi.synthesis.blocks import make_block
 from robust_pi.synthesis.plant_io import load_plant
@@ -43,7 +44,7 @@ def hinfstruct_verb(
                                "folder; nothing is written without --out).")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary on standard error.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result document on standard output.")] = False,
-    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Refuse a plant whose estimated synthesis time (a lower estimate from measured eigenproblem costs) is longer (exit 2); raise it to run anyway.")] = 10.0,
+    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Wall-clock budget: a plant whose estimated synthesis time (a lower estimate from measured eigenproblem costs) is longer is refused before it starts, and a synthesis still running when the budget is spent is stopped (exit 2 either way, nothing written); raise it to run longer.")] = 10.0,
 ) -> None:
     """Minimise the closed-loop H∞ norm w -> z over a static, PI or PID controller u = K y."""
     loaded = load_plant(plant)
@@ -54,7 +55,9 @@ def hinfstruct_verb(
     if not quiet:
         typer.echo(f"hinfstruct: {plant} (nx={loaded.nx}, nu={loaded.nu}, ny={loaded.ny}, dt={loaded.dt}), "
                    f"structure {structure}, {restarts + 1} starts, seed {seed}", err=True)
-    result = _synthesise(loaded, block, seed=seed, restarts=restarts)
+    with wall_clock_limit(60.0 * max_minutes, override=f"--max-minutes (now {max_minutes:g})", source=str(plant),
+                          key="--max-minutes", what=f"{max_minutes:g} min"):
+        result = _synthesise(loaded, block, seed=seed, restarts=restarts)
     document = result_document(result, structure=structure, plant_path=str(plant), dt=loaded.dt)
     if out is not None:
         atomic_write_json(out, document)

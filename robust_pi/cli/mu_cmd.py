@@ -5,8 +5,9 @@ A thin adapter over ``robust_pi.mu``: read a robust-pi/mu-problem@1 file (proble
 everything succeeded) and/or print it. A system whose peak upper bound is not proven at every
 frequency exits 1 (the result lists the unproven intervals). A system whose sweep is estimated
 (robust_pi.mu.cost, a lower estimate) to take longer than ``--max-minutes`` is refused before it
-starts (exit 2, with the estimate). Bad input exits 2, numerical failure
-exits 3 (main.py).
+starts (exit 2, with the estimate); since that estimate is a lower one, the computation also runs
+under a wall-clock limit of ``--max-minutes`` (robust_pi.io.limits.wall_clock_limit: stopped with
+exit 2, nothing written). Bad input exits 2, numerical failure exits 3 (main.py).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from typing import Annotated, Optional
 import typer
 
 from robust_pi.io.atomic import atomic_write_json, dumps_json
+from robust_pi.io.limits import wall_clock_limit
 from robust_pi.mu.bounds import MuOptions, mu_bounds
 from robust_pi.mu.problem import load_mu_problem
 from robust_pi.mu.sweep import SweepOptions, mu_sweep
@@ -33,19 +35,21 @@ def mu(
     seed: Annotated[int, typer.Option(help="Seed of the lower-bound restarts.")] = 0,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary on standard error.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result document on standard output.")] = False,
-    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Refuse a system whose estimated sweep time (a lower estimate from measured eigenproblem costs) is longer (exit 2); raise it to run anyway.")] = 10.0,
+    max_minutes: Annotated[float, typer.Option("--max-minutes", min=0.0, help="Wall-clock budget: a system whose estimated sweep time (a lower estimate from measured eigenproblem costs) is longer is refused before it starts, and a computation still running when the budget is spent is stopped (exit 2 either way, nothing written); raise it to run longer.")] = 10.0,
 ) -> None:
     """Structured singular value bounds with the scalings and the perturbation that prove them."""
     loaded = load_mu_problem(problem)
     options = MuOptions(seed=seed)
     if loaded.matrix is None:
         _refuse_if_too_long(loaded, max_minutes, problem)
-    if loaded.matrix is not None:
-        result = mu_bounds(loaded.matrix, loaded.structure, options)
-        summary = f"mu upper {result.upper:.6g} ({result.upper_method}), lower {result.lower:.6g}"
-    else:
-        result = mu_sweep(loaded.system, loaded.structure, loaded.frequencies, SweepOptions(mu=options))
-        summary = _sweep_summary(result)
+    with wall_clock_limit(60.0 * max_minutes, override=f"--max-minutes (now {max_minutes:g})", source=str(problem),
+                          key="--max-minutes", what=f"{max_minutes:g} min"):
+        if loaded.matrix is not None:
+            result = mu_bounds(loaded.matrix, loaded.structure, options)
+            summary = f"mu upper {result.upper:.6g} ({result.upper_method}), lower {result.lower:.6g}"
+        else:
+            result = mu_sweep(loaded.system, loaded.structure, loaded.frequencies, SweepOptions(mu=options))
+            summary = _sweep_summary(result)
     document = result.to_json()
     if out is not None:
         atomic_write_json(out, document)

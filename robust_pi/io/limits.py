@@ -8,12 +8,20 @@ with how they were measured) and refuses, with exit 2, a job whose estimate exce
   memory): such a job would be killed by the kernel, so no flag overrides this refusal;
 * a budget the user can raise with the flag the message names (the override).
 
-The refusal message gives the estimated time and memory, so the user can decide.
+The refusal message gives the estimated time and memory, so the user can decide. An estimate that
+is only a lower one cannot promise the budget, so such verbs also run under ``wall_clock_limit``:
+the computation is stopped when the budget of wall-clock time is spent (exit 2, the flag named),
+before anything is written.
 """
 
 from __future__ import annotations
 
+import contextlib
+import math
 import os
+import signal
+import threading
+import time
 from dataclasses import dataclass
 
 from robust_pi.errors import BadInputError
@@ -98,3 +106,44 @@ def eig_seconds(order: int, *, seed: int = 0) -> float:
         if best > 0.5:
             break
     return best
+
+
+class _TimeUp(BaseException):
+    """Raised from SIGALRM inside a ``wall_clock_limit`` block. A BaseException, like
+    KeyboardInterrupt, so that no ``except Exception`` of the computation takes it for a fault."""
+
+
+@contextlib.contextmanager
+def wall_clock_limit(seconds: float, *, override: str, source: str, key: str, what: str):
+    """Stop the block after ``seconds`` of wall-clock time with ``BadInputError`` (exit 2) naming
+    ``override``, the flag that raises the budget.
+
+    ``setitimer(ITIMER_REAL)`` delivers SIGALRM when the time is up; CPython runs the handler in
+    the main thread at the next bytecode boundary, so a computation is stopped within one call into
+    compiled code (an eigenproblem, a solver call) of the deadline. The previous handler and timer
+    are restored on exit. Outside the main thread (no signal handlers there) the block runs
+    without a limit. Outputs written after the block are unaffected: a stopped run writes nothing.
+    """
+    if not math.isfinite(seconds) or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def time_up(signum, frame):
+        raise _TimeUp()
+
+    started = time.monotonic()
+    previous = signal.signal(signal.SIGALRM, time_up)
+    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
+    try:
+        try:
+            yield
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0.0)   # an alarm just before this is caught below
+    except _TimeUp:
+        spent = time.monotonic() - started
+        shown = f"{spent:.2g} s" if spent < 10 else format_seconds(spent)
+        raise BadInputError(f"stopped after {shown} of wall-clock time, the budget of {what}; "
+                            f"nothing was written: raise {override} to let it run longer",
+                            source=source, key=key) from None
+    finally:
+        signal.signal(signal.SIGALRM, previous)
