@@ -33,21 +33,27 @@ def export_c(
     scenario: Annotated[Optional[Path], typer.Option(help="Scenario TOML giving the clamp and control period (default: the shipped mecanum-heading-v1).")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result (files, constants) as JSON on standard output.")] = False,
+    simulation: Annotated[Optional[Path], typer.Option(
+        "--simulation", metavar="METRICS", help="metrics.json of `robust-pi simulate --gains G`: refuse the gains "
+                                                "if that simulation flags a run unstable or oscillating, or is about "
+                                                "other gains or another scenario.")] = None,
     allow_mismatch: Annotated[bool, typer.Option(
-        "--allow-mismatch", help="Export gains tuned for another scenario, or whose named certificate is about other "
-                                 "gains, invalid or short of its goal (recorded in both files and in --json).")] = False,
+        "--allow-mismatch", help="Export gains tuned for another scenario, whose named certificate is about other "
+                                 "gains, invalid or short of its goal, or that the --simulation flags or is not about "
+                                 "(recorded in both files and in --json).")] = False,
 ) -> None:
     """Write the firmware heading PI (study eq. 8) as C99 for a Cortex-M3.
 
     The gains file's control period must equal the scenario's. Exit 2 on bad input (file and key
     named), with nothing written; also when the gains were tuned for another scenario or their
-    named certificate is about other gains, invalid or short of its goal (both files named),
-    unless --allow-mismatch, which the generated files and --json then record.
+    named certificate is about other gains, invalid or short of its goal, or the --simulation
+    result flags them or is about other gains (both files named), unless --allow-mismatch,
+    which the generated files and --json then record.
     """
     from robust_pi.export.c_inputs import read_export_spec
     from robust_pi.export.c_source import generate_c
 
-    spec = read_export_spec(gains, scenario, allow_mismatch=allow_mismatch)
+    spec = read_export_spec(gains, scenario, allow_mismatch=allow_mismatch, simulation_path=simulation)
     generated = generate_c(spec, fixed_point=fixed_point)
     files = OutputSet(out)
     for name, text in generated.files.items():

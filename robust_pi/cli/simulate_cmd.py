@@ -21,7 +21,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 from rich.table import Table
 
 from robust_pi.cli.out_folder import announce, require_folder
-from robust_pi.cli.options import (DrawSeed, ManoeuvreOpt, OutDir, ScenarioArg, Scheduler, Workers,
+from robust_pi.cli.options import (DrawSeed, ManoeuvreOpt, OutDir, ScenarioArg, Scheduler,
                                 chosen_manoeuvres, default_out)
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
@@ -32,7 +32,6 @@ from robust_pi.validation.executors import job_executor
 from robust_pi.export.gains_reader import read_gains
 from robust_pi.validation.metrics_doc import FIELDS, cell_text, metrics_document
 from robust_pi.validation.plots import heading_png
-from robust_pi.io.digest import sha256_file
 from robust_pi.validation.checkpoint import Checkpoint
 from robust_pi.validation.chunks import Job
 from robust_pi.validation.job import run_job
@@ -60,7 +59,7 @@ def simulate(
     seed: DrawSeed = 0,
     chunk_runs: Annotated[int, typer.Option("--chunk-runs", min=1, help="Runs per chunk: with --runs > 1 each finished chunk is kept in DIR/.simulate-checkpoint/ and a rerun of the same job resumes from it (the results do not depend on the chunking).")] = DEFAULT_CHUNK_RUNS,
     max_runs: Annotated[int, typer.Option("--max-runs", min=1, help="Refuse more --runs than this (exit 2, with the estimated time and memory); raise it to run a larger job. A job that would not fit in memory is refused whatever this says.")] = DEFAULT_MAX_RUNS,
-    workers: Workers = 1,
+    workers: Annotated[int, typer.Option(min=1, help="Local worker processes (one job per chunk of runs of one manoeuvre).")] = 1,
     scheduler: Scheduler = None,
     out: OutDir = default_out("simulate"),
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar or summary.")] = False,
@@ -87,7 +86,7 @@ def simulate(
                   key="--runs")
     job = Job(scenario=loaded, kp=kp, ki=ki, manoeuvres=names, runs=runs, seed=seed, heading_enabled=heading_loop,
               chunk_runs=chunk_runs)
-    checkpoint = Checkpoint(out, job, sha256_file(scenario_path)) if runs > 1 else None
+    checkpoint = Checkpoint(out, job, loaded.sha256) if runs > 1 else None
     with job_executor(workers=workers, scheduler=scheduler) as executor, \
             _progress(quiet, len(job.chunks())) as advance:
         result = run_job(job, checkpoint=checkpoint, executor=executor, progress=advance, note=_note)

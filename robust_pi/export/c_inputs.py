@@ -13,8 +13,11 @@ gains whose provenance names another scenario than the one given (or the default
 gains whose named certificate exists but is about other gains (system.controller), fails the
 solver-free check, or proves a claim short of its goal. With ``allow_mismatch`` they are
 exported anyway and the words are kept in ``ExportSpec.overrides`` for the output to record.
-A schedule's certificate is not checked here (system.controller names fixed gains only), nor
-whether the gains simulate stably.
+With ``simulation_path`` (``export-c --simulation``, a ``simulate`` metrics.json) fixed gains are
+also refused when that simulation is about other gains or another scenario, or flags a run
+unstable or oscillating (``robust_pi.io.simulation_ties``). A schedule's certificate is not
+checked here (system.controller names fixed gains only); without ``--simulation`` nothing
+says whether the gains simulate stably.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from robust_pi.io.belonging import ScenarioFile, controller_mismatch, named_cert
     scenario_mismatch
 from robust_pi.io.digest import sha256_file
 from robust_pi.io.jsonio import check_schema, load_json
+from robust_pi.io.simulation_ties import simulation_mismatches
 from robust_pi.export.c_example import Integration, integration_of
 from robust_pi.export.schedule import KIND as SCHEDULED, ScheduleTable, read_schedule
 from robust_pi.scenario import default_scenario_path, load_scenario
@@ -66,7 +70,7 @@ class ExportSpec:
 
 
 def read_export_spec(gains_path: str | Path, scenario_path: str | Path | None = None, *,
-                     allow_mismatch: bool = False) -> ExportSpec:
+                     allow_mismatch: bool = False, simulation_path: str | Path | None = None) -> ExportSpec:
     """Validate the gains file against the scenario; ``BadInputError`` names file and key.
 
     Files that do not belong together (see the module doc) are refused naming both, unless
@@ -90,12 +94,19 @@ def read_export_spec(gains_path: str | Path, scenario_path: str | Path | None = 
         raise BadInputError(f"expected a positive finite clamp, got {limit!r}", source=str(scenario_file),
                             key="firmware.heading_limit")
     provenance = document.get("provenance", {})
-    overrides = [refuse_unless(scenario_mismatch(gains_path, ScenarioFile(
-        path=scenario_file, name=scenario.name, sha256=scenario.sha256)), allow_mismatch, source=source,
-        key="provenance")]
+    scenario_ref = ScenarioFile(path=scenario_file, name=scenario.name, sha256=scenario.sha256)
+    overrides = [refuse_unless(scenario_mismatch(gains_path, scenario_ref), allow_mismatch, source=source,
+                               key="provenance")]
     if gains is not None:
         overrides += certificate_ties(gains_path, gains.kp, gains.ki, period, allow_mismatch)
-    named = (gains_path, scenario_file, named_certificate(gains_path))
+    if simulation_path is not None:
+        if gains is None:
+            raise BadInputError("simulate runs fixed gains only: a schedule cannot be tied to a simulation",
+                                source=str(simulation_path), key="--simulation")
+        overrides += [refuse_unless(words, allow_mismatch, source=source, key="--simulation") for words in
+                      simulation_mismatches(simulation_path, kp=gains.kp, ki=gains.ki, scenario=scenario_ref,
+                                            gains_path=gains_path)]
+    named = (gains_path, scenario_file, named_certificate(gains_path), simulation_path)
     return ExportSpec(
         overrides=tuple(_names_only(words, named) for words in overrides if words is not None),
         kp=gains.kp if gains else None, ki=gains.ki if gains else None, schedule=table,

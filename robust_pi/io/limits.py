@@ -113,33 +113,46 @@ class _TimeUp(BaseException):
     KeyboardInterrupt, so that no ``except Exception`` of the computation takes it for a fault."""
 
 
+#: Seconds between repeated alarms once the budget is spent (a stop swallowed by compiled code).
+_REPEAT = 0.05
+
+
 @contextlib.contextmanager
 def wall_clock_limit(seconds: float, *, override: str, source: str, key: str, what: str):
     """Stop the block after ``seconds`` of wall-clock time with ``BadInputError`` (exit 2) naming
     ``override``, the flag that raises the budget.
 
-    ``setitimer(ITIMER_REAL)`` delivers SIGALRM when the time is up; CPython runs the handler in
-    the main thread at the next bytecode boundary, so a computation is stopped within one call into
-    compiled code (an eigenproblem, a solver call) of the deadline. The previous handler and timer
-    are restored on exit. Outside the main thread (no signal handlers there) the block runs
-    without a limit. Outputs written after the block are unaffected: a stopped run writes nothing.
+    ``setitimer(ITIMER_REAL)`` delivers SIGALRM when the time is up, and again every ``_REPEAT``
+    s; CPython runs the handler in the main thread at the next bytecode boundary (or when compiled
+    code checks for signals), where it raises. Compiled code that checks signals may swallow that
+    exception and fail in its own way (CasADi returns no result), so once the time is up any
+    exception leaving the block, and a block that ends normally after all, is the stop: a run past
+    its budget never yields a result. The previous handler is restored and the timer cancelled on
+    exit. Outside the main thread (no signal handlers there) the block runs without a limit.
+    Outputs written after the block are unaffected: a stopped run writes nothing.
     """
     if not math.isfinite(seconds) or threading.current_thread() is not threading.main_thread():
         yield
         return
+    up = []
 
     def time_up(signum, frame):
+        up.append(time.monotonic())
         raise _TimeUp()
 
     started = time.monotonic()
     previous = signal.signal(signal.SIGALRM, time_up)
-    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
+    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3), _REPEAT)
     try:
         try:
             yield
         finally:
             signal.setitimer(signal.ITIMER_REAL, 0.0)   # an alarm just before this is caught below
-    except _TimeUp:
+        if up:
+            raise _TimeUp()
+    except BaseException as exc:
+        if not up or isinstance(exc, KeyboardInterrupt):
+            raise
         spent = time.monotonic() - started
         shown = f"{spent:.2g} s" if spent < 10 else format_seconds(spent)
         raise BadInputError(f"stopped after {shown} of wall-clock time, the budget of {what}; "

@@ -132,4 +132,5 @@ def job_result(job: Job, mergers: dict[str, Merger]) -> ValidationRun:
     """The whole job's ``ValidationRun`` once every chunk was added to its manoeuvre's merger."""
     return ValidationRun(scenario=job.scenario, kp=job.kp, ki=job.ki, seed=job.seed,
                          draw=parameter_draw(job.scenario, job.runs, job.seed),
-                         manoeuvres=tuple(mergers[name].result() for name in job.manoeuvres))
+                         manoeuvres=tuple(mergers[name].result() for name in job.manoeuvres),
+                         heading_enabled=job.heading_enabled)

@@ -56,15 +56,29 @@ def cell_text(key: str, value, digits: int = 3) -> str:
 
 
 def metrics_document(run: ValidationRun) -> dict:
-    """``{"schema": "robust-pi/metrics@1", "manoeuvres": {NAME: {fields}}}``."""
-    return {"schema": SCHEMA, "manoeuvres": {m.name: worst_over_runs(m.per_run) for m in run.manoeuvres}}
+    """``{"schema": "robust-pi/metrics@1", "manoeuvres": {NAME: {fields}}, "simulated": {...}}``:
+    the worst figures and what was simulated (``simulated``, so that a reader can tie the verdict
+    to the gains and the scenario, e.g. ``export-c --simulation``)."""
+    return {"schema": SCHEMA, "manoeuvres": manoeuvre_figures(run), "simulated": simulated(run)}
+
+
+def manoeuvre_figures(run: ValidationRun) -> dict:
+    """NAME -> the worst figures over the runs of that manoeuvre."""
+    return {m.name: worst_over_runs(m.per_run) for m in run.manoeuvres}
+
+
+def simulated(run: ValidationRun) -> dict:
+    """What a validation run simulated: the scenario (name, sha256 of its file), the heading gains
+    (exactly the floats used), whether the heading loop was on, the runs and the seed."""
+    return {"scenario": run.scenario.name, "scenario_sha256": run.scenario.sha256, "kp": float(run.kp),
+            "ki": float(run.ki), "heading_loop": bool(run.heading_enabled), "runs": run.runs, "seed": run.seed}
 
 
 def comparison_document(runs: dict[str, ValidationRun]) -> dict:
     """``{"schema": "robust-pi/comparison@1", "controllers": {CONTROLLER: {"manoeuvres": {...}}}}``
     (docs/formats.md §comparison): the same per-manoeuvre figures for each named controller's run."""
     return {"schema": COMPARISON_SCHEMA,
-            "controllers": {name: {"manoeuvres": metrics_document(run)["manoeuvres"]} for name, run in runs.items()}}
+            "controllers": {name: {"manoeuvres": manoeuvre_figures(run)} for name, run in runs.items()}}
 
 
 def worst_key(run: dict) -> tuple[bool, bool, float]:

@@ -61,6 +61,7 @@ class ValidationRun:
     draw: ParameterDraw
     manoeuvres: tuple[ManoeuvreRun, ...]
     controller: LtiStage | None = None
+    heading_enabled: bool = True
 
     @property
     def runs(self) -> int:
@@ -103,4 +104,4 @@ def run_validation(scenario: Scenario, *, kp: float, ki: float, manoeuvres: tupl
             done.append(future.result())
             report(name)
     return ValidationRun(scenario=scenario, kp=kp, ki=ki, seed=seed, draw=parameter_draw(scenario, runs, seed),
-                         manoeuvres=tuple(done), controller=controller)
+                         manoeuvres=tuple(done), controller=controller, heading_enabled=heading_enabled)

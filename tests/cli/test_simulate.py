@@ -26,7 +26,11 @@ def test_issue_command_writes_the_metrics(tmp_path):
     out = tmp_path / "out"
     assert run(["simulate", str(DEFAULT), "--manoeuvre", "split-friction-launch", "--out", str(out), "--quiet"]) == 0
     doc = _metrics(out)
-    assert set(doc) == {"schema", "manoeuvres"} and doc["schema"] == "robust-pi/metrics@1"
+    assert set(doc) == {"schema", "manoeuvres", "simulated"} and doc["schema"] == "robust-pi/metrics@1"
+    scenario = load_scenario(DEFAULT)
+    assert doc["simulated"] == {"scenario": scenario.name, "scenario_sha256": scenario.sha256, "heading_loop": True,
+                                "kp": scenario.baseline.kp.value, "ki": scenario.baseline.ki.value, "runs": 1,
+                                "seed": 0}
     assert list(doc["manoeuvres"]) == ["split-friction-launch"]
     m = doc["manoeuvres"]["split-friction-launch"]
     assert set(m) == FIELDS and m["runs"] == 1 and m["unstable_runs"] == 0

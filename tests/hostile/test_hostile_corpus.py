@@ -26,7 +26,7 @@ class ComputationStarted(Exception):
 
 
 #: (module, attribute) of each verb's computation, called only after its inputs were read.
-COMPUTATIONS = (("robust_pi.tuning.run", "run_tune"), ("robust_pi.cli.simulate_cmd", "run_validation"),
+COMPUTATIONS = (("robust_pi.tuning.run", "run_tune"), ("robust_pi.cli.simulate_cmd", "run_job"),
                 ("robust_pi.cli.mu_cmd", "mu_bounds"), ("robust_pi.cli.mu_cmd", "mu_sweep"),
                 ("robust_pi.cli.hinfstruct_cmd", "hinfstruct"), ("robust_pi.cli.compare_cmd", "_problem"))
 
