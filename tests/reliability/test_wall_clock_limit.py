@@ -35,6 +35,26 @@ def test_a_block_past_its_budget_is_stopped_and_the_handler_restored():
     assert signal.getsignal(signal.SIGALRM) is before and signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
 
 
+def test_a_stop_swallowed_by_the_computation_still_stops_it():
+    """Compiled code that checks signals may swallow the stop (CasADi returns no result); a block
+    that then fails otherwise, or even ends normally, is still stopped: no result past the budget."""
+    with pytest.raises(BadInputError, match="stopped after"):
+        with _limit(0.1):
+            try:
+                while True:
+                    pass
+            except BaseException:
+                pass
+    with pytest.raises(BadInputError, match="stopped after"):
+        with _limit(0.1):
+            try:
+                while True:
+                    pass
+            except BaseException:
+                raise AttributeError("'NoneType' object has no attribute 'reshape'") from None
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+
+
 def test_a_block_within_its_budget_is_untouched():
     with _limit(0.5):
         value = sum(range(1000))
