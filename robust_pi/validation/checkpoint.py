@@ -23,6 +23,7 @@ from typing import Iterator
 import numpy as np
 
 import robust_pi
+from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import atomic_write_bytes, dumps_json, remove_stale_temporaries
 from robust_pi.io.digest import sha256_bytes
 from robust_pi.model.experiments import Trajectory
@@ -82,8 +83,7 @@ class Checkpoint:
             key = None
         if key != self.key:
             self.discard()
-            self.notes.append(f"discarded the checkpoint in {self.folder} of an interrupted run of another job "
-                              f"(its {_differences(key, self.key)} differ)")
+            self.notes.append(f"discarded the checkpoint in {self.folder}: {_differences(key, self.key)}")
             return
         self._started = True
         found = 0
@@ -102,10 +102,14 @@ class Checkpoint:
 
     def save(self, chunk: ChunkResult) -> None:
         """Write one finished chunk (and, first, the job's identity)."""
-        if not self._started:
-            atomic_write_bytes(self.folder / JOB_FILE, dumps_json(self.key).encode())
-            self._started = True
-        atomic_write_bytes(self.folder / chunk_name(self.job, chunk.name, chunk.start), _chunk_bytes(chunk))
+        try:
+            if not self._started:
+                atomic_write_bytes(self.folder / JOB_FILE, dumps_json(self.key).encode())
+                self._started = True
+            atomic_write_bytes(self.folder / chunk_name(self.job, chunk.name, chunk.start), _chunk_bytes(chunk))
+        except OSError as exc:
+            raise BadInputError(f"cannot write the checkpoint ({exc.strerror}: {exc.filename})",
+                                source=str(self.folder), key="--out") from None
 
     def discard(self) -> None:
         """Remove the folder (after the outputs are written, or when it belongs to another job)."""
@@ -114,9 +118,11 @@ class Checkpoint:
 
 
 def _differences(old, new: dict) -> str:
+    """Why a checkpoint's job.json is not this job's, in words."""
     if not isinstance(old, dict):
-        return "job.json (unreadable)"
-    return ", ".join(k for k in new if old.get(k) != new[k]) or "keys"
+        return f"its {JOB_FILE} is missing or unreadable"
+    keys = ", ".join(k for k in new if old.get(k) != new[k]) or "its keys"
+    return f"it is of an interrupted run of another job (different {keys})"
 
 
 def _chunk_bytes(chunk: ChunkResult) -> bytes:

@@ -1,11 +1,11 @@
 """Run a scenario's manoeuvres on the nonlinear slip plant for one heading-PI gain set.
 
-``runs == 1``: the nominal parameters, one run per manoeuvre. Run j's gyro noise is its own stream
-of ``seed`` (robust_pi.model.noise_streams), as in a chunked ``simulate`` job
-(robust_pi.validation.chunks), which therefore gives every run the same result.
+``runs == 1``: the nominal parameters, one run per manoeuvre.
 ``runs > 1``: Monte Carlo: ``runs`` parameter sets drawn uniformly from the scenario's ranges
 with ``numpy.random.default_rng(seed)`` (``robust_pi.scenario.sample``), simulated as one batch
-per manoeuvre; the same draw is used for every manoeuvre. Deterministic for a given seed.
+per manoeuvre; the same draw is used for every manoeuvre. Deterministic for a given seed. Run
+j's gyro noise is its own stream of ``seed`` (robust_pi.model.noise_streams), as in a chunked
+``simulate`` job (robust_pi.validation.chunks), which therefore gives every run the same result.
 
 With ``controller`` (a robust_pi.model.lti.LtiStage K(z), value = K(z) e) the firmware runs that
 state-space heading controller in the PI's incremental form instead of the PI (kp, ki unused).

@@ -63,7 +63,7 @@ def test_checkpoint_of_another_job_is_discarded_and_a_damaged_chunk_recomputed(t
     notes = []
     mine = Checkpoint(tmp_path, _job(), digest)
     first = run_job(_job(), checkpoint=mine, note=notes.append)
-    assert any("another job" in line and "seed" in line for line in notes), notes
+    assert any("another job (different seed)" in line for line in notes), notes
     assert first.manoeuvres[0].per_run == reference.manoeuvres[0].per_run
 
     (tmp_path / FOLDER / "m0-r2.npz").write_bytes(b"PK\x03\x04 not a whole archive")
