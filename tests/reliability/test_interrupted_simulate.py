@@ -129,7 +129,7 @@ def _kill_when_chunks_are_saved(folder: Path, sig: int, chunks: int) -> None:
     assert process.returncode == -sig
 
 
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL], ids=["SIGTERM", "SIGKILL"])
 def test_interrupted_job_resumes_to_the_uninterrupted_result(uninterrupted, tmp_path, sig):
     code, reference = uninterrupted
     out = tmp_path / "out"
