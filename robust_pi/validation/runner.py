@@ -1,9 +1,11 @@
 """Run a scenario's manoeuvres on the nonlinear slip plant for one heading-PI gain set.
 
-``runs == 1``: the nominal parameters, one run per manoeuvre (gyro noise from ``seed``).
+``runs == 1``: the nominal parameters, one run per manoeuvre.
 ``runs > 1``: Monte Carlo: ``runs`` parameter sets drawn uniformly from the scenario's ranges
 with ``numpy.random.default_rng(seed)`` (``robust_pi.scenario.sample``), simulated as one batch
-per manoeuvre; the same draw is used for every manoeuvre. Deterministic for a given seed.
+per manoeuvre; the same draw is used for every manoeuvre. Deterministic for a given seed. Run
+j's gyro noise is its own stream of ``seed`` (robust_pi.model.noise_streams), as in a chunked
+``simulate`` job (robust_pi.validation.chunks), which therefore gives every run the same result.
 
 With ``controller`` (a robust_pi.model.lti.LtiStage K(z), value = K(z) e) the firmware runs that
 state-space heading controller in the PI's incremental form instead of the PI (kp, ki unused).
@@ -29,11 +31,25 @@ from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
 
 @dataclass(frozen=True, kw_only=True)
 class ManoeuvreRun:
-    """One manoeuvre's batch: the trajectory and the engine's per-run metrics (batch order)."""
+    """One manoeuvre's batch: the trajectory and the engine's per-run metrics (batch order).
+
+    The trajectory holds every run (row j = run j), or, when ``shown`` is set (a chunked job,
+    robust_pi.validation.chunks), only run ``shown``; ``band`` is then the (2, steps) min and max
+    over all runs of the heading deviation psi_true - psi_ref."""
 
     name: str
     trajectory: Trajectory
     per_run: tuple[dict, ...]
+    band: np.ndarray | None = None
+    shown: int | None = None
+
+    def row(self, run: int) -> int:
+        """The trajectory row of run ``run``."""
+        if self.shown is None:
+            return run
+        if run != self.shown:
+            raise ValueError(f"{self.name}: the trajectory holds run {self.shown} only, not run {run}")
+        return 0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -45,6 +61,7 @@ class ValidationRun:
     draw: ParameterDraw
     manoeuvres: tuple[ManoeuvreRun, ...]
     controller: LtiStage | None = None
+    heading_enabled: bool = True
 
     @property
     def runs(self) -> int:
@@ -63,7 +80,8 @@ def simulate_manoeuvre(scenario: Scenario, name: str, *, kp: float, ki: float, r
     inputs = engine_inputs(scenario, kp=kp, ki=ki, heading_enabled=heading_enabled, draw=draw)
     firmware = inputs.firmware if controller is None else replace(inputs.firmware, heading_controller=controller)
     spec = manoeuvre_spec(scenario.manoeuvre(name))
-    trajectory = simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=draw.n)
+    trajectory = simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=draw.n,
+                          first_run=0)
     return ManoeuvreRun(name=name, trajectory=trajectory, per_run=tuple(metrics(trajectory, spec)))
 
 
@@ -86,4 +104,4 @@ def run_validation(scenario: Scenario, *, kp: float, ki: float, manoeuvres: tupl
             done.append(future.result())
             report(name)
     return ValidationRun(scenario=scenario, kp=kp, ki=ki, seed=seed, draw=parameter_draw(scenario, runs, seed),
-                         manoeuvres=tuple(done), controller=controller)
+                         manoeuvres=tuple(done), controller=controller, heading_enabled=heading_enabled)
