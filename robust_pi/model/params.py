@@ -3,7 +3,7 @@
 Every numeric field of ``PlantParams``, ``SensorParams`` and ``FirmwareParams`` (and the ``mu`` of a
 ``FloorPatch``) may be a float or a numpy array of shape ``(batch,)``: a batch of runs with
 different parameters is one engine call (fields broadcast against each other). Integer-valued
-fields (``pwm_levels``, ``cpr``, ``yaw_latency_samples``) may be arrays of integers.
+fields (``pwm_levels``, ``cpr``) may be arrays of integers.
 Manoeuvres (command profiles and events) are shared by every run of a batch.
 
 Nominal values (``.nominal()``) are those of the table in docs/scenarios.md §parameters
@@ -98,9 +98,12 @@ class SensorParams:
 
     ``gyro_noise_density`` in rad/s/sqrt(Hz) (per-sample std = density / sqrt(T_c));
     ``gyro_bias`` rad/s (the initial bias); ``gyro_scale_error`` a fraction (0.03 = +3 %); the
-    yaw the firmware sees is ``yaw_latency_samples`` control periods old; ``gyro_bias_walk``
+    yaw the firmware sees is ``yaw_latency_samples`` control periods old (>= 0, may be fractional:
+    linear interpolation between the stored yaw samples, sensors.delayed_yaw); ``gyro_bias_walk``
     (rad/s/sqrt(s), default 0: constant bias) drives a bias random walk, per-sample increment std
-    walk * sqrt(T_c).
+    walk * sqrt(T_c). ``gyro_bandwidth`` (Hz, default inf: no filter) is the gyro's digital
+    low-pass filter, modelled as a first-order low-pass of time constant 1/(2 pi bandwidth) on
+    the yaw rate (sensors.dlpf_step).
     """
 
     gyro_noise_density: Num = 0.0
@@ -108,6 +111,7 @@ class SensorParams:
     gyro_scale_error: Num = 0.0
     yaw_latency_samples: Num = 1
     gyro_bias_walk: Num = 0.0
+    gyro_bandwidth: Num = math.inf
 
     @classmethod
     def nominal(cls) -> SensorParams:

@@ -96,6 +96,12 @@ def setting(value: Any, where: Where, limits: Limits, *, whole: bool = False) ->
     return Setting(value=converted, unit=limits.unit)
 
 
+def exact_quantity(value: Any, where: Where, limits: Limits) -> Quantity:
+    """``{value, unit}`` -> a Quantity with the range [value, value] (an exactly known parameter)."""
+    exact = setting(value, where, limits)
+    return Quantity(nominal=exact.value, lo=exact.value, hi=exact.value, unit=limits.unit)
+
+
 def _physical(x: float, limits: Limits, where: Where) -> None:
     problem = limits.violation(x)
     if problem:

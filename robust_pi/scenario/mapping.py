@@ -4,11 +4,14 @@ The scenario speaks in the file's vocabulary (key paths, SI values, wheel names)
 takes ``PlantParams``, ``FirmwareParams``, ``SensorParams``, ``FloorMap`` and ``ManoeuvreSpec``.
 Parameter values come from a ``ParameterDraw`` (nominal or Monte Carlo, batched (n,) arrays).
 The warp is stored in the file as a fraction of the static wheel load m g / 4 and handed to the
-engine in newtons: W = warp * m * g / 4 (docs/math.md §normal-loads).
+engine in newtons: W = warp * m * g / 4 (docs/math.md §normal-loads). The yaw latency (samples, drawn
+like every ranged parameter, may be fractional) and the gyro's low-pass bandwidth (absent: none,
+an infinite bandwidth) go to ``SensorParams``.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,7 +29,7 @@ _PLANT = {"robot.mass": "mass", "robot.inertia": "inertia", "robot.wheel_radius"
           "motor.coulomb_torque": "tau_c", "motor.viscous_friction": "b_v", "motor.battery_voltage": "v_bat",
           "floor.mu": "mu_nominal", "floor.rolling_resistance": "mu_rr", "floor.slip_velocity": "v_s"}
 _SENSORS = {"sensors.gyro_noise_density": "gyro_noise_density", "sensors.gyro_bias": "gyro_bias",
-            "sensors.gyro_scale_error": "gyro_scale_error"}
+            "sensors.gyro_scale_error": "gyro_scale_error", "sensors.yaw_latency": "yaw_latency_samples"}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -49,8 +52,9 @@ def engine_inputs(scenario, *, kp: float, ki: float, heading_enabled: bool = Tru
                         warp=_col(v["robot.warp"] * v["robot.mass"] * G / 4.0), g=G,
                         pwm_levels=int(scenario.firmware.pwm_levels.value),
                         cpr=int(scenario.sensors.encoder_cpr.value))
+    bandwidth = scenario.sensors.gyro_bandwidth
     sensors = SensorParams(**{field: _col(v[path]) for path, field in _SENSORS.items()},
-                           yaw_latency_samples=int(scenario.sensors.yaw_latency.value))
+                           gyro_bandwidth=math.inf if bandwidth is None else bandwidth.value)
     fw = scenario.firmware
     firmware = FirmwareParams(t_c=fw.control_period.value, kp_w=fw.speed_kp.value, ki_w=fw.speed_ki.value,
                               pwm_clamp=int(fw.pwm_limit.value), heading_kp=float(kp), heading_ki=float(ki),

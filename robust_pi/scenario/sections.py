@@ -13,7 +13,7 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 from robust_pi.io.fields import Where, keys, string, table
-from robust_pi.scenario.fields import Limits, Quantity, Setting, quantity, setting
+from robust_pi.scenario.fields import Limits, Quantity, Setting, exact_quantity, quantity, setting
 
 POS = math.inf
 
@@ -24,6 +24,13 @@ MAX_MASS, MAX_INERTIA = 1000.0, 1000.0
 #: Heading-loop periods an MCU interrupt can run (10 kHz down to 1 Hz): beyond them the simulation's
 #: step count (duration / period) is unbounded or the loop is not a feedback loop at all.
 MIN_PERIOD, MAX_PERIOD = 1e-4, 1.0
+#: Yaw latencies, control periods: a heading loop whose yaw is more than 100 periods old is not
+#: the class of loop this tool tunes (a typing error, e.g. milliseconds written as samples).
+MAX_LATENCY = 100.0
+#: Keys a section may leave out (their dataclass default applies).
+OPTIONAL = {"gyro_bandwidth"}
+#: Quantities that also accept the exact form ``{value, unit}`` (read as the range [value, value]).
+EXACT_ALLOWED = {"yaw_latency"}
 
 
 def _pos(unit: str, hi: float = POS) -> Limits:
@@ -79,14 +86,21 @@ class Floor:
 
 @dataclass(frozen=True, kw_only=True)
 class Sensors:
-    """Wheel encoders and the MPU6050-class gyro (yaw = integral of the gyro rate)."""
+    """Wheel encoders and the MPU6050-class gyro (yaw = integral of the gyro rate).
+
+    ``yaw_latency`` (samples, may be fractional) is an uncertain parameter; the legacy exact form
+    ``{value, unit}`` reads as the range [value, value]. ``gyro_bandwidth`` (Hz) is the gyro's
+    digital low-pass filter (MPU6050 DLPF_CFG, docs/scenarios.md §dlpf); None (key absent): no
+    filter modelled.
+    """
 
     gyro_model: str
     encoder_cpr: Setting
     gyro_noise_density: Quantity
     gyro_bias: Quantity
     gyro_scale_error: Quantity
-    yaw_latency: Setting
+    yaw_latency: Quantity
+    gyro_bandwidth: Setting | None = None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -120,6 +134,7 @@ QUANTITIES: dict[type, dict[str, Limits]] = {
     Sensors: {
         "gyro_noise_density": _nonneg("rad/s/sqrt(Hz)"), "gyro_bias": _free("rad/s"),
         "gyro_scale_error": Limits(unit="1", lo=-1.0, hi=1.0, lo_open=True, hi_open=True),
+        "yaw_latency": Limits(unit="samples", lo=0.0, hi=MAX_LATENCY),
     },
     Firmware: {},
 }
@@ -128,7 +143,7 @@ SETTINGS: dict[type, dict[str, tuple[Limits, bool]]] = {
     Robot: {},
     Motor: {},
     Floor: {},
-    Sensors: {"encoder_cpr": (_pos("counts/rev"), True), "yaw_latency": (_nonneg("samples"), True)},
+    Sensors: {"encoder_cpr": (_pos("counts/rev"), True), "gyro_bandwidth": (_pos("Hz"), False)},
     Firmware: {
         "pwm_levels": (_pos("counts"), True), "pwm_frequency": (_pos("Hz"), False),
         "pwm_limit": (_pos("counts"), True), "control_period": (Limits(unit="s", lo=MIN_PERIOD, hi=MAX_PERIOD), False),
@@ -139,14 +154,19 @@ SETTINGS: dict[type, dict[str, tuple[Limits, bool]]] = {
 
 
 def read_section(cls: type, value: Any, where: Where) -> Any:
-    """Read one section table into ``cls``; every field is required, no other key is allowed."""
+    """Read one section table into ``cls``; every field but the OPTIONAL ones is required, no other
+    key is allowed."""
     spec = table(value, where)
     names = [f.name for f in fields(cls)]
-    keys(spec, names, names, where)
+    keys(spec, names, [n for n in names if n not in OPTIONAL], where)
     quantities, settings = QUANTITIES[cls], SETTINGS[cls]
     values = {}
     for name in names:
-        if name in quantities:
+        if name not in spec:
+            continue
+        if name in EXACT_ALLOWED and isinstance(spec[name], dict) and "value" in spec[name]:
+            values[name] = exact_quantity(spec[name], where.at(name), quantities[name])
+        elif name in quantities:
             values[name] = quantity(spec[name], where.at(name), quantities[name])
         elif name in settings:
             limits, whole = settings[name]

@@ -133,7 +133,9 @@ def test_open_loop_batch_input_shapes():
                                  weak_motors=(MotorWeakness(wheel=4, factor=0.5),))}, "weak_motors"),
     ({"manoeuvre": ManoeuvreSpec(name="x", duration=1.0,
                                  vx=Profile(times=(1.0, 0.0), values=(0.0, 1.0)))}, "vx"),
-    ({"sensors": SensorParams(yaw_latency_samples=1.5)}, "yaw_latency_samples"),
+    ({"sensors": SensorParams(yaw_latency_samples=-0.5)}, "yaw_latency_samples"),
+    ({"sensors": SensorParams(yaw_latency_samples=np.nan)}, "yaw_latency_samples"),
+    ({"sensors": SensorParams(gyro_bandwidth=0.0)}, "gyro_bandwidth"),
 ])
 def test_bad_engine_inputs_are_named(kwargs, key):
     args = {"plant": PLANT, "firmware": FW, "sensors": SensorParams(), "floor": FloorMap(),

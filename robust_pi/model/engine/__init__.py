@@ -3,8 +3,8 @@ integrator, one firmware period, the batch kernel, the packer from params.py, an
 scipy reference integrator. Call it through ``robust_pi.model.experiments``.
 
 Not modelled (documented limits): motor inductance (electrics quasi-static), roller-gap ripple
-and effective-radius variation, the MPU6050 DLPF (its group delay belongs in the yaw latency),
-DMP start-up wander, suspension / vertical dynamics (normal loads are quasi-static), current
+and effective-radius variation, the DLPF's exact (undocumented) filter structure (it is modelled as a
+first-order low-pass at its configured bandwidth: sensors.py), DMP start-up wander, suspension / vertical dynamics (normal loads are quasi-static), current
 limits of the motor driver. (The gyro bias random walk is modelled: SensorParams.gyro_bias_walk.)
 
 Maintenance: numba's on-disk cache (``cache=True``) is keyed by each function's own source file,

@@ -2,7 +2,9 @@ r"""One control period of the MCU, at t_k = k T_c: sample sensors, run the loops
 
 Order of operations (as in a timer-interrupt firmware):
 
-1. encoder counts and gyro sample from the plant state at t_k; yaw integrated (sensors.py);
+1. encoder counts from the plant state at t_k, the gyro sample from its low-pass-filtered yaw rate
+   (fw[FGYRO], advanced with the plant by the integrator loop: sensors.dlpf_step); yaw integrated
+   and read ``lat`` samples late (sensors.delayed_yaw);
 2. heading PI (or the state-space heading controller, if given) on the (latency-delayed) yaw, if
    enabled; plus any external correction u_ext; then the heading filter u' = F(z) u, if given
    (firmware.py, lti.py);
@@ -25,13 +27,14 @@ from numba import njit
 from robust_pi.model.engine import layout as L
 from robust_pi.model.engine.physics import floor_mu, normal_loads, rhs
 from robust_pi.model.firmware import heading_pi, heading_ss, lti_step, speed_pi, wheel_targets
-from robust_pi.model.sensors import encoder_count, encoder_speed, gyro_sample
+from robust_pi.model.sensors import delayed_yaw, encoder_count, encoder_speed, gyro_sample
 
 
 @njit(cache=True)
 def init_firmware(y, par, fw):
     """Firmware state at power-up: zero loops, encoder counts of the initial angles."""
     fw[:] = 0.0
+    fw[L.FGYRO] = y[L.WZ]
     for i in range(4):
         fw[L.FCNT0 + i] = encoder_count(y[L.TH0 + i], par[L.CPR])
 
@@ -52,10 +55,10 @@ def control_update(k, y, par, lat, fw, yaw_hist, noise_k, cmd_k, u_ext, weak, un
         fw[L.FCNT0 + i] = c
     sigma = par[L.GND] / np.sqrt(tc)
     bias = par[L.GBIAS] + fw[L.FBIAS]
-    fw[L.FYAW] += gyro_sample(y[L.WZ], par[L.GSCALE], bias, sigma, noise_k[L.NWHITE]) * tc
+    fw[L.FYAW] += gyro_sample(fw[L.FGYRO], par[L.GSCALE], bias, sigma, noise_k[L.NWHITE]) * tc
     fw[L.FBIAS] += par[L.GWALK] * np.sqrt(tc) * noise_k[L.NWALK]
     yaw_hist[k] = fw[L.FYAW]
-    yaw_meas = yaw_hist[k - lat] if k >= lat else 0.0
+    yaw_meas = delayed_yaw(yaw_hist, k, lat)
     u, hsat = u_ext, False
     if heading_on:
         if stages_on[1]:

@@ -3,7 +3,7 @@ r"""The batch kernel: every run of a batch, control period by control period, in
 For each run (numba ``prange`` over the batch): start at rest at the origin; for k = 0..steps-1
 run the firmware at t_k (control.py), record, then integrate the plant over [t_k, t_k + T_c] with
 ``substeps`` ROS2 steps of h = T_c / substeps (ros2.py), so every ZOH discontinuity falls on a
-step boundary. A run whose state becomes non-finite is stopped, its remaining outputs are NaN
+step boundary; after each step the gyro's low-pass state follows (sensors.dlpf_step). A run whose state becomes non-finite is stopped, its remaining outputs are NaN
 and its status is 1 (0 = completed).
 """
 
@@ -15,6 +15,7 @@ from numba import njit, prange
 from robust_pi.model.engine import layout as L
 from robust_pi.model.engine.control import control_update, init_firmware
 from robust_pi.model.engine.ros2 import ros2_step
+from robust_pi.model.sensors import dlpf_step
 
 
 @njit(cache=True)
@@ -41,7 +42,9 @@ def run_one(par, lat, geo, mask, mup, cmd, u_ext, weak, unload, noise, heading_o
                        unload[k], heading_on, hold, normal, geo, mask, mup, vec, mat, tmp,
                        out[k], flags[k], stages, stages_on, lx)
         for _ in range(substeps):
+            w0 = y[L.WZ]
             ros2_step(y, h, par, hold, normal, geo, mask, mup, vec, mat, small)
+            fw[L.FGYRO] = dlpf_step(fw[L.FGYRO], w0, y[L.WZ], h, par[L.GTAUF])
         if not np.all(np.isfinite(y)):
             out[k + 1:, :] = np.nan
             return 1
@@ -51,7 +54,7 @@ def run_one(par, lat, geo, mask, mup, cmd, u_ext, weak, unload, noise, heading_o
 @njit(parallel=True, cache=True)
 def run_batch(par, lat, geo, mask, mup, cmd, u_ext, weak, unload, noise, heading_on, substeps,
               out, flags, status, stages, stages_on):
-    """All runs: par (B, NPAR), lat (B,), mup (B, P), u_ext (B, steps), noise (B, steps, NNOISE)."""
+    """All runs: par (B, NPAR), lat (B,) float samples, mup (B, P), u_ext (B, steps), noise (B, steps, NNOISE)."""
     for j in prange(par.shape[0]):
         status[j] = run_one(par[j], lat[j], geo, mask, mup[j], cmd, u_ext[j], weak, unload,
                             noise[j], heading_on, substeps, out[j], flags[j], stages, stages_on)

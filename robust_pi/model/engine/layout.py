@@ -18,8 +18,9 @@ NVEL = 7  # velocity block y[VX:]
 (MASS, INERTIA, R, A, B, H, CX, CY, WARP, JW, KE, RES, ETA, TAUC, BV, VBAT, LEVELS, CPR, MU0,
  MURR, VS, OMEPS, G,
  GND, GBIAS, GSCALE, GLAT, GWALK,
- TC, KPW, KIW, PWMCLAMP, HKP, HKI, HCLAMP) = range(35)
-NPAR = 35
+ TC, KPW, KIW, PWMCLAMP, HKP, HKI, HCLAMP,
+ GTAUF) = range(36)
+NPAR = 36  # GTAUF: time constant of the gyro's low-pass filter, 1/(2 pi bandwidth) s (0: none)
 
 # hold vector: V_0..3, load factor 0..3, a_x, a_y
 HV0, HN0, HAX, HAY = 0, 4, 8, 9
@@ -28,9 +29,11 @@ NHOLD = 10
 # firmware state: heading value, heading e_prev, pwm value 0..3, speed e_prev 0..3,
 # encoder counts_prev 0..3, integrated yaw, gyro bias drift (random-walk part), previous linear
 # output of a state-space heading controller (firmware.heading_ss), heading loop started (0 before
-# its first call: e_prev is then taken from the first measurement)
+# its first call: e_prev is then taken from the first measurement), the gyro's low-pass-filtered
+# yaw rate (sensors.dlpf_step; advanced with the plant at every integrator step)
 FVAL, FEPREV, FPWM0, FWEPREV0, FCNT0, FYAW, FBIAS, FKPREV, FHSTART = 0, 1, 2, 6, 10, 14, 15, 16, 17
-NFW = 18
+FGYRO = 18
+NFW = 19
 
 # LTI stage state rows (lti.py): heading filter state / scratch, heading controller state / scratch
 LFX, LFT, LKX, LKT = 0, 1, 2, 3

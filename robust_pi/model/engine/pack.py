@@ -76,6 +76,10 @@ def parameter_rows(plant: PlantParams, sensors: SensorParams, firmware: Firmware
             par[:, col] = _column(obj, name, batch)
     if gyro_bias is not None:
         par[:, L.GBIAS] = gyro_bias
+    bandwidth = _column(sensors, "gyro_bandwidth", batch) * np.ones(batch)
+    if not np.all(bandwidth > 0):
+        raise BadInputError("must be > 0 Hz (math.inf: no filter)", source=SOURCE, key="SensorParams.gyro_bandwidth")
+    par[:, L.GTAUF] = 1.0 / (2.0 * np.pi * bandwidth)
     for name, col in (("mass", L.MASS), ("inertia", L.INERTIA), ("r", L.R), ("jw", L.JW),
                       ("resistance", L.RES), ("v_s", L.VS), ("omega_eps", L.OMEPS),
                       ("pwm_levels", L.LEVELS), ("cpr", L.CPR), ("t_c", L.TC)):
@@ -141,9 +145,9 @@ def pack(plant, firmware, sensors, floor, manoeuvre: ManoeuvreSpec, batch: int |
     t = np.arange(steps) * t_c
     cmd = np.stack([sample_profile(getattr(manoeuvre, k), t, f"ManoeuvreSpec.{k}")
                     for k in ("vx", "vy", "wz", "heading")], axis=1)
-    lat = par[:, L.GLAT].astype(np.int64)
-    if np.any(lat < 0) or np.any(lat != par[:, L.GLAT]):
-        raise BadInputError("must be a non-negative integer", source=SOURCE,
+    lat = par[:, L.GLAT].copy()
+    if not np.all(np.isfinite(lat) & (lat >= 0)):
+        raise BadInputError("must be a finite number >= 0 of control periods", source=SOURCE,
                             key="SensorParams.yaw_latency_samples")
     geo, mask, mup = floor_arrays(floor, manoeuvre, nb)
     (sf, on_f), (sk, on_k) = (packed_stage(getattr(firmware, name, None))

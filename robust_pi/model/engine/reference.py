@@ -4,7 +4,9 @@ Used as the accuracy reference (tight tolerances) in the tests and as the speed 
 benchmarks/bench_plant.py. The firmware step (control.py) and the right-hand side (physics.py)
 are the engine's own functions; only the integrator differs: scipy's adaptive implicit Radau IIA
 (order 5) or LSODA, restarted at every control instant so each ZOH discontinuity is a segment
-boundary. One run at a time (no batch), returning the same outputs as the kernel.
+boundary. The gyro's low-pass state (sensors.dlpf_step in the kernel) is here one more ODE state,
+tau_f w_f' = w_z - w_f, integrated with the plant. One run at a time (no batch), returning the
+same outputs as the kernel.
 """
 
 from __future__ import annotations
@@ -20,13 +22,17 @@ from robust_pi.model.engine.physics import floor_mu, rhs
 
 
 def _segment_rhs(packed: Packed, j: int, hold: np.ndarray, normal: np.ndarray):
+    """f of the augmented state [y, w_f] (the last entry the gyro's low-pass state)."""
     par, mup = packed.par[j], packed.mup[j]
     mu, dy, damp = np.zeros(4), np.zeros(L.NSTATE), np.zeros((L.NVEL, L.NVEL))
+    tau_f = par[L.GTAUF]
 
-    def f(_t, y):
+    def f(_t, x):
+        y = x[:L.NSTATE]
         floor_mu(y, par, packed.geo, packed.mask, mup, mu)
         rhs(y, par, hold, normal, mu, dy, damp, False)
-        return dy.copy()
+        rate = (y[L.WZ] - x[L.NSTATE]) / tau_f if tau_f > 0 else 0.0
+        return np.append(dy, rate)
 
     return f
 
@@ -50,8 +56,9 @@ def run_reference(packed: Packed, j: int, noise: np.ndarray, u_ext: np.ndarray, 
                        packed.weak[k], packed.unload[k], heading_on, hold, normal, packed.geo,
                        packed.mask, packed.mup[j], vec, mat, tmp, out[k], flags[k], packed.stages,
                        packed.stages_on, lx)
-        sol = solve_ivp(f, (0.0, t_c), y, method=method, rtol=rtol, atol=atol)
+        sol = solve_ivp(f, (0.0, t_c), np.append(y, fw[L.FGYRO]), method=method, rtol=rtol, atol=atol)
         if not sol.success:
             raise NumericalFailure("reference solve_ivp", sol.message, "loosen rtol/atol")
-        y = sol.y[:, -1].copy()
+        y = sol.y[:L.NSTATE, -1].copy()
+        fw[L.FGYRO] = sol.y[L.NSTATE, -1] if par[L.GTAUF] > 0 else y[L.WZ]
     return out, flags
