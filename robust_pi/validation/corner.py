@@ -10,9 +10,9 @@ parameter that slows the wheels or the body, weakens traction, or raises the yaw
 the most mass and yaw inertia, the heaviest wheels, the weakest motors (the least back-EMF
 constant, the most winding resistance, the least gear efficiency, the emptiest battery: the
 least torque per volt and volt), the least floor friction and the softest contact (the largest
-slip velocity of the Coulomb regularisation) and the gyro reading high (+ scale error). On the
-default scenario: 6 kg, 0.10 kg m^2, 5e-4 kg m^2, 0.25 V s/rad, 10 ohm, 0.6, 10.5 V, mu 0.3,
-0.05 m/s, +3 %.
+slip velocity of the Coulomb regularisation), the gyro reading high (+ scale error) and late (the
+top of the yaw-latency range). On the default scenario: 6 kg, 0.10 kg m^2, 5e-4 kg m^2,
+0.25 V s/rad, 10 ohm, 0.6, 10.5 V, mu 0.3, 0.05 m/s, +3 %, the top of the latency range.
 """
 
 from __future__ import annotations
@@ -65,9 +65,9 @@ HEAVY_SLOW_WHEEL = Corner(
     name="heavy / slow-wheel",
     description="the most mass, yaw inertia and wheel inertia, the weakest motors (least back-EMF, most resistance, "
                 "least efficiency, lowest battery), the least floor friction, the largest slip velocity, "
-                "the gyro reading high",
+                "the gyro reading high and late",
     ends=MappingProxyType({
         "robot.mass": End.HI, "robot.inertia": End.HI, "robot.wheel_inertia": End.HI,
         "motor.back_emf": End.LO, "motor.resistance": End.HI, "motor.efficiency": End.LO,
         "motor.battery_voltage": End.LO, "floor.mu": End.LO, "floor.slip_velocity": End.HI,
-        "sensors.gyro_scale_error": End.HI}))
+        "sensors.gyro_scale_error": End.HI, "sensors.yaw_latency": End.HI}))

@@ -5,14 +5,15 @@ event (a floor patch, an unloaded wheel or a weak motor) and the heading step â€
 nonlinear slip plant (robust_pi.model.experiments) in four cases:
 
 * ``draws +0``: ``runs`` parameter sets drawn uniformly from the scenario's ranges
-  (``numpy.random.default_rng(seed)``) at the scenario's yaw latency L (only the launch and the
-  heading step: the figures are read there);
-* ``draws +x``: the same parameter sets at L + x samples (x = ``extra_latency``, 1 by default);
-* ``corner +0`` and ``corner +x``: the heavy / slow-wheel corner (robust_pi.validation.corner) at L
-  and L + x.
+  (``numpy.random.default_rng(seed)``), the yaw latency among them, drawn from its range
+  [L_lo, L_hi] (only the launch and the heading step: the figures are read there);
+* ``draws +x``: the same parameter sets at L_hi + x samples (x = ``extra_latency``, 1 by default),
+  beyond the top of the latency range;
+* ``corner +0`` and ``corner +x``: the heavy / slow-wheel corner (robust_pi.validation.corner; its
+  latency is L_hi) at L_hi and L_hi + x.
 
 Figures: the worst ``split-friction-launch`` peak heading deviation and the worst ``heading-step``
-IAE over the draws at L (robust_pi.model.metrics; ``inf`` when a run diverged). Verdict: the gain
+IAE over the draws at their drawn latencies (robust_pi.model.metrics; ``inf`` when a run diverged). Verdict: the gain
 set is *robust* when no run of any case is unstable or in sustained oscillation (a limit cycle,
 robust_pi.model.oscillation); each offending run is listed as a ``Failure``. This is a simulation
 verdict on finitely many runs, not a proof.
@@ -39,6 +40,7 @@ from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
 from robust_pi.validation.corner import HEAVY_SLOW_WHEEL, Corner
 
 LAUNCH, TURN = "split-friction-launch", "heading-step"
+LATENCY = "sensors.yaw_latency"
 DRAWS = "draws"
 
 
@@ -46,7 +48,7 @@ DRAWS = "draws"
 class OutcomeOptions:
     runs: int = 16            #: parameter draws
     seed: int = 0             #: of the draw and of the gyro noise
-    extra_latency: int = 1    #: samples of yaw latency added in the "+x" cases
+    extra_latency: int = 1    #: samples of yaw latency beyond the range's top in the "+x" cases
     corner: Corner = HEAVY_SLOW_WHEEL
 
 
@@ -77,8 +79,8 @@ class ControllerOutcome:
     name: str
     kp: float
     ki: float
-    launch_peak_deg: float          #: worst split-friction-launch peak over the draws at latency L
-    heading_step_iae_deg_s: float   #: worst heading-step IAE over the draws at latency L
+    launch_peak_deg: float          #: worst split-friction-launch peak over the draws (drawn latency)
+    heading_step_iae_deg_s: float   #: worst heading-step IAE over the draws (drawn latency)
     failures: tuple[Failure, ...]
 
     @property
@@ -89,7 +91,7 @@ class ControllerOutcome:
 @dataclass(frozen=True, kw_only=True)
 class Outcome:
     scenario: str
-    latency: int                    #: the scenario's yaw latency L, samples
+    latency: tuple[float, float]    #: the scenario's yaw latency range [L_lo, L_hi], samples
     options: OutcomeOptions
     corner_values: dict             #: the corner's parameters that differ from nominal (SI)
     manoeuvres: tuple[str, ...]
@@ -134,8 +136,10 @@ def simulate_cases(scenario, kp: float, ki: float, manoeuvre: str, draws: Parame
     chosen = cases(manoeuvre, options)
     parts = [_case_draw(scenario, c, draws, options) for c in chosen]
     inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=_joined(parts))
-    extra = np.concatenate([np.full(p.n, c.extra_latency) for c, p in zip(chosen, parts)])
-    sensors = replace(inputs.sensors, yaw_latency_samples=np.asarray(inputs.sensors.yaw_latency_samples) + extra)
+    top = scenario.parameters()[LATENCY].hi
+    latency = np.concatenate([np.full(p.n, top + c.extra_latency) if c.extra_latency else p.values[LATENCY]
+                              for c, p in zip(chosen, parts)])
+    sensors = replace(inputs.sensors, yaw_latency_samples=latency)
     spec = manoeuvre_spec(scenario.manoeuvre(manoeuvre))
     per_run = heading_metrics(simulate(inputs.plant, inputs.firmware, sensors, inputs.floor, spec,
                                        seed=options.seed, batch=inputs.batch), spec)
@@ -182,5 +186,5 @@ def run_outcome(scenario, gains: dict[str, tuple[float, float]],
     controllers = tuple(controller_outcome(scenario, name, kp, ki, options, draws) for name, (kp, ki) in gains.items())
     values = options.corner.values(scenario)
     corner = {p: values[p] for p in options.corner.ends}
-    return Outcome(scenario=scenario.name, latency=int(scenario.sensors.yaw_latency.value), options=options,
+    return Outcome(scenario=scenario.name, latency=(scenario.sensors.yaw_latency.lo, scenario.sensors.yaw_latency.hi), options=options,
                    corner_values=corner, manoeuvres=outcome_manoeuvres(scenario), controllers=controllers)

@@ -49,16 +49,22 @@ def _winner_sentence(o: Outcome, key: str, label: str, unit: str) -> str:
     return f"- **{label}**: {best.name} has the smallest, {figure(best)}, but is **not robust**{tail}."
 
 
+def _latency(span: tuple[float, float]) -> str:
+    lo, hi = span
+    return f"{lo:g}" if lo == hi else f"{lo:g} to {hi:g}"
+
+
 def outcome_markdown(o: Outcome, heading_level: int = 2) -> str:
     """The outcome section: method, table, who wins where, and each failure."""
     h = "#" * heading_level
     opts = o.options
     corner = ", ".join(f"{path} = {value:.4g}" for path, value in o.corner_values.items())
     lines = [f"{h} Outcome on the nonlinear slip plant", "",
-             f"Scenario {o.scenario}: {opts.runs} parameter draws (seed {opts.seed}) at the yaw latency of "
-             f"{o.latency} sample(s) and at {o.latency + opts.extra_latency}, plus the {opts.corner.name} corner "
-             f"({corner}; the rest nominal) at both latencies, on {', '.join(o.manoeuvres)}. Figures are the worst "
-             f"over the draws at {o.latency} sample(s). Robust = no run unstable or oscillating "
+             f"Scenario {o.scenario}: {opts.runs} parameter draws (seed {opts.seed}) at their drawn yaw latency "
+             f"({_latency(o.latency)} sample(s)) and at {o.latency[1] + opts.extra_latency:g}, plus the "
+             f"{opts.corner.name} corner ({corner}; the rest nominal) at {o.latency[1]:g} and "
+             f"{o.latency[1] + opts.extra_latency:g}, on {', '.join(o.manoeuvres)}. Figures are the worst "
+             f"over the draws at their drawn latency. Robust = no run unstable or oscillating "
              f"(over the last half of the run the loop error keeps oscillating above 0.1° and does not decay to half: "
              f"a limit cycle or a very lightly damped mode) in any of these cases: a simulation verdict, not a proof.", "",
              "| gain set | Kp [1/s] | Ki [1/s²] | worst launch peak [deg] | worst heading-step IAE [deg s] | robust |",
