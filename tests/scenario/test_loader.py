@@ -26,6 +26,33 @@ def test_default_values_are_converted_to_si():
     assert s.sensors.encoder_cpr.value == 1560 and s.firmware.pwm_levels.value == 7200
 
 
+def test_gyro_path_keys():
+    """The default's DLPF_CFG = 2 bandwidth and ranged latency; the legacy exact latency form reads as
+    lo = hi, and a file without gyro_bandwidth models no filter (the mapping hands the engine inf)."""
+    from robust_pi.scenario.mapping import engine_inputs
+
+    s = load_scenario(DEFAULT)
+    assert s.sensors.gyro_bandwidth.value == 98.0
+    q = s.sensors.yaw_latency
+    assert (q.nominal, q.lo, q.hi, q.unit) == (1.0, 1.0, 2.0, "samples")
+    assert s.parameters()["sensors.yaw_latency"] is q
+    assert engine_inputs(s, kp=1.0, ki=1.0).sensors.gyro_bandwidth == 98.0
+
+
+def test_legacy_exact_latency_and_no_filter(broken):
+    from robust_pi.scenario.mapping import engine_inputs
+
+    text = 'gyro_bandwidth = { value = 98, unit = "Hz" }'
+    path = broken(text, "")
+    path.write_text(path.read_text().replace('yaw_latency = { nominal = 1.0, range = [1.0, 2.0], unit = "samples" }',
+                                             'yaw_latency = { value = 2, unit = "samples" }'))
+    s = load_scenario(path)
+    assert s.sensors.gyro_bandwidth is None
+    assert (s.sensors.yaw_latency.lo, s.sensors.yaw_latency.hi, s.sensors.yaw_latency.nominal) == (2.0, 2.0, 2.0)
+    sensors = engine_inputs(s, kp=1.0, ki=1.0).sensors
+    assert sensors.gyro_bandwidth == math.inf and sensors.yaw_latency_samples == 2.0
+
+
 def test_sha256_is_the_file_hash():
     import hashlib
 
@@ -91,6 +118,14 @@ CASES = [
     ("grams", 'mass = { nominal = 4.0, range = [3.0, 6.0], unit = "kg" }', 'mass = { nominal = -4000, range = [3000, 6000], unit = "g" }',
      r"robot\.mass\.nominal: physically impossible value -4 kg"),
     ("bad rule", 'rule = "SIMC"', 'rule = "ZN"', r"baseline\.rule: unknown tuning rule 'ZN'"),
+    ("negative latency", 'range = [1.0, 2.0], unit = "samples"', 'range = [-1.0, 2.0], unit = "samples"',
+     r"sensors\.yaw_latency\.range\[0\]: physically impossible value -1 samples"),
+    ("latency in ms", 'yaw_latency = { nominal = 1.0, range = [1.0, 2.0], unit = "samples" }',
+     'yaw_latency = { nominal = 5.0, range = [5.0, 10.0], unit = "ms" }', r"sensors\.yaw_latency\.unit: unit 'ms' does not measure 'samples'"),
+    ("zero bandwidth", 'gyro_bandwidth = { value = 98,', 'gyro_bandwidth = { value = 0,',
+     r"sensors\.gyro_bandwidth\.value: physically impossible value 0 Hz"),
+    ("bandwidth unit", 'gyro_bandwidth = { value = 98, unit = "Hz" }', 'gyro_bandwidth = { value = 98, unit = "ms" }',
+     r"sensors\.gyro_bandwidth\.unit: unit 'ms' does not measure 'Hz'"),
 ]
 
 
