@@ -130,16 +130,20 @@ def _joined(parts: list[ParameterDraw]) -> ParameterDraw:
     return ParameterDraw(n=sum(p.n for p in parts), values=MappingProxyType(columns))
 
 
+def case_latencies(scenario, chosen: tuple[Case, ...], parts: list[ParameterDraw]) -> np.ndarray:
+    """Yaw latency (samples) of every run: the drawn one in a +0 case, the range's top + x in a +x case."""
+    top = scenario.parameters()[LATENCY].hi
+    return np.concatenate([np.full(p.n, top + c.extra_latency) if c.extra_latency else np.asarray(p.values[LATENCY])
+                           for c, p in zip(chosen, parts)])
+
+
 def simulate_cases(scenario, kp: float, ki: float, manoeuvre: str, draws: ParameterDraw,
                    options: OutcomeOptions) -> dict[Case, list[dict]]:
     """Per-run metrics of every case of one manoeuvre for one gain set (one engine batch)."""
     chosen = cases(manoeuvre, options)
     parts = [_case_draw(scenario, c, draws, options) for c in chosen]
     inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=_joined(parts))
-    top = scenario.parameters()[LATENCY].hi
-    latency = np.concatenate([np.full(p.n, top + c.extra_latency) if c.extra_latency else p.values[LATENCY]
-                              for c, p in zip(chosen, parts)])
-    sensors = replace(inputs.sensors, yaw_latency_samples=latency)
+    sensors = replace(inputs.sensors, yaw_latency_samples=case_latencies(scenario, chosen, parts))
     spec = manoeuvre_spec(scenario.manoeuvre(manoeuvre))
     per_run = heading_metrics(simulate(inputs.plant, inputs.firmware, sensors, inputs.floor, spec,
                                        seed=options.seed, batch=inputs.batch), spec)

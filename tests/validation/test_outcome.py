@@ -17,7 +17,10 @@ from robust_pi.validation.outcome_report import outcome_markdown
 
 SCENARIO = load_scenario(default_scenario_path())
 SIMC = (SCENARIO.baseline.kp.value, SCENARIO.baseline.ki.value)
-DAMPED = (15.48, 19.11)      # a timid, well-damped PI (the tuned gains of the issue's table)
+#: a timid, well-damped PI: `robust-pi tune` on the default scenario and formulation. (The issue's
+#: tuned gains (15.48, 19.11), from the model without the gyro low-pass and with an exact 1-sample
+#: latency, oscillate on the launch at the heavy corner one sample beyond the latency range's top.)
+DAMPED = (15.06, 19.03)
 LIMIT_CYCLE = (200.0, 3000.0)
 
 
@@ -54,7 +57,7 @@ def test_heavy_corner_is_read_from_the_scenario_ranges():
     v = HEAVY_SLOW_WHEEL.values(SCENARIO)
     expected = {"robot.mass": 6.0, "robot.inertia": 0.10, "robot.wheel_inertia": 5e-4, "motor.back_emf": 0.25,
                 "motor.resistance": 10.0, "motor.efficiency": 0.6, "motor.battery_voltage": 10.5, "floor.mu": 0.3,
-                "floor.slip_velocity": 0.05, "sensors.gyro_scale_error": 0.03}
+                "floor.slip_velocity": 0.05, "sensors.gyro_scale_error": 0.03, "sensors.yaw_latency": 2.0}
     assert {p: v[p] for p in expected} == pytest.approx(expected)
     assert v["robot.com_height"] == SCENARIO.robot.com_height.nominal
     heavier = dataclasses.replace(SCENARIO, robot=dataclasses.replace(
@@ -63,6 +66,21 @@ def test_heavy_corner_is_read_from_the_scenario_ranges():
     odd = Corner(name="odd", description="", ends={"robot.colour": End.HI})
     with pytest.raises(BadInputError, match="robot.colour"):
         odd.values(SCENARIO)
+
+
+def test_extra_latency_cases_lie_beyond_the_top_of_the_latency_range():
+    """+0: each draw's own latency from [1, 2] samples, the heavy corner at the top (2); +1: top + 1 = 3."""
+    from robust_pi.validation.outcome import _case_draw, case_latencies, cases
+
+    options = OutcomeOptions(runs=5, seed=1)
+    draws = sample(SCENARIO, np.random.default_rng(1), 5)
+    chosen = cases(LAUNCH, options)
+    latency = case_latencies(SCENARIO, chosen, [_case_draw(SCENARIO, c, draws, options) for c in chosen])
+    drawn = draws.values["sensors.yaw_latency"]
+    assert np.all((drawn >= 1.0) & (drawn <= 2.0)) and np.ptp(drawn) > 0
+    expected = {(HEAVY_SLOW_WHEEL.name, 0): [2.0], (HEAVY_SLOW_WHEEL.name, 1): [3.0], (DRAWS, 0): list(drawn),
+                (DRAWS, 1): [3.0] * 5}
+    np.testing.assert_array_equal(latency, np.concatenate([expected[(c.parameters, c.extra_latency)] for c in chosen]))
 
 
 def test_outcome_needs_the_launch_and_the_heading_step():
