@@ -38,3 +38,20 @@ def test_corner_scores_are_extreme_in_the_linearised_image():
         best = max(sum(effects[i] @ weights * v for i, v in enumerate(vertex))
                    for vertex in itertools.product((0.0, 1.0), repeat=len(TABLE)))
         assert chosen >= best - 1e-12
+
+
+def test_the_yaw_latency_is_screened_and_its_ends_are_corners():
+    """On the default scenario the ranged yaw latency (1-2 samples) moves the fitted delay by about
+    one control period and k, tau by little; the delay+ corners take its top, the delay- its bottom."""
+    from robust_pi.scenario import default_scenario_path, load_scenario
+    from robust_pi.uncertain.identify import screen_corners
+
+    scenario = load_scenario(default_scenario_path())
+    table, corners = screen_corners(scenario, seed=0)
+    latency = next(s for s in table if s.path == "sensors.yaw_latency")
+    dk, dtau, dT = latency.effect
+    tc = scenario.firmware.control_period.value
+    assert abs(dT - tc) < 0.2 * tc and abs(dk) < 0.01 and abs(dtau) < 1e-3, latency
+    assert len(corners) == 8
+    for c in corners:
+        assert c.values["sensors.yaw_latency"] == (2.0 if c.direction[2] > 0 else 1.0), c.name
