@@ -1,7 +1,7 @@
 """``robust-pi simulate``: nonlinear slip-plant validation of a heading-PI gain set (docs/cli.md §simulate).
 
 A thin adapter: load the scenario (default: the packaged one), take the scenario's baseline PI
-or a ``robust-pi/gains@1`` file, run the manoeuvres (``robust_pi.validation.runner``), and write
+or a ``robust-pi/gains@1`` file (fixed gains or a gain schedule, robust_pi.export.schedule), run the manoeuvres (``robust_pi.validation.runner``), and write
 DIR/metrics.json, DIR/traces.csv, DIR/plots/heading.png (and DIR/runs.csv with ``--runs`` > 1)
 all at the end. A job over ``--max-runs`` or too large for the memory available is refused before it starts
 (exit 2, with the estimate of robust_pi.validation.cost). Exit 1 (after writing) when a run was flagged unstable or in sustained oscillation
@@ -27,7 +27,7 @@ from robust_pi.io.limits import refuse_beyond
 from robust_pi.validation.cost import simulate_estimate
 from robust_pi.scenario import default_scenario_path, load_scenario
 from robust_pi.validation.executors import job_executor
-from robust_pi.export.gains_reader import read_gains
+from robust_pi.export.schedule import ScheduleTable, read_controller_gains
 from robust_pi.validation.metrics_doc import FIELDS, cell_text, metrics_document
 from robust_pi.validation.plots import heading_png
 from robust_pi.validation.runner import run_validation
@@ -46,7 +46,7 @@ def register(app: typer.Typer) -> None:
 
 def simulate(
     scenario: ScenarioArg = None,
-    gains: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 JSON with fixed kp, ki (default: the scenario's baseline PI).")] = None,
+    gains: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 JSON: fixed kp, ki or a gain schedule (default: the scenario's baseline PI).")] = None,
     manoeuvre: ManoeuvreOpt = None,
     heading_loop: Annotated[bool, typer.Option("--heading-loop/--no-heading-loop", help="Run with the heading PI (default) or without it (the open-loop comparison).")] = True,
     runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges (Monte Carlo) and reports the worst.")] = 1,
@@ -68,23 +68,27 @@ def simulate(
     scenario_path = scenario if scenario is not None else default_scenario_path()
     loaded = load_scenario(scenario_path)
     period = loaded.firmware.control_period.value
+    schedule = None
     if gains is None:
         kp, ki = loaded.baseline.kp.value, loaded.baseline.ki.value
     else:
-        fixed = read_gains(gains, control_period=period)
-        kp, ki = fixed.kp, fixed.ki
+        read = read_controller_gains(gains, control_period=period)
+        if isinstance(read, ScheduleTable):
+            schedule, kp, ki = read, float(read.kp[0, 0]), float(read.ki[0, 0])
+        else:
+            kp, ki = read.kp, read.ki
     names = chosen_manoeuvres(loaded, manoeuvre, scenario_path)
     refuse_beyond(simulate_estimate(loaded, names, runs), within_budget=runs <= max_runs,
                   override=f"--max-runs (now {max_runs})", source="simulate", key="--runs")
     with job_executor(workers=workers, scheduler=scheduler) as executor, _progress(quiet, len(names)) as advance:
         result = run_validation(loaded, kp=kp, ki=ki, manoeuvres=names, runs=runs, seed=seed, progress=advance,
-                                executor=executor, heading_enabled=heading_loop)
+                                executor=executor, heading_enabled=heading_loop, schedule=schedule)
     document = metrics_document(result)
     _write(out, document, result)
     if json_output:
         typer.echo(dumps_json(document), nl=False)
     elif not quiet:
-        _summary(document, loaded.name, kp, ki, out)
+        _summary(document, loaded.name, _gains_text(kp, ki, schedule), out)
     if any(m["unstable_runs"] or m["oscillating_runs"] for m in document["manoeuvres"].values()):
         raise typer.Exit(1)
 
@@ -130,10 +134,18 @@ _HEADERS = {"peak_heading_deg": "peak deg", "final_heading_deg": "final deg", "s
             "unstable_runs": "unstable", "oscillating_runs": "oscillating"}
 
 
-def _summary(document: dict, scenario: str, kp: float, ki: float, out: Path) -> None:
+def _gains_text(kp: float, ki: float, schedule: ScheduleTable | None) -> str:
+    if schedule is None:
+        return f"Kp = {kp:.4g} 1/s, Ki = {ki:.4g} 1/s^2"
+    m, n = schedule.shape
+    return (f"gain schedule {m} x {n} over (|e_y|, |Δe_y|), Kp {schedule.kp.min():.4g}..{schedule.kp.max():.4g} 1/s, "
+            f"Ki {schedule.ki.min():.4g}..{schedule.ki.max():.4g} 1/s^2")
+
+
+def _summary(document: dict, scenario: str, gains: str, out: Path) -> None:
     console = Console()
     console.width = max(console.width, 130)
-    console.print(f"{scenario}: Kp = {kp:.4g} 1/s, Ki = {ki:.4g} 1/s^2 (worst over runs)", soft_wrap=True)
+    console.print(f"{scenario}: {gains} (worst over runs)", soft_wrap=True)
     table = Table()
     table.add_column("manoeuvre", no_wrap=True)
     columns = (*FIELDS, "unstable_runs", "oscillating_runs")

@@ -14,7 +14,9 @@ Accepted document (``kind = "fixed"``; the only kind the slip-plant firmware mod
                     "tool_version", "seed"}}  # optional; each key optional, no others
 
 Any other key, at any level, is an error naming the file and key (exit 2). A schedule
-(``kind = "scheduled"``) is refused with that reason: the firmware model runs fixed gains.
+(``kind = "scheduled"``) is refused with that reason: this reader is for the verbs that take fixed
+gains (``certify``, ``check``, ``compare``); ``simulate`` and ``export-c`` read either kind
+(robust_pi.export.schedule.read_controller_gains, c_inputs).
 """
 
 from __future__ import annotations
@@ -51,7 +53,7 @@ def read_gains(path: str | Path, *, control_period: float) -> FixedGains:
     check_keys(document, TOP_KEYS, ("schema", "kind", "kp", "ki"), source)
     kind = document["kind"]
     if kind != "fixed":
-        raise BadInputError(f"kind {kind!r} cannot be simulated: the firmware model runs fixed gains (kind 'fixed')",
+        raise BadInputError(f"kind {kind!r}: this command takes fixed gains (kind 'fixed')",
                             source=source, key="kind")
     kp = _number(document, "kp", source, positive=True)
     ki = _number(document, "ki", source, positive=False)

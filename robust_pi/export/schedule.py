@@ -150,3 +150,15 @@ def _optional_fields(document: dict, source: str) -> None:
     if "certificate" in document and not isinstance(document["certificate"], str):
         raise BadInputError("expected a file name (string)", source=source, key="certificate")
     check_provenance(document, source)
+
+
+def read_controller_gains(path: str | Path, *, control_period: float):
+    """A gains@1 file of either kind: ``FixedGains`` (kind ``"fixed"``, gains_reader.read_gains) or
+    ``ScheduleTable`` (kind ``"scheduled"``); each reader validates every key of its kind."""
+    from robust_pi.export.gains_reader import read_gains
+
+    document = load_json(path)
+    check_schema(document, "gains", (1,), str(path))
+    if document.get("kind") == KIND:
+        return schedule_from_document(document, source=str(path), control_period=control_period)
+    return read_gains(path, control_period=control_period)

@@ -66,11 +66,12 @@ def _run(packed: Packed, noise: np.ndarray, u_ext: np.ndarray, heading_on: bool,
     if nb == 1:  # no thread pool for a single run
         status[0] = run_one(packed.par[0], packed.lat[0], *args, packed.mup[0], packed.cmd,
                             u_ext[0], packed.weak, packed.unload, noise[0], bool(heading_on),
-                            int(options.substeps), out[0], flags[0], packed.stages, packed.stages_on)
+                            int(options.substeps), out[0], flags[0], packed.stages, packed.stages_on,
+                            *packed.schedule, packed.schedule_on)
     else:
         run_batch(packed.par, packed.lat, *args, packed.mup, packed.cmd, u_ext, packed.weak,
                   packed.unload, noise, bool(heading_on), int(options.substeps), out, flags,
-                  status, packed.stages, packed.stages_on)
+                  status, packed.stages, packed.stages_on, *packed.schedule, packed.schedule_on)
     return Trajectory(
         t=packed.t, X=out[..., L.OX], Y=out[..., L.OY], psi_true=out[..., L.OPSI],
         psi_measured=out[..., L.OPSIM], yaw_rate=out[..., L.OWZ], vx=out[..., L.OVX],

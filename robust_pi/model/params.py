@@ -129,6 +129,9 @@ class FirmwareParams:
     ``heading_controller`` (optional K(z), lti.py): value = K(z) e in the incremental form instead
     of the PI (heading_kp/heading_ki are then unused). Both are shared by every run of a batch;
     None (the default) leaves the firmware exactly as without them.
+    ``heading_schedule`` (optional gain table over (|e|, |Δe|), engine/schedule_pack.py): the heading
+    PI's gains are interpolated from it at every step (heading_law.scheduled_step) instead of
+    heading_kp/heading_ki; shared by every run of a batch; ignored when ``heading_controller`` is given.
     """
 
     t_c: Num = 0.005
@@ -141,6 +144,7 @@ class FirmwareParams:
     heading_enabled: bool = True
     heading_filter: LtiStage | None = None
     heading_controller: LtiStage | None = None
+    heading_schedule: object | None = None
 
     @classmethod
     def nominal(cls) -> FirmwareParams:

@@ -17,6 +17,11 @@ set is *robust* when no run of any case is unstable or in sustained oscillation 
 robust_pi.model.oscillation); each offending run is listed as a ``Failure``. This is a simulation
 verdict on finitely many runs, not a proof.
 
+A controller is a fixed pair (Kp, Ki) or a gain schedule (an object with ``e_breakpoints``,
+``de_breakpoints``, ``kp``, ``ki``: robust_pi.export.schedule.ScheduleTable), which the engine
+interpolates at every step (robust_pi.model.engine.schedule_pack); its ``kp``/``ki`` figures are
+then NaN and ``schedule`` holds it.
+
 Every gain set sees the same parameter sets, latencies and gyro noise (one engine batch per
 manoeuvre and gain set, seeded with ``seed``), so the figures differ only by the gains. Near the
 edge of the robust set the verdict can depend on the gyro-noise realisation (a lightly damped mode
@@ -80,6 +85,7 @@ class ControllerOutcome:
     launch_peak_deg: float          #: worst split-friction-launch peak over the draws at latency L
     heading_step_iae_deg_s: float   #: worst heading-step IAE over the draws at latency L
     failures: tuple[Failure, ...]
+    schedule: object | None = None  #: the gain schedule (kp, ki NaN), None for a fixed PI
 
     @property
     def robust(self) -> bool:
@@ -129,11 +135,14 @@ def _joined(parts: list[ParameterDraw]) -> ParameterDraw:
 
 
 def simulate_cases(scenario, kp: float, ki: float, manoeuvre: str, draws: ParameterDraw,
-                   options: OutcomeOptions) -> dict[Case, list[dict]]:
-    """Per-run metrics of every case of one manoeuvre for one gain set (one engine batch)."""
+                   options: OutcomeOptions, schedule=None) -> dict[Case, list[dict]]:
+    """Per-run metrics of every case of one manoeuvre for one gain set, or for ``schedule`` (then
+    kp, ki are unused), as one engine batch."""
     chosen = cases(manoeuvre, options)
     parts = [_case_draw(scenario, c, draws, options) for c in chosen]
     inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=_joined(parts))
+    if schedule is not None:
+        inputs = replace(inputs, firmware=replace(inputs.firmware, heading_schedule=schedule))
     extra = np.concatenate([np.full(p.n, c.extra_latency) for c, p in zip(chosen, parts)])
     sensors = replace(inputs.sensors, yaw_latency_samples=np.asarray(inputs.sensors.yaw_latency_samples) + extra)
     spec = manoeuvre_spec(scenario.manoeuvre(manoeuvre))
@@ -158,28 +167,38 @@ def _worst(per_run: list[dict], key: str) -> float:
 
 
 def controller_outcome(scenario, name: str, kp: float, ki: float, options: OutcomeOptions,
-                       draws: ParameterDraw | None = None) -> ControllerOutcome:
-    """Figures and verdict of one gain set (module docstring)."""
+                       draws: ParameterDraw | None = None, schedule=None) -> ControllerOutcome:
+    """Figures and verdict of one gain set, or of ``schedule`` (kp, ki unused; module docstring)."""
     draws = draws or sample(scenario, np.random.default_rng(options.seed), options.runs)
     baseline = Case(parameters=DRAWS, extra_latency=0)
     failures, figures = [], {}
+    if schedule is not None:
+        kp = ki = math.nan
     for manoeuvre in outcome_manoeuvres(scenario):
-        results = simulate_cases(scenario, kp, ki, manoeuvre, draws, options)
+        results = simulate_cases(scenario, kp, ki, manoeuvre, draws, options, schedule)
         failures += _failures(manoeuvre, results)
         figures[manoeuvre] = results.get(baseline)
     return ControllerOutcome(name=name, kp=float(kp), ki=float(ki),
                              launch_peak_deg=_worst(figures[LAUNCH], "peak_heading_deg"),
-                             heading_step_iae_deg_s=_worst(figures[TURN], "iae_deg_s"), failures=tuple(failures))
+                             heading_step_iae_deg_s=_worst(figures[TURN], "iae_deg_s"), failures=tuple(failures),
+                             schedule=schedule)
 
 
-def run_outcome(scenario, gains: dict[str, tuple[float, float]],
-                options: OutcomeOptions = OutcomeOptions()) -> Outcome:
-    """The outcome of each named gain set ``gains[name] = (kp, ki)`` (1/s, 1/s^2) on ``scenario``."""
+def _one(scenario, name: str, controller, options: OutcomeOptions, draws: ParameterDraw) -> ControllerOutcome:
+    if hasattr(controller, "e_breakpoints"):
+        return controller_outcome(scenario, name, math.nan, math.nan, options, draws, schedule=controller)
+    kp, ki = controller
+    return controller_outcome(scenario, name, kp, ki, options, draws)
+
+
+def run_outcome(scenario, gains: dict[str, object], options: OutcomeOptions = OutcomeOptions()) -> Outcome:
+    """The outcome of each named controller on ``scenario``: ``gains[name]`` is a pair (kp, ki)
+    (1/s, 1/s^2) or a gain schedule (module docstring)."""
     if options.runs < 1 or options.extra_latency < 1:
         raise BadInputError(f"need runs >= 1 and extra_latency >= 1, got {options.runs}, {options.extra_latency}",
                             key="OutcomeOptions")
     draws = sample(scenario, np.random.default_rng(options.seed), options.runs)
-    controllers = tuple(controller_outcome(scenario, name, kp, ki, options, draws) for name, (kp, ki) in gains.items())
+    controllers = tuple(_one(scenario, name, controller, options, draws) for name, controller in gains.items())
     values = options.corner.values(scenario)
     corner = {p: values[p] for p in options.corner.ends}
     return Outcome(scenario=scenario.name, latency=int(scenario.sensors.yaw_latency.value), options=options,

@@ -6,7 +6,9 @@ with ``numpy.random.default_rng(seed)`` (``robust_pi.scenario.sample``), simulat
 per manoeuvre; the same draw is used for every manoeuvre. Deterministic for a given seed.
 
 With ``controller`` (a robust_pi.model.lti.LtiStage K(z), value = K(z) e) the firmware runs that
-state-space heading controller in the PI's incremental form instead of the PI (kp, ki unused).
+state-space heading controller in the PI's incremental form instead of the PI (kp, ki unused);
+with ``schedule`` (a gain table, robust_pi.export.schedule.ScheduleTable) it runs the gain-scheduled
+PI, gains interpolated at every step (kp, ki unused).
 
 Each manoeuvre is an independent job (``simulate_manoeuvre``, a pure function of picklable
 values that redraws the parameters from the seed); with a ``concurrent.futures.Executor`` the
@@ -45,6 +47,7 @@ class ValidationRun:
     draw: ParameterDraw
     manoeuvres: tuple[ManoeuvreRun, ...]
     controller: LtiStage | None = None
+    schedule: object | None = None
 
     @property
     def runs(self) -> int:
@@ -57,11 +60,14 @@ def parameter_draw(scenario: Scenario, runs: int, seed: int) -> ParameterDraw:
 
 
 def simulate_manoeuvre(scenario: Scenario, name: str, *, kp: float, ki: float, runs: int, seed: int,
-                       heading_enabled: bool = True, controller: LtiStage | None = None) -> ManoeuvreRun:
+                       heading_enabled: bool = True, controller: LtiStage | None = None,
+                       schedule=None) -> ManoeuvreRun:
     """One manoeuvre's batch (the job a worker runs)."""
     draw = parameter_draw(scenario, runs, seed)
     inputs = engine_inputs(scenario, kp=kp, ki=ki, heading_enabled=heading_enabled, draw=draw)
     firmware = inputs.firmware if controller is None else replace(inputs.firmware, heading_controller=controller)
+    if schedule is not None:
+        firmware = replace(firmware, heading_schedule=schedule)
     spec = manoeuvre_spec(scenario.manoeuvre(name))
     trajectory = simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=draw.n)
     return ManoeuvreRun(name=name, trajectory=trajectory, per_run=tuple(metrics(trajectory, spec)))
@@ -69,11 +75,13 @@ def simulate_manoeuvre(scenario: Scenario, name: str, *, kp: float, ki: float, r
 
 def run_validation(scenario: Scenario, *, kp: float, ki: float, manoeuvres: tuple[str, ...], runs: int, seed: int,
                    heading_enabled: bool = True, progress: Callable[[str], None] | None = None,
-                   executor: Executor | None = None, controller: LtiStage | None = None) -> ValidationRun:
-    """Simulate ``manoeuvres`` (names; validated first) with gains (kp, ki) or ``controller``, serially
-    or on ``executor``."""
+                   executor: Executor | None = None, controller: LtiStage | None = None,
+                   schedule=None) -> ValidationRun:
+    """Simulate ``manoeuvres`` (names; validated first) with gains (kp, ki), ``controller`` or
+    ``schedule``, serially or on ``executor``."""
     names = tuple(scenario.manoeuvre(name).name for name in manoeuvres)
-    job = dict(kp=kp, ki=ki, runs=runs, seed=seed, heading_enabled=heading_enabled, controller=controller)
+    job = dict(kp=kp, ki=ki, runs=runs, seed=seed, heading_enabled=heading_enabled, controller=controller,
+               schedule=schedule)
     report = progress or (lambda name: None)
     done = []
     if executor is None:
@@ -86,4 +94,4 @@ def run_validation(scenario: Scenario, *, kp: float, ki: float, manoeuvres: tupl
             done.append(future.result())
             report(name)
     return ValidationRun(scenario=scenario, kp=kp, ki=ki, seed=seed, draw=parameter_draw(scenario, runs, seed),
-                         manoeuvres=tuple(done), controller=controller)
+                         manoeuvres=tuple(done), controller=controller, schedule=schedule)

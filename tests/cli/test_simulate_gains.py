@@ -97,3 +97,34 @@ def test_a_limit_cycle_exits_1_and_is_counted_as_oscillating(tmp_path):
     rows = list(csv.DictReader((out / "runs.csv").read_text().splitlines()))
     assert sum(r["oscillating"] == "1" for r in rows) == m["oscillating_runs"]
     assert all(r["unstable"] == "0" for r in rows)
+
+
+def test_cli_runs_a_gain_schedule(tmp_path):
+    """A schedule whose nodes all hold FULL's gains gives FULL's metrics exactly; a real table differs."""
+    from robust_pi.export.gains import schedule_document
+
+    def schedule(kp, ki):
+        doc = schedule_document(e_breakpoints=[0.0, 0.05, 0.5], de_breakpoints=[0.0, 0.01], kp=kp, ki=ki, period=0.005)
+        return _write(tmp_path, doc, f"schedule-{kp[0][0]}-{kp[2][0]}.json")
+
+    args = ["simulate", "--manoeuvre", "heading-step", "--quiet"]
+    flat, real, fixed = tmp_path / "flat", tmp_path / "real", tmp_path / "fixed"
+    assert run([*args, "--gains", str(_write(tmp_path, FULL)), "--out", str(fixed)]) == 0
+    assert run([*args, "--gains", str(schedule([[6.0, 6.0]] * 3, [[4.0, 4.0]] * 3)), "--out", str(flat)]) == 0
+    assert run([*args, "--gains", str(schedule([[6.0, 6.0], [6.0, 6.0], [4.0, 4.0]],
+                                               [[4.0, 4.0], [4.0, 4.0], [60.0, 60.0]])), "--out", str(real)]) == 0
+    metrics = {d.name: json.loads((d / "metrics.json").read_text())["manoeuvres"]["heading-step"]
+               for d in (flat, real, fixed)}
+    assert metrics["flat"] == metrics["fixed"]
+    assert metrics["real"]["iae_deg_s"] < 0.8 * metrics["fixed"]["iae_deg_s"]   # more integral action far out
+
+
+def test_cli_bad_schedule_exit_2_names_file_and_key(tmp_path, capsys):
+    from robust_pi.export.gains import schedule_document
+
+    doc = schedule_document(e_breakpoints=[0.0, 0.5, 0.5], de_breakpoints=[0.0], kp=[[1.0]] * 3, ki=[[1.0]] * 3,
+                            period=0.005)
+    path = _write(tmp_path, doc)
+    assert run(["simulate", "--gains", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    assert f"{path}: axes.e_y[2]: breakpoints must be strictly increasing" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()

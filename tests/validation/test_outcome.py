@@ -93,3 +93,18 @@ def test_simc_is_not_robust_at_the_heavy_corner_with_one_more_sample():
 def test_outcome_of_two_gain_sets_at_the_default_size():
     o = run_outcome(SCENARIO, {"traditional": SIMC, "damped": DAMPED}, OutcomeOptions(runs=16, seed=2))
     assert not o.controller("traditional").robust and o.controller("damped").robust
+
+
+def test_a_schedule_is_a_controller_of_the_outcome():
+    """Equal nodes: the fixed PI's figures and verdict exactly; the report marks the gains as scheduled."""
+    from robust_pi.export.schedule import ScheduleTable
+
+    kp, ki = DAMPED
+    flat = ScheduleTable(e_breakpoints=np.array([0.0, 0.1]), de_breakpoints=np.array([0.0, 0.01]),
+                         kp=np.full((2, 2), kp), ki=np.full((2, 2), ki), control_period=0.005)
+    o = run_outcome(SCENARIO, {"fixed": DAMPED, "scheduled": flat}, OutcomeOptions(runs=2, seed=2))
+    fixed, scheduled = o.controller("fixed"), o.controller("scheduled")
+    assert (scheduled.launch_peak_deg, scheduled.heading_step_iae_deg_s, scheduled.failures) == \
+        (fixed.launch_peak_deg, fixed.heading_step_iae_deg_s, fixed.failures)
+    assert scheduled.schedule is flat and np.isnan(scheduled.kp)
+    assert "| scheduled | scheduled | scheduled |" in outcome_markdown(o)

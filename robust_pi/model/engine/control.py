@@ -3,8 +3,8 @@ r"""One control period of the MCU, at t_k = k T_c: sample sensors, run the loops
 Order of operations (as in a timer-interrupt firmware):
 
 1. encoder counts and gyro sample from the plant state at t_k; yaw integrated (sensors.py);
-2. heading PI (or the state-space heading controller, if given) on the (latency-delayed) yaw, if
-   enabled; plus any external correction u_ext; then the heading filter u' = F(z) u, if given
+2. heading PI — fixed, or gain-scheduled over (|e|, |Δe|) when a schedule is given — (or the
+   state-space heading controller, if given) on the (latency-delayed) yaw, if enabled; plus any external correction u_ext; then the heading filter u' = F(z) u, if given
    (firmware.py, lti.py);
 3. wheel targets w_ref = J [v_x, v_y, w_z + u]; per-wheel speed PI -> integer PWM compare values;
 4. hold for [t_k, t_k+1): V_i = V_bat * weak_i * pwm_i / levels, event load factors, and the body
@@ -24,7 +24,7 @@ from numba import njit
 
 from robust_pi.model.engine import layout as L
 from robust_pi.model.engine.physics import floor_mu, normal_loads, rhs
-from robust_pi.model.firmware import heading_pi, heading_ss, lti_step, speed_pi, wheel_targets
+from robust_pi.model.firmware import heading_pi, heading_scheduled, heading_ss, lti_step, speed_pi, wheel_targets
 from robust_pi.model.sensors import encoder_count, encoder_speed, gyro_sample
 
 
@@ -39,11 +39,13 @@ def init_firmware(y, par, fw):
 @njit(cache=True)
 def control_update(k, y, par, lat, fw, yaw_hist, noise_k, cmd_k, u_ext, weak, unload,
                    heading_on, hold, normal, geo, mask, mup, vec, mat, tmp, out_row, flag_row,
-                   stages, stages_on, lx):
+                   stages, stages_on, lx, axes, tables, sched_on):
     """Run the firmware at step k, write the hold vector and the recorded outputs.
 
     ``stages`` = (filter S_F, controller S_K) as lti.packed_stage, ``stages_on`` their two flags,
-    ``lx`` (NLTI, m) their state and scratch rows (layout.LFX ...)."""
+    ``lx`` (NLTI, m) their state and scratch rows (layout.LFX ...); ``axes`` = (e breakpoints,
+    Δe breakpoints), ``tables`` = (Kp table, Ki table) of a gain schedule, run instead of the fixed
+    PI when ``sched_on`` (firmware.heading_scheduled)."""
     meas, tgt, cnt = tmp[0], tmp[1], tmp[2]
     tc, cpr = par[L.TC], par[L.CPR]
     for i in range(4):
@@ -60,6 +62,8 @@ def control_update(k, y, par, lat, fw, yaw_hist, noise_k, cmd_k, u_ext, weak, un
     if heading_on:
         if stages_on[1]:
             uc, hsat = heading_ss(fw, yaw_meas, cmd_k[3], par, stages[1], lx[L.LKX], lx[L.LKT])
+        elif sched_on:
+            uc, hsat = heading_scheduled(fw, yaw_meas, cmd_k[3], par, axes[0], axes[1], tables[0], tables[1])
         else:
             uc, hsat = heading_pi(fw, yaw_meas, cmd_k[3], par)
         u += uc

@@ -19,10 +19,11 @@ from robust_pi.model.engine.ros2 import ros2_step
 
 @njit(cache=True)
 def run_one(par, lat, geo, mask, mup, cmd, u_ext, weak, unload, noise, heading_on, substeps,
-            out, flags, stages, stages_on):
+            out, flags, stages, stages_on, axes, tables, sched_on):
     """Simulate one run into out (steps, NOUT) and flags (steps, NFLAG); returns its status.
 
-    ``stages``/``stages_on``: the optional heading filter and controller (control.control_update)."""
+    ``stages``/``stages_on``: the optional heading filter and controller, ``axes``, ``tables``,
+    ``sched_on`` the optional gain schedule (control.control_update)."""
     steps = cmd.shape[0]
     y = np.zeros(L.NSTATE)
     fw = np.zeros(L.NFW)
@@ -39,7 +40,7 @@ def run_one(par, lat, geo, mask, mup, cmd, u_ext, weak, unload, noise, heading_o
     for k in range(steps):
         control_update(k, y, par, lat, fw, yaw_hist, noise[k], cmd[k], u_ext[k], weak[k],
                        unload[k], heading_on, hold, normal, geo, mask, mup, vec, mat, tmp,
-                       out[k], flags[k], stages, stages_on, lx)
+                       out[k], flags[k], stages, stages_on, lx, axes, tables, sched_on)
         for _ in range(substeps):
             ros2_step(y, h, par, hold, normal, geo, mask, mup, vec, mat, small)
         if not np.all(np.isfinite(y)):
@@ -50,8 +51,9 @@ def run_one(par, lat, geo, mask, mup, cmd, u_ext, weak, unload, noise, heading_o
 
 @njit(parallel=True, cache=True)
 def run_batch(par, lat, geo, mask, mup, cmd, u_ext, weak, unload, noise, heading_on, substeps,
-              out, flags, status, stages, stages_on):
+              out, flags, status, stages, stages_on, axes, tables, sched_on):
     """All runs: par (B, NPAR), lat (B,), mup (B, P), u_ext (B, steps), noise (B, steps, NNOISE)."""
     for j in prange(par.shape[0]):
         status[j] = run_one(par[j], lat[j], geo, mask, mup[j], cmd, u_ext[j], weak, unload,
-                            noise[j], heading_on, substeps, out[j], flags[j], stages, stages_on)
+                            noise[j], heading_on, substeps, out[j], flags[j], stages, stages_on,
+                            axes, tables, sched_on)

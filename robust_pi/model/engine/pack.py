@@ -12,6 +12,7 @@ import numpy as np
 
 from robust_pi.errors import BadInputError
 from robust_pi.model.engine import layout as L
+from robust_pi.model.engine.schedule_pack import packed_schedule
 from robust_pi.model.lti import packed_stage
 from robust_pi.model.params import (FirmwareParams, FloorMap, ManoeuvreSpec, PlantParams, Profile,
                                     SensorParams)
@@ -43,6 +44,8 @@ class Packed:
     t: np.ndarray
     stages: tuple[np.ndarray, np.ndarray]   # heading filter, heading controller (lti.packed_stage)
     stages_on: np.ndarray                   # (2,) bool: which of them runs
+    schedule: tuple = ()                    # heading gain schedule (schedule_pack.packed_schedule)
+    schedule_on: bool = False               # run it instead of the fixed PI
 
 
 def _column(obj, name: str, batch: int | None) -> np.ndarray:
@@ -148,7 +151,9 @@ def pack(plant, firmware, sensors, floor, manoeuvre: ManoeuvreSpec, batch: int |
     geo, mask, mup = floor_arrays(floor, manoeuvre, nb)
     (sf, on_f), (sk, on_k) = (packed_stage(getattr(firmware, name, None))
                               for name in ("heading_filter", "heading_controller"))
-    return Packed(par=par, lat=lat, geo=geo, mask=mask, mup=mup, cmd=cmd, t=t,
+    schedule, schedule_on = packed_schedule(getattr(firmware, "heading_schedule", None))
+    return Packed(par=par, lat=lat, geo=geo, mask=mask, mup=mup, cmd=cmd, t=t, schedule=schedule,
+                  schedule_on=schedule_on,
                   weak=event_factors(manoeuvre.weak_motors, t, "ManoeuvreSpec.weak_motors"),
                   unload=event_factors(manoeuvre.unloads, t, "ManoeuvreSpec.unloads"),
                   stages=(sf, sk), stages_on=np.array([on_f, on_k], dtype=np.bool_))
