@@ -42,7 +42,8 @@ def tune(
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
     plant: Annotated[Optional[Path], typer.Option("--plant", help="robust-pi/heading-model@1 from `robust-pi identify`: design and certify on it instead of identifying on the simulated plant.")] = None,
 ) -> None:
-    """Tune fixed Kp, Ki of the incremental heading PI and certify robust performance."""
+    """Tune fixed Kp, Ki of the incremental heading PI and certify robust performance (or, for a
+    formulation of kind "scheduled", certify a gain schedule's nodes at their frozen points)."""
     single_threaded_blas()
     require_folder(out)
     from robust_pi.scenario import default_scenario_path, load_scenario
@@ -53,9 +54,9 @@ def tune(
     scenario_path = scenario or default_scenario_path()
     formulation_path = formulation or default_formulation_path()
     form = load_formulation(formulation_path)
-    if form.kind != "fixed":
-        raise BadInputError("scheduled formulations are not supported by this version of tune",
-                            source=str(formulation_path), key="kind")
+    if form.kind == "scheduled" and plant is not None:
+        raise BadInputError("a scheduled formulation is tuned on the simulated plant only", source="--plant",
+                            key="--plant")
     model = None
     if plant is not None:
         from robust_pi.uncertain.heading_model import load_heading_model
@@ -63,9 +64,16 @@ def tune(
         model = load_heading_model(plant)
     sc = load_scenario(scenario_path)
     check_grid_below_nyquist(form, float(sc.firmware.control_period.value))   # before any work
-    result = run_tune(sc, form, scenario_path=scenario_path, plant=model,
-                      formulation_path=formulation_path, seed=form.solver.seed if seed is None else seed,
-                      log=None if quiet else (lambda text: typer.echo(text, err=True)))
+    say = None if quiet else (lambda text: typer.echo(text, err=True))
+    chosen_seed = form.solver.seed if seed is None else seed
+    if form.kind == "scheduled":
+        from robust_pi.schedule_design.run import run_schedule_tune
+
+        result = run_schedule_tune(sc, form, scenario_path=scenario_path, formulation_path=formulation_path,
+                                   seed=chosen_seed, log=say)
+    else:
+        result = run_tune(sc, form, scenario_path=scenario_path, plant=model,
+                          formulation_path=formulation_path, seed=chosen_seed, log=say)
     announce(out, result.files, "tune", earlier_own=TUNE_NAMES)
     files = OutputSet(out)
     for name, data in result.files.items():

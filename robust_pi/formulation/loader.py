@@ -104,8 +104,15 @@ class IdentificationSpec:
 
 @dataclass(frozen=True, kw_only=True)
 class ScheduleSpec:
+    """The schedule grid (|e_y| rad, |Δe_y| rad per period) and, for ``tune``, the node gains
+    ``kp`` (1/s) and ``ki`` (1/s^2), one row per e_y breakpoint; ``sector_frequency`` (rad/s) is where
+    the per-cell effective-gain sector is measured (robust_pi.schedule_design.sector)."""
+
     e_breakpoints: tuple[float, ...]
     de_breakpoints: tuple[float, ...]
+    kp: tuple[tuple[float, ...], ...] | None = None
+    ki: tuple[tuple[float, ...], ...] | None = None
+    sector_frequency: float = 15.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -264,6 +271,29 @@ def _schedule(value: object, kind: str, source: str) -> ScheduleSpec | None:
     if value is None:
         raise BadInputError("a 'scheduled' formulation needs a schedule grid", source=source, key="schedule")
     t = T.table(value, T.at(source, "schedule"))
-    T.keys(t, ("e_breakpoints", "de_breakpoints"), ("e_breakpoints", "de_breakpoints"), T.at(source, "schedule"))
-    return ScheduleSpec(e_breakpoints=T.breakpoints(t["e_breakpoints"], T.at(source, "schedule.e_breakpoints")),
-                        de_breakpoints=T.breakpoints(t["de_breakpoints"], T.at(source, "schedule.de_breakpoints")))
+    T.keys(t, ("e_breakpoints", "de_breakpoints", "kp", "ki", "sector_frequency"), ("e_breakpoints", "de_breakpoints"),
+           T.at(source, "schedule"))
+    e_bp = T.breakpoints(t["e_breakpoints"], T.at(source, "schedule.e_breakpoints"))
+    de_bp = T.breakpoints(t["de_breakpoints"], T.at(source, "schedule.de_breakpoints"))
+    if ("kp" in t) != ("ki" in t):
+        raise BadInputError("give both node tables kp and ki, or neither", source=source, key="schedule")
+    kp = ki = None
+    if "kp" in t:
+        kp = _node_table(t["kp"], (len(e_bp), len(de_bp)), T.at(source, "schedule.kp"), positive=True)
+        ki = _node_table(t["ki"], (len(e_bp), len(de_bp)), T.at(source, "schedule.ki"), positive=False)
+    frequency = T.positive(t.get("sector_frequency", 15.0), T.at(source, "schedule.sector_frequency"))
+    return ScheduleSpec(e_breakpoints=e_bp, de_breakpoints=de_bp, kp=kp, ki=ki, sector_frequency=frequency)
+
+
+def _node_table(value: object, shape: tuple[int, int], where, *, positive: bool) -> tuple[tuple[float, ...], ...]:
+    """One row per e_y breakpoint, one entry per de_y breakpoint; > 0 (kp) or >= 0 (ki)."""
+    if not isinstance(value, list) or len(value) != shape[0]:
+        raise where.error(f"expected {shape[0]} rows (one per e_y breakpoint)")
+    rows = []
+    for i, row in enumerate(value):
+        entries = T.numbers(row, where.at(i), length=shape[1])
+        for j, x in enumerate(entries):
+            if x < 0 or (positive and x == 0):
+                raise where.at(i).at(j).error(f"must be {'> 0' if positive else '>= 0'}, got {x!r}")
+        rows.append(tuple(entries))
+    return tuple(rows)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -98,3 +99,35 @@ def test_identification_section_sets_runs_and_corners(tmp_path):
     with pytest.raises(BadInputError) as info:
         load_formulation(path)
     assert info.value.key == "identification.runs"
+
+
+SCHEDULED = REPO / "formulations" / "scheduled-pi-v1.toml"
+
+
+def test_shipped_schedule_formulation_is_byte_identical_and_has_node_tables():
+    assert (default_formulation_path().parent / SCHEDULED.name).read_bytes() == SCHEDULED.read_bytes()
+    f = load_formulation(SCHEDULED)
+    s = f.schedule
+    assert f.kind == "scheduled" and len(s.kp) == len(s.e_breakpoints) and len(s.ki[0]) == len(s.de_breakpoints)
+    # the |Δe_y| axis reaches the clamped turn rate u_max T_c (3 rad/s at 5 ms)
+    assert s.de_breakpoints[-1] == pytest.approx(3.0 * 0.005)
+
+
+@pytest.mark.parametrize("edit, key, message", [
+    ("kp = [[33.0, 33.0, 33.0],", "schedule.kp", "expected 5 rows"),
+    ("[60.0, 60.0, 25.0]", "schedule.kp[2]", "expected 3 numbers"),
+    ("[100.0, 100.0, 100.0]", "schedule.ki[2][1]", "must be >= 0"),
+])
+def test_schedule_node_table_errors_name_the_key(tmp_path, edit, key, message):
+    text = SCHEDULED.read_text()
+    replacement = {"kp = [[33.0, 33.0, 33.0],": "kp = [",
+                   "[60.0, 60.0, 25.0]": "[60.0, 25.0]",
+                   "[100.0, 100.0, 100.0]": "[100.0, -1.0, 100.0]"}[edit]
+    if edit.startswith("kp = "):
+        text = text.replace("kp = [[33.0, 33.0, 33.0],\n      [33.0, 33.0, 33.0],", "kp = [[33.0, 33.0, 33.0],")
+    else:
+        text = text.replace(edit, replacement, 1)
+    path = tmp_path / "f.toml"
+    path.write_text(text)
+    with pytest.raises(BadInputError, match=rf"{re.escape(key)}: .*{message}"):
+        load_formulation(path)

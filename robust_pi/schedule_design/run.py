@@ -1,0 +1,106 @@
+"""One ``robust-pi tune`` run of a formulation of kind ``"scheduled"`` (no I/O here).
+
+Steps: the identified uncertain plant (as for fixed gains, cached), the node table of the
+formulation's ``[schedule]`` (kp, ki), each node's effective-gain sector on the slip plant
+(sector.py), frozen-point certificates of the distinct node pairs (cells.py), and the short nonlinear
+outcome (robust_pi.validation.outcome) of the schedule, the scenario's traditional PI and the
+small-error node's fixed PI. Outputs: gains.json (gains@1, kind "scheduled"), gains.csv,
+schedule-certificate.json, certificates/node-I-J.json for each proven pair, report.md.
+
+``goal_met`` (exit 0) only when every node is proven and the schedule is robust in the simulation;
+otherwise everything is still written and tune exits 1.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from robust_pi.errors import BadInputError
+from robust_pi.export.gains import gains_csv, schedule_document
+from robust_pi.export.schedule import ScheduleTable
+from robust_pi.io.atomic import dumps_json
+from robust_pi.io.digest import sha256_file
+from robust_pi.schedule_design.cells import certify_nodes
+from robust_pi.schedule_design.certificate_doc import certificate_name, schedule_certificate
+from robust_pi.schedule_design.report import schedule_report
+from robust_pi.schedule_design.sector import node_sectors
+from robust_pi.validation.outcome import OutcomeOptions, run_outcome
+
+SUMMARY_NAME = "schedule-certificate.json"
+VALIDATION_RUNS = 16
+NAMES = ("scheduled", "traditional (scenario baseline)", "fixed (small-error node)")
+
+
+@dataclass(frozen=True, kw_only=True)
+class ScheduleRun:
+    files: dict[str, bytes]
+    summary: dict
+
+    @property
+    def goal_met(self) -> bool:
+        return bool(self.summary["goal_met"])
+
+
+def formulation_table(formulation, period: float) -> ScheduleTable:
+    s = formulation.schedule
+    if s.kp is None:
+        raise BadInputError("tune needs the node gains of the schedule (schedule.kp and schedule.ki)",
+                            source=formulation.source, key="schedule.kp")
+    return ScheduleTable(e_breakpoints=np.array(s.e_breakpoints), de_breakpoints=np.array(s.de_breakpoints),
+                         kp=np.array(s.kp), ki=np.array(s.ki), control_period=period, source=formulation.source)
+
+
+def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Path, seed: int,
+                      log=None) -> ScheduleRun:
+    from robust_pi.certificate import certificate_to_json
+    from robust_pi.certificate.model import FixedGains
+    from robust_pi.certificate.solve.certificate import describe
+    from robust_pi.tuning.pipeline import build_problem
+    from robust_pi.tuning.report import CACHE_WORDS
+
+    say = log or (lambda text: None)
+    period = float(scenario.firmware.control_period.value)
+    table = formulation_table(formulation, period)
+    say("identifying the uncertain heading plant on the slip plant ...")
+    problem = build_problem(scenario, formulation, seed=seed, scenario_sha256=sha256_file(scenario_path))
+    say(f"identified plant: {CACHE_WORDS[problem.plant_cache]}")
+    say("measuring each node's effective-gain sector on the slip plant ...")
+    sectors = node_sectors(scenario, table.e_breakpoints, table.kp, formulation.schedule.sector_frequency)
+    provenance = {"scenario": scenario.name, "scenario_sha256": sha256_file(scenario_path),
+                  "formulation": formulation.name, "formulation_sha256": sha256_file(formulation_path)}
+    source = {**provenance, "uncertain_plant": problem.loop.description,
+              "identification_evidence": problem.loop.evidence}
+    verdicts = certify_nodes(problem, table.kp, table.ki, source=source, log=say)
+    say(f"validating on the nonlinear slip plant ({VALIDATION_RUNS} draws and the heavy corner, +0/+1 latency) ...")
+    small = (float(table.kp[0, 0]), float(table.ki[0, 0]))
+    validation = run_outcome(scenario, {NAMES[0]: table, NAMES[1]: problem.baseline, NAMES[2]: small},
+                             OutcomeOptions(runs=VALIDATION_RUNS, seed=seed))
+    goal = formulation.objective.goal
+    mu = [[next(v.mu_grid for v in verdicts if (i, j) in v.nodes) for j in range(table.shape[1])]
+          for i in range(table.shape[0])]
+    gains = schedule_document(e_breakpoints=table.e_breakpoints, de_breakpoints=table.de_breakpoints, kp=table.kp,
+                              ki=table.ki, period=period,
+                              mu_peak=mu if all(x is not None for row in mu for x in row) else None,
+                              provenance={**provenance, "seed": int(seed)}, certificate=SUMMARY_NAME)
+    summary_doc = schedule_certificate(verdicts, sectors, goal=goal, provenance=provenance)
+    files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
+             SUMMARY_NAME: dumps_json(summary_doc).encode()}
+    for v in verdicts:
+        if v.proven:
+            named = describe(v.certificate, goal_beta=goal, controller=FixedGains(kp=v.kp, ki=v.ki, control_period=period))
+            files[certificate_name(v)] = dumps_json(certificate_to_json(named)).encode()
+    files["report.md"] = schedule_report(name=formulation.name, scenario=scenario.name, table=table, sectors=sectors,
+                                         verdicts=verdicts, validation=validation, names=NAMES, goal=goal,
+                                         cache_words=CACHE_WORDS[problem.plant_cache]).encode()
+    robust = validation.controller(NAMES[0]).robust
+    all_proven = all(v.proven for v in verdicts)
+    verdict = (f"{summary_doc['summary']}; only frozen-point guarantees hold; the schedule is "
+               f"{'robust' if robust else 'NOT robust'} on the nonlinear plant ({VALIDATION_RUNS} draws and the heavy corner)")
+    summary = {"kind": "scheduled", "formulation": formulation.name, "scenario": scenario.name,
+               "nodes_proven": sum(len(v.nodes) for v in verdicts if v.proven),
+               "nodes": int(table.kp.size), "robust_in_simulation": robust, "goal_met": all_proven and robust,
+               "verdict": verdict}
+    return ScheduleRun(files=files, summary=summary)

@@ -1,0 +1,61 @@
+"""Frozen-point certificates of schedule nodes (robust_pi.schedule_design.cells, certificate_doc):
+a node the set can prove gets a certificate that re-checks exactly; a node it cannot is not
+attempted and says why; the summary states the frozen-point scope and counts nodes, not claims."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robust_pi.certificate import certificate_to_json
+from robust_pi.certificate.check import check_certificate
+from robust_pi.formulation.loader import load_formulation
+from robust_pi.schedule_design.cells import certify_nodes, distinct_pairs
+from robust_pi.schedule_design.certificate_doc import SCHEMA, schedule_certificate
+from robust_pi.schedule_design.sector import NodeSectors
+from robust_pi.tuning.dev_heading import dev_loop
+from robust_pi.tuning.freqdata import design_grid
+from robust_pi.tuning.genplant import build_generalised_plant
+from robust_pi.tuning.pipeline import TuneProblem, grid_mu
+from robust_pi.tuning.stability import StabilityTest
+
+REPO = Path(__file__).resolve().parents[2]
+FORMULATION = load_formulation(REPO / "formulations" / "scheduled-pi-v1.toml")
+
+
+def _problem():
+    loop = dev_loop()
+    w = FORMULATION.weights
+    gp = build_generalised_plant(loop, w.performance, w.effort, w.uncertainty_scale)
+    return TuneProblem(scenario=None, formulation=FORMULATION, loop=loop, gp=gp,
+                       stable=StabilityTest.of(loop.corners + (loop.nominal,), loop.period),
+                       omega=design_grid(0.01, 600.0, 16, loop.period), baseline=(5.0, 2.0))
+
+
+def test_distinct_pairs_group_nodes_in_row_major_order():
+    kp = np.array([[1.0, 1.0], [2.0, 1.0]])
+    ki = np.array([[3.0, 3.0], [3.0, 3.0]])
+    assert distinct_pairs(kp, ki) == {(1.0, 3.0): [(0, 0), (0, 1), (1, 1)], (2.0, 3.0): [(1, 0)]}
+
+
+def test_a_provable_node_is_certified_and_an_aggressive_one_is_not():
+    problem = _problem()
+    timid, wild = (2.0, 1.0), (200.0, 3000.0)
+    assert float(np.max(grid_mu(problem, *timid))) < 1.0          # the premise: the set can prove it
+    kp = np.array([[timid[0]], [wild[0]], [wild[0]]])
+    ki = np.array([[timid[1]], [wild[1]], [wild[1]]])
+    verdicts = certify_nodes(problem, kp, ki, source={"scenario": "dev"})
+    assert [v.nodes for v in verdicts] == [((0, 0),), ((1, 0), (2, 0))]
+    proven, refused = verdicts
+    assert proven.proven and proven.beta <= FORMULATION.objective.goal
+    assert check_certificate(certificate_to_json(proven.certificate)).valid
+    assert not refused.proven and refused.certificate is None
+    assert "unstable" in refused.reason or "not provable" in refused.reason
+    sectors = NodeSectors(amplitude=np.zeros((3, 1)), lo=np.ones((3, 1)), hi=np.ones((3, 1)), frequency=15.0,
+                          plants=("nominal",))
+    doc = schedule_certificate(verdicts, sectors, goal=1.0, provenance={})
+    assert doc["schema"] == SCHEMA and doc["summary"].startswith("1 of 3 nodes (1 of 2 distinct gain pairs)")
+    assert "frozen-point guarantees only" in doc["scope"] and "simulation" in doc["scope"]
+    assert [n["certificate"] for n in doc["nodes"]] == ["certificates/node-0-0.json", None]
