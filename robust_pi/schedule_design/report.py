@@ -10,10 +10,10 @@ from robust_pi.validation.outcome_report import outcome_markdown
 
 
 def _grid(name: str, e_bp, de_bp, values, fmt) -> list[str]:
-    lines = [f"| {name} | " + " | ".join(f"|Δe_y| = {d:g}" for d in de_bp) + " |",
+    lines = [f"| {name} | " + " | ".join(f"\\|Δe_y\\| = {d:g}" for d in de_bp) + " |",
              "|---|" + "---:|" * len(de_bp)]
     for i, e in enumerate(e_bp):
-        lines.append(f"| |e_y| = {e:g} | " + " | ".join(fmt(values[i][j]) for j in range(len(de_bp))) + " |")
+        lines.append(f"| \\|e_y\\| = {e:g} | " + " | ".join(fmt(values[i][j]) for j in range(len(de_bp))) + " |")
     return lines
 
 
@@ -35,7 +35,7 @@ def schedule_report(*, name: str, scenario: str, table, sectors, verdicts, valid
     total = sum(len(v.nodes) for v in verdicts)
     lines = [f"# Gain schedule {name} on {scenario}", "",
              f"**{proven} of {total} nodes are proven at their frozen point** (goal μ ≤ {goal:g}). Scope: {SCOPE}", "",
-             f"Identified plant: {cache_words}.", "", "## Node gains", "",
+             f"Identified plant: {cache_words.rstrip('.')}.", "", "## Node gains", "",
              *_grid("Kp [1/s]", e_bp, de_bp, table.kp, lambda x: f"{x:.4g}"), "",
              *_grid("Ki [1/s²]", e_bp, de_bp, table.ki, lambda x: f"{x:.4g}"), "",
              "## Effective-gain sector of each node", "",
