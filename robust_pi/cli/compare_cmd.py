@@ -4,8 +4,10 @@ A thin adapter over robust_pi.validation.compare. Controllers: ``traditional`` =
 baseline PI; ``robust`` = the PI of ``--gains`` (robust-pi/gains@1) or, without it, of the D-K
 design ``robust-pi tune`` runs with its defaults (shipped formulation, its solver seed, the
 identified plant from the disk cache; robust_pi.tuning.pipeline) — not certified here, ``robust-pi
-tune`` writes the certificate; ``full-order-dk`` = the robust-pi/controller@1
-file of ``--controller``; ``scheduled`` is listed as not available with the reason. Writes
+tune`` writes the certificate; ``scheduled`` = the gain schedule of ``--schedule`` (robust-pi/gains@1 of
+kind "scheduled") or, without it, the node table of the shipped formulation scheduled-pi-v1 (its
+nodes are certified at their frozen points only where ``robust-pi tune`` proves them); ``full-order-dk``
+= the robust-pi/controller@1 file of ``--controller``. Writes
 DIR/metrics.json (robust-pi/comparison@1), DIR/report.md and DIR/plots/heading.png all at the end
 (OutputSet). Exit 1 (after writing) when a run of a compared controller was flagged unstable or in
 sustained oscillation (robust_pi.model.metrics).
@@ -25,8 +27,7 @@ from robust_pi.cli.options import (DrawSeed, ManoeuvreOpt, OutDir, QuietProgress
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 
-SCHEDULED_REASON = ("no gain schedule can be run: robust-pi tune accepts fixed-gain formulations only in this "
-                    "version and the firmware model runs fixed gains")
+SCHEDULED_FORMULATION = "scheduled-pi-v1.toml"
 DK_REASON = "no --controller given (a robust-pi/controller@1 file, e.g. the full-order D-K controller)"
 
 
@@ -38,6 +39,7 @@ def compare(
     scenario: ScenarioArg = None,
     gains: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 of the robust PI (default: a D-K design run now).")] = None,
     controller: Annotated[Optional[Path], typer.Option(help="robust-pi/controller@1 state-space controller (full-order-dk).")] = None,
+    schedule: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 gain schedule (kind 'scheduled'; default: the node table of the shipped formulation scheduled-pi-v1).")] = None,
     manoeuvre: ManoeuvreOpt = None,
     runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges and reports the worst.")] = 1,
     seed: DrawSeed = 0,
@@ -47,7 +49,7 @@ def compare(
     quiet: QuietProgress = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the comparison document on standard output.")] = False,
 ) -> None:
-    """Compare the traditional, robust and full-order D-K heading controllers on the scenario's manoeuvres."""
+    """Compare the traditional, robust, scheduled and full-order D-K heading controllers on the scenario's manoeuvres."""
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.validation.compare import comparison_metrics, run_comparison
     from robust_pi.validation.executors import job_executor
@@ -57,9 +59,9 @@ def compare(
     scenario_path = scenario if scenario is not None else default_scenario_path()
     loaded = load_scenario(scenario_path)
     names = chosen_manoeuvres(loaded, manoeuvre, scenario_path)
-    _refuse_bad_files(loaded, gains, controller)
+    _refuse_bad_files(loaded, gains, controller, schedule)
     problem = _problem(loaded, scenario_path, say)
-    specs, unavailable = _controllers(loaded, scenario_path, gains, controller, say, problem)
+    specs, unavailable = _controllers(loaded, scenario_path, gains, controller, say, problem, schedule)
     with job_executor(workers=workers, scheduler=scheduler) as executor:
         result = run_comparison(loaded, specs, unavailable, manoeuvres=names, runs=runs, seed=seed,
                                 executor=executor, progress=lambda text: say(f"simulated {text}"))
@@ -75,13 +77,16 @@ def compare(
         raise typer.Exit(1)
 
 
-def _refuse_bad_files(loaded, gains, controller) -> None:
-    """Read the --gains and --controller files first: a bad file exits 2 before any plant is identified."""
+def _refuse_bad_files(loaded, gains, controller, schedule=None) -> None:
+    """Read the --gains, --controller and --schedule files first: a bad file exits 2 before any plant is identified."""
     from robust_pi.export.controller import read_controller
     from robust_pi.export.gains_reader import read_gains
+    from robust_pi.export.schedule import read_schedule
 
     if controller is not None:
         read_controller(controller)
+    if schedule is not None:
+        read_schedule(schedule, control_period=float(loaded.firmware.control_period.value))
     if gains is not None:
         read_gains(gains, control_period=float(loaded.firmware.control_period.value))
 
@@ -104,6 +109,8 @@ def _margins(loop, spec) -> dict:
 
     if spec.kind is ControllerKind.PI:
         m = corner_margins(loop, spec.kp, spec.ki)
+    elif spec.kind is ControllerKind.SCHEDULED:
+        return _frozen_node_margins(loop, spec.schedule)
     else:
         S, n = spec.stage.packed(), spec.stage.order          # [[A, B], [C, D]]
         m = controller_margins(loop, (S[:n, :n], S[:n, n:], S[n:, :n], S[n:, n:]))
@@ -112,14 +119,42 @@ def _margins(loop, spec) -> dict:
             "worst_corner": m.worst_corner}
 
 
-def _controllers(loaded, scenario_path: Path, gains, controller, say, problem):
+def _frozen_node_margins(loop, table) -> dict:
+    """The worst corner margins over the schedule's distinct frozen node gains (a frozen-point view only)."""
+    from robust_pi.tuning.margins import corner_margins
+
+    pairs = sorted({(float(p), float(i)) for p, i in zip(table.kp.ravel(), table.ki.ravel())})
+    ms = [(pair, corner_margins(loop, *pair)) for pair in pairs]
+    stable = all(m.stable for _, m in ms)
+    worst_s = max(ms, key=lambda x: x[1].peak_sensitivity if x[1].stable else np.inf)
+    phases = [m.phase_margin_deg for _, m in ms if m.stable and np.isfinite(m.phase_margin_deg)]
+    return {"corners_stable": stable, "peak_sensitivity": worst_s[1].peak_sensitivity if stable else None,
+            "phase_margin_deg": min(phases) if stable and phases else None, "worst_corner": worst_s[1].worst_corner,
+            "worst_node_gains": list(worst_s[0])}
+
+
+def _schedule_spec(loaded, schedule, period: float):
+    from robust_pi.export.schedule import read_schedule
+    from robust_pi.formulation.loader import default_formulation_path, load_formulation
+    from robust_pi.schedule_design.run import formulation_table
+    from robust_pi.validation.compare import schedule_spec
+
+    if schedule is not None:
+        return schedule_spec("scheduled", read_schedule(schedule, control_period=period), f"schedule file {schedule}")
+    path = default_formulation_path().parent / SCHEDULED_FORMULATION
+    form = load_formulation(path)
+    return schedule_spec("scheduled", formulation_table(form, period),
+                         f"node table of the shipped formulation {form.name} (frozen-point certificates: robust-pi tune)")
+
+
+def _controllers(loaded, scenario_path: Path, gains, controller, say, problem, schedule=None):
     from robust_pi.validation.compare import pi_controller_spec, state_space_spec
     from robust_pi.export.gains_reader import read_gains
 
     period = float(loaded.firmware.control_period.value)
     specs = [pi_controller_spec("traditional", loaded.baseline.kp.value, loaded.baseline.ki.value,
                                 f"the scenario's baseline ({loaded.name})")]
-    unavailable, dk = {"scheduled": SCHEDULED_REASON}, None
+    unavailable, dk = {}, None
     if controller is None:
         unavailable["full-order-dk"] = DK_REASON
     else:
@@ -132,6 +167,7 @@ def _controllers(loaded, scenario_path: Path, gains, controller, say, problem):
         specs.append(pi_controller_spec("robust", fixed.kp, fixed.ki, f"gains file {gains}"))
     else:
         specs.append(_designed(problem, say))
+    specs.append(_schedule_spec(loaded, schedule, period))
     return tuple(specs) + ((dk,) if dk is not None else ()), unavailable
 
 

@@ -2,7 +2,8 @@
 
 Controllers (docs/cli.md §compare): ``traditional`` the scenario's baseline PI; ``robust`` a tuned PI;
 ``full-order-dk`` a robust-pi/controller@1 state-space K(z) (value = K(z) e), run by the firmware
-in the PI's incremental form (robust_pi.model.firmware.heading_ss); ``scheduled`` a gain schedule.
+in the PI's incremental form (robust_pi.model.firmware.heading_ss); ``scheduled`` a gain schedule
+(robust_pi.export.schedule.ScheduleTable) run with the firmware's interpolated law (heading_law).
 A controller that cannot be run is listed in ``unavailable`` with the reason, never replaced by
 another. Every controller sees the same parameter draw and seed (runner.run_validation), so the
 figures differ only by the controller.
@@ -26,11 +27,13 @@ ORDER = ("traditional", "robust", "scheduled", "full-order-dk")
 class ControllerKind(str, Enum):
     PI = "pi"
     STATE_SPACE = "state-space"
+    SCHEDULED = "scheduled"
 
 
 @dataclass(frozen=True, kw_only=True)
 class ControllerSpec:
-    """One controller to compare: a PI (kp, ki) or a state-space K(z) (``stage``), and where it came from."""
+    """One controller to compare: a PI (kp, ki), a state-space K(z) (``stage``) or a gain schedule
+    (``schedule``), and where it came from."""
 
     name: str
     kind: ControllerKind
@@ -38,11 +41,16 @@ class ControllerSpec:
     kp: float = float("nan")
     ki: float = float("nan")
     stage: LtiStage | None = None
+    schedule: object | None = None
 
     def describe(self) -> dict:
         base = {"kind": self.kind.value, "source": self.source}
         if self.kind is ControllerKind.PI:
             return {**base, "kp": self.kp, "ki": self.ki}
+        if self.kind is ControllerKind.SCHEDULED:
+            s = self.schedule
+            return {**base, "e_y": s.e_breakpoints.tolist(), "de_y": s.de_breakpoints.tolist(), "kp": s.kp.tolist(),
+                    "ki": s.ki.tolist()}
         return {**base, "order": self.stage.order}
 
 
@@ -66,6 +74,11 @@ def pi_controller_spec(name: str, kp: float, ki: float, source: str) -> Controll
     return ControllerSpec(name=name, kind=ControllerKind.PI, kp=float(kp), ki=float(ki), source=source)
 
 
+def schedule_spec(name: str, table, source: str) -> ControllerSpec:
+    """A gain schedule (an object with e_breakpoints, de_breakpoints, kp, ki: ScheduleTable)."""
+    return ControllerSpec(name=name, kind=ControllerKind.SCHEDULED, schedule=table, source=source)
+
+
 def state_space_spec(name: str, A, B, C, D, *, dt: float, period: float, source: str) -> ControllerSpec:
     """A state-space K(z) at sample time ``dt``; it must equal the scenario's control period ``period``."""
     if abs(dt - period) > 1e-12 * period:
@@ -84,7 +97,7 @@ def run_comparison(scenario, specs: tuple[ControllerSpec, ...], unavailable: dic
         results[spec.name] = run_validation(scenario, kp=0.0 if np.isnan(spec.kp) else spec.kp,
                                             ki=0.0 if np.isnan(spec.ki) else spec.ki, manoeuvres=manoeuvres,
                                             runs=runs, seed=seed, progress=say, executor=executor,
-                                            controller=spec.stage)
+                                            controller=spec.stage, schedule=spec.schedule)
     return Comparison(scenario=scenario.name, seed=seed, runs=runs, controllers=tuple(specs), results=results,
                       unavailable=dict(unavailable))
 

@@ -29,6 +29,11 @@ UNITS = {"peak_heading_deg": "peak [deg]", "final_heading_deg": "final [deg]", "
 def _controller_line(spec) -> str:
     if spec.kind is ControllerKind.PI:
         what = f"incremental PI, Kp = {spec.kp:.6g} 1/s, Ki = {spec.ki:.6g} 1/s^2"
+    elif spec.kind is ControllerKind.SCHEDULED:
+        s = spec.schedule
+        what = (f"gain-scheduled incremental PI, {s.kp.shape[0]} x {s.kp.shape[1]} nodes over (|e_y|, |Δe_y|), "
+                f"Kp {s.kp.min():.4g}..{s.kp.max():.4g} 1/s, Ki {s.ki.min():.4g}..{s.ki.max():.4g} 1/s^2, bilinear "
+                f"(linear margins below: the worst over its frozen nodes)")
     else:
         what = (f"state-space K(z) of order {spec.stage.order}, run in the PI's incremental form with the same "
                 f"clamp (after a large clamped step a K whose step response overshoots can reverse the correction: "

@@ -35,8 +35,10 @@ def test_compare_writes_every_controller_and_says_which_are_not_run(tmp_path):
     assert code == 0
     doc = json.loads((out / "metrics.json").read_text())
     assert doc["schema"] == "robust-pi/comparison@1"
-    assert set(doc["controllers"]) == {"traditional", "robust", "full-order-dk"}
-    assert set(doc["unavailable"]) == {"scheduled"} and "fixed" in doc["unavailable"]["scheduled"]
+    assert set(doc["controllers"]) == {"traditional", "robust", "scheduled", "full-order-dk"}
+    assert doc["unavailable"] == {}
+    shipped = doc["controllers"]["scheduled"]["controller"]
+    assert shipped["kind"] == "scheduled" and "scheduled-pi-v1" in shipped["source"] and len(shipped["kp"]) == 5
     base = load_scenario(default_scenario_path()).baseline
     assert doc["controllers"]["traditional"]["controller"]["kp"] == pytest.approx(base.kp.value)
     assert doc["controllers"]["robust"]["controller"] == {"kind": "pi", "kp": KP, "ki": KI,
@@ -54,7 +56,8 @@ def test_compare_writes_every_controller_and_says_which_are_not_run(tmp_path):
     assert ms["phase_margin_deg"] == pytest.approx(mr["phase_margin_deg"], rel=1e-9)
     assert doc["controllers"]["traditional"]["margins"]["peak_sensitivity"] > 1.0
     report = (out / "report.md").read_text()
-    assert "**scheduled**: not run" in report and f"## {LAUNCH}" in report and "| full-order-dk |" in report
+    assert "**scheduled**: gain-scheduled incremental PI" in report and f"## {LAUNCH}" in report
+    assert "| full-order-dk |" in report and "| scheduled |" in report
     assert "## Linear margins on the identified plant" in report
     assert (out / "plots" / "heading.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
@@ -67,7 +70,7 @@ def test_same_seed_gives_identical_files_and_no_controller_means_not_run(tmp_pat
     for name in ("metrics.json", "report.md", "plots/heading.png"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
     assert printed == json.loads((tmp_path / "a" / "metrics.json").read_text())
-    assert set(printed["controllers"]) == {"traditional", "robust"}
+    assert set(printed["controllers"]) == {"traditional", "robust", "scheduled"}
     assert "--controller" in printed["unavailable"]["full-order-dk"]
 
 
@@ -109,3 +112,29 @@ def test_without_gains_the_robust_pi_is_designed_here(tmp_path):
     assert run(["compare", "--manoeuvre", "weak-motor", "--out", str(out), "--quiet"]) == 0
     robust = json.loads((out / "metrics.json").read_text())["controllers"]["robust"]["controller"]
     assert robust["kind"] == "pi" and robust["kp"] > 0 and "D-K design" in robust["source"]
+
+
+def test_a_schedule_file_is_compared_and_equal_nodes_give_the_fixed_pi(tmp_path):
+    """--schedule runs the given table; a table whose nodes all hold the --gains PI gives its figures exactly."""
+    from robust_pi.export.gains import schedule_document
+
+    path = tmp_path / "schedule.json"
+    path.write_text(json.dumps(schedule_document(e_breakpoints=[0.0, 0.1], de_breakpoints=[0.0, 0.01],
+                                                 kp=[[KP, KP]] * 2, ki=[[KI, KI]] * 2, period=T)))
+    out = tmp_path / "out"
+    assert run(["compare", "--manoeuvre", LAUNCH, "--gains", str(_gains(tmp_path)), "--schedule", str(path),
+                "--out", str(out), "--quiet"]) == 0
+    doc = json.loads((out / "metrics.json").read_text())
+    scheduled, robust = (doc["controllers"][c] for c in ("scheduled", "robust"))
+    assert scheduled["manoeuvres"] == robust["manoeuvres"]
+    assert scheduled["controller"]["source"] == f"schedule file {path}"
+    assert scheduled["margins"]["peak_sensitivity"] == pytest.approx(robust["margins"]["peak_sensitivity"], rel=1e-12)
+
+
+def test_bad_schedule_file_exits_2_naming_the_key(tmp_path, capsys):
+    path = tmp_path / "schedule.json"
+    path.write_text(json.dumps({"schema": "robust-pi/gains@1", "kind": "scheduled", "control_period": T,
+                                "axes": {"e_y": [0.0, 0.1], "de_y": []}, "kp": [[1.0], [1.0]], "ki": [[1.0], [1.0]]}))
+    out = tmp_path / "out"
+    assert run(["compare", "--gains", str(_gains(tmp_path)), "--schedule", str(path), "--out", str(out), "--quiet"]) == 2
+    assert f"{path}: axes.de_y" in capsys.readouterr().err and not out.exists()
