@@ -169,7 +169,7 @@ def test_non_finite_state_stops_the_run_and_is_reported():
     flags = np.zeros((steps, L.NFLAG), dtype=np.bool_)
     status = run_one(par, packed.lat[0], packed.geo, packed.mask, packed.mup[0], packed.cmd,
                      np.zeros(steps), packed.weak, packed.unload, np.zeros((steps, L.NNOISE)), True, 4, out,
-                     flags, packed.stages, packed.stages_on)
+                     flags, packed.stages, packed.stages_on, *packed.schedule, packed.schedule_on)
     assert status == 1 and np.all(np.isnan(out[1:]))
     z = out[None, :, L.OPSI]
     traj = Trajectory(t=packed.t, X=z, Y=z, psi_true=z, psi_measured=z, yaw_rate=z, vx=z, vy=z,

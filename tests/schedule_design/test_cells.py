@@ -7,7 +7,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from robust_pi.certificate import certificate_to_json
 from robust_pi.certificate.check import check_certificate

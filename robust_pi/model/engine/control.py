@@ -4,8 +4,8 @@ Order of operations (as in a timer-interrupt firmware):
 
 1. encoder counts and gyro sample from the plant state at t_k; yaw integrated (sensors.py);
 2. heading PI — fixed, or gain-scheduled over (|e|, |Δe|) when a schedule is given — (or the
-   state-space heading controller, if given) on the (latency-delayed) yaw, if enabled; plus any external correction u_ext; then the heading filter u' = F(z) u, if given
-   (firmware.py, lti.py);
+   state-space heading controller, if given) on the (latency-delayed) yaw, if enabled; plus any
+   external correction u_ext; then the heading filter u' = F(z) u, if given (firmware.py, lti.py);
 3. wheel targets w_ref = J [v_x, v_y, w_z + u]; per-wheel speed PI -> integer PWM compare values;
 4. hold for [t_k, t_k+1): V_i = V_bat * weak_i * pwm_i / levels, event load factors, and the body
    acceleration for load transfer.
