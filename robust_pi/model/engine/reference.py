@@ -49,7 +49,7 @@ def run_reference(packed: Packed, j: int, noise: np.ndarray, u_ext: np.ndarray, 
         control_update(k, y, par, packed.lat[j], fw, yaw_hist, noise[k], packed.cmd[k], u_ext[k],
                        packed.weak[k], packed.unload[k], heading_on, hold, normal, packed.geo,
                        packed.mask, packed.mup[j], vec, mat, tmp, out[k], flags[k], packed.stages,
-                       packed.stages_on, lx)
+                       packed.stages_on, lx, *packed.schedule, packed.schedule_on)
         sol = solve_ivp(f, (0.0, t_c), y, method=method, rtol=rtol, atol=atol)
         if not sol.success:
             raise NumericalFailure("reference solve_ivp", sol.message, "loosen rtol/atol")
