@@ -53,7 +53,15 @@ def job_key(job: Job, scenario_sha256: str) -> dict:
     """What identifies a job's results: inputs, chunking and code."""
     return {"schema": SCHEMA, "scenario_sha256": scenario_sha256, "kp": float(job.kp), "ki": float(job.ki),
             "manoeuvres": list(job.manoeuvres), "runs": job.runs, "seed": job.seed,
-            "heading_loop": bool(job.heading_enabled), "chunk_runs": job.chunk_runs, "code_sha256": code_digest()}
+            "heading_loop": bool(job.heading_enabled), "chunk_runs": job.chunk_runs, "code_sha256": code_digest(),
+            "schedule": None if job.schedule is None else _schedule_digest(job.schedule)}
+
+
+def _schedule_digest(table) -> str:
+    """sha256 of the table's breakpoints and node gains (float64 bytes) and its control period."""
+    parts = [np.asarray(getattr(table, f), dtype=np.float64).tobytes()
+             for f in ("e_breakpoints", "de_breakpoints", "kp", "ki", "control_period")]
+    return sha256_bytes(b"\0".join(parts))
 
 
 def chunk_name(job: Job, name: str, start: int) -> str:

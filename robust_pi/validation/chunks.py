@@ -19,7 +19,7 @@ maximum of the whole sequence is the first maximum of its chunk.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from types import MappingProxyType
 
 import numpy as np
@@ -48,6 +48,7 @@ class Job:
     seed: int
     heading_enabled: bool = True
     chunk_runs: int = 250
+    schedule: object | None = None    #: a gain table (robust_pi.export.schedule.ScheduleTable); kp, ki then unused
 
     def chunks(self) -> list[tuple[str, int, int]]:
         """(manoeuvre, first run, end run) of every chunk, manoeuvre by manoeuvre in run order."""
@@ -89,12 +90,13 @@ def typed_metrics(run: dict) -> dict:
 
 
 def run_chunk(scenario: Scenario, name: str, *, kp: float, ki: float, runs: int, seed: int, start: int,
-              stop: int, heading_enabled: bool = True) -> ChunkResult:
+              stop: int, heading_enabled: bool = True, schedule=None) -> ChunkResult:
     """Runs start .. stop - 1 of manoeuvre ``name`` of the job (the piece a worker computes)."""
     draw = draw_slice(parameter_draw(scenario, runs, seed), start, stop)
     inputs = engine_inputs(scenario, kp=kp, ki=ki, heading_enabled=heading_enabled, draw=draw)
+    firmware = inputs.firmware if schedule is None else replace(inputs.firmware, heading_schedule=schedule)
     spec = manoeuvre_spec(scenario.manoeuvre(name))
-    trajectory = simulate(inputs.plant, inputs.firmware, inputs.sensors, inputs.floor, spec, seed=seed,
+    trajectory = simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed,
                           batch=draw.n, first_run=start)
     per_run = tuple(typed_metrics(r) for r in metrics(trajectory, spec))
     local = worst_run(per_run)
@@ -133,4 +135,4 @@ def job_result(job: Job, mergers: dict[str, Merger]) -> ValidationRun:
     return ValidationRun(scenario=job.scenario, kp=job.kp, ki=job.ki, seed=job.seed,
                          draw=parameter_draw(job.scenario, job.runs, job.seed),
                          manoeuvres=tuple(mergers[name].result() for name in job.manoeuvres),
-                         heading_enabled=job.heading_enabled)
+                         heading_enabled=job.heading_enabled, schedule=job.schedule)

@@ -37,7 +37,8 @@ def run_job(job: Job, *, checkpoint: Checkpoint | None = None, executor: Executo
     for line in [] if checkpoint is None else checkpoint.notes:
         (note or (lambda text: None))(line)
     todo = [(name, start, stop) for name, start, stop in job.chunks() if (name, start) not in done]
-    common = dict(kp=job.kp, ki=job.ki, runs=job.runs, seed=job.seed, heading_enabled=job.heading_enabled)
+    common = dict(kp=job.kp, ki=job.ki, runs=job.runs, seed=job.seed, heading_enabled=job.heading_enabled,
+                  schedule=job.schedule)
     if executor is None:
         for name, start, stop in todo:
             keep(run_chunk(job.scenario, name, start=start, stop=stop, **common), save=True)

@@ -8,7 +8,9 @@ j's gyro noise is its own stream of ``seed`` (robust_pi.model.noise_streams), as
 ``simulate`` job (robust_pi.validation.chunks), which therefore gives every run the same result.
 
 With ``controller`` (a robust_pi.model.lti.LtiStage K(z), value = K(z) e) the firmware runs that
-state-space heading controller in the PI's incremental form instead of the PI (kp, ki unused).
+state-space heading controller in the PI's incremental form instead of the PI (kp, ki unused);
+with ``schedule`` (a gain table, robust_pi.export.schedule.ScheduleTable) it runs the gain-scheduled
+PI, gains interpolated at every step (kp, ki unused).
 
 Each manoeuvre is an independent job (``simulate_manoeuvre``, a pure function of picklable
 values that redraws the parameters from the seed); with a ``concurrent.futures.Executor`` the
@@ -62,6 +64,7 @@ class ValidationRun:
     manoeuvres: tuple[ManoeuvreRun, ...]
     controller: LtiStage | None = None
     heading_enabled: bool = True
+    schedule: object | None = None
 
     @property
     def runs(self) -> int:
@@ -74,11 +77,14 @@ def parameter_draw(scenario: Scenario, runs: int, seed: int) -> ParameterDraw:
 
 
 def simulate_manoeuvre(scenario: Scenario, name: str, *, kp: float, ki: float, runs: int, seed: int,
-                       heading_enabled: bool = True, controller: LtiStage | None = None) -> ManoeuvreRun:
+                       heading_enabled: bool = True, controller: LtiStage | None = None,
+                       schedule=None) -> ManoeuvreRun:
     """One manoeuvre's batch (the job a worker runs)."""
     draw = parameter_draw(scenario, runs, seed)
     inputs = engine_inputs(scenario, kp=kp, ki=ki, heading_enabled=heading_enabled, draw=draw)
     firmware = inputs.firmware if controller is None else replace(inputs.firmware, heading_controller=controller)
+    if schedule is not None:
+        firmware = replace(firmware, heading_schedule=schedule)
     spec = manoeuvre_spec(scenario.manoeuvre(name))
     trajectory = simulate(inputs.plant, firmware, inputs.sensors, inputs.floor, spec, seed=seed, batch=draw.n,
                           first_run=0)
@@ -87,11 +93,13 @@ def simulate_manoeuvre(scenario: Scenario, name: str, *, kp: float, ki: float, r
 
 def run_validation(scenario: Scenario, *, kp: float, ki: float, manoeuvres: tuple[str, ...], runs: int, seed: int,
                    heading_enabled: bool = True, progress: Callable[[str], None] | None = None,
-                   executor: Executor | None = None, controller: LtiStage | None = None) -> ValidationRun:
-    """Simulate ``manoeuvres`` (names; validated first) with gains (kp, ki) or ``controller``, serially
-    or on ``executor``."""
+                   executor: Executor | None = None, controller: LtiStage | None = None,
+                   schedule=None) -> ValidationRun:
+    """Simulate ``manoeuvres`` (names; validated first) with gains (kp, ki), ``controller`` or
+    ``schedule``, serially or on ``executor``."""
     names = tuple(scenario.manoeuvre(name).name for name in manoeuvres)
-    job = dict(kp=kp, ki=ki, runs=runs, seed=seed, heading_enabled=heading_enabled, controller=controller)
+    job = dict(kp=kp, ki=ki, runs=runs, seed=seed, heading_enabled=heading_enabled, controller=controller,
+               schedule=schedule)
     report = progress or (lambda name: None)
     done = []
     if executor is None:
@@ -104,4 +112,5 @@ def run_validation(scenario: Scenario, *, kp: float, ki: float, manoeuvres: tupl
             done.append(future.result())
             report(name)
     return ValidationRun(scenario=scenario, kp=kp, ki=ki, seed=seed, draw=parameter_draw(scenario, runs, seed),
-                         manoeuvres=tuple(done), controller=controller, heading_enabled=heading_enabled)
+                         manoeuvres=tuple(done), controller=controller, heading_enabled=heading_enabled,
+                         schedule=schedule)
