@@ -8,12 +8,14 @@ control period (``robust_pi.export.c_inputs``), generate ``robust_pi_heading.h``
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
 from robust_pi.cli.options import default_out
+from robust_pi.cli.export_quantised import quantised_comment, quantised_result, recheck_for_export
 from robust_pi.cli.out_folder import announce
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
@@ -33,6 +35,9 @@ def export_c(
     scenario: Annotated[Optional[Path], typer.Option(help="Scenario TOML giving the clamp and control period (default: the shipped mecanum-heading-v1).")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No summary.")] = False,
     json_output: Annotated[bool, typer.Option("--json", help="Print the result (files, constants) as JSON on standard output.")] = False,
+    formulation: Annotated[Optional[Path], typer.Option(
+        help="Formulation the gains were tuned with, for re-checking their certificate with the exported gains "
+             "(default: the shipped formulation the gains' provenance names, if its sha256 matches).")] = None,
     simulation: Annotated[Optional[Path], typer.Option(
         "--simulation", metavar="METRICS", help="metrics.json of `robust-pi simulate --gains G`: refuse the gains "
                                                 "if that simulation flags a run unstable or oscillating, or is about "
@@ -54,10 +59,14 @@ def export_c(
     from robust_pi.export.c_source import generate_c
 
     spec = read_export_spec(gains, scenario, allow_mismatch=allow_mismatch, simulation_path=simulation)
+    check, words = recheck_for_export(gains, Path(spec.scenario_source), formulation, fixed_point=fixed_point,
+                                      allow=allow_mismatch)
+    if words is not None:
+        spec = replace(spec, overrides=spec.overrides + (words,))
     generated = generate_c(spec, fixed_point=fixed_point)
     files = OutputSet(out)
     for name, text in generated.files.items():
-        files.add_text(name, override_comment(spec.overrides) + text)
+        files.add_text(name, override_comment(spec.overrides) + quantised_comment(check) + text)
     announce(out, files.names(), "export-c")
     try:
         written = files.commit()
@@ -68,7 +77,8 @@ def export_c(
               "kind": "fixed" if spec.schedule is None else "scheduled", "control_period": spec.control_period,
               "heading_limit": spec.heading_limit, "gains_sha256": spec.gains_sha256,
               "scenario": spec.scenario_name, "scenario_sha256": spec.scenario_sha256,
-              "overrides": list(spec.overrides)}
+              "overrides": list(spec.overrides),
+              "quantised_check": quantised_result(check)}
     if spec.schedule is None:
         result.update(kp=spec.kp, ki=spec.ki)
         gains_text = f"Kp = {spec.kp:.6g} 1/s, Ki = {spec.ki:.6g} 1/s^2"
