@@ -16,7 +16,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Optional
 
-import numpy as np
 import typer
 
 from robust_pi.cli.out_folder import announce, require_folder
@@ -49,7 +48,7 @@ def compare(
 ) -> None:
     """Compare the traditional, robust and full-order D-K heading controllers on the scenario's manoeuvres."""
     from robust_pi.scenario import default_scenario_path, load_scenario
-    from robust_pi.validation.compare import comparison_metrics, run_comparison
+    from robust_pi.validation.compare import comparison_metrics, run_comparison, spec_margins
     from robust_pi.validation.executors import job_executor
 
     say = (lambda text: None) if quiet else (lambda text: typer.echo(text, err=True))
@@ -65,7 +64,7 @@ def compare(
                                 executor=executor, progress=lambda text: say(f"simulated {text}"))
     document = comparison_metrics(result)
     for spec in specs:
-        document["controllers"][spec.name]["margins"] = _margins(problem.loop, spec)
+        document["controllers"][spec.name]["margins"] = spec_margins(problem.loop, spec)
     _write(out, result, document)
     if json_output:
         typer.echo(dumps_json(document), nl=False)
@@ -95,21 +94,6 @@ def _problem(loaded, scenario_path: Path, say):
     say("identified uncertain plant (for the margins; disk cache when valid) ...")
     form = load_formulation(default_formulation_path())
     return build_problem(loaded, form, seed=form.solver.seed, scenario_sha256=sha256_file(scenario_path))
-
-
-def _margins(loop, spec) -> dict:
-    """Classical margins on the corners of the identified (k, tau) box (robust_pi.tuning.margins)."""
-    from robust_pi.tuning.margins import controller_margins, corner_margins
-    from robust_pi.validation.compare import ControllerKind
-
-    if spec.kind is ControllerKind.PI:
-        m = corner_margins(loop, spec.kp, spec.ki)
-    else:
-        S, n = spec.stage.packed(), spec.stage.order          # [[A, B], [C, D]]
-        m = controller_margins(loop, (S[:n, :n], S[:n, n:], S[n:, :n], S[n:, n:]))
-    return {"corners_stable": m.stable, "peak_sensitivity": m.peak_sensitivity if m.stable else None,
-            "phase_margin_deg": m.phase_margin_deg if m.stable and np.isfinite(m.phase_margin_deg) else None,
-            "worst_corner": m.worst_corner}
 
 
 def _controllers(loaded, scenario_path: Path, gains, controller, say, problem):

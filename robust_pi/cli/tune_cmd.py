@@ -9,6 +9,11 @@ Before writing, tune looks at the ``--out`` folder (cli.out_folder): files it do
 left as they are and listed on standard error (also with ``--quiet``), as are outputs of another
 verb and the files of theirs this run replaces. An ``--out`` that is an existing file is bad
 input, refused before the (long) computation.
+
+A formulation with ``controller.structure = "full-order"`` (formulations/full-order-dk-v1.toml)
+runs the study's full-order D-K design instead (robust_pi.tuning.full_order_run): controller.json,
+comparison.json, certificate.json (when the loop is certified), report.md, plots/*.png; the exit
+code is the same rule (1: the full-order loop's goal is not certified).
 """
 
 from __future__ import annotations
@@ -26,7 +31,7 @@ from robust_pi.tuning.threads import single_threaded_blas
 
 
 #: Names a tune run writes (some only when certified): in the folder but not written now = stale.
-TUNE_NAMES = ("gains.json", "gains.csv", "certificate.json", "report.md")
+TUNE_NAMES = ("gains.json", "gains.csv", "certificate.json", "report.md", "controller.json", "comparison.json")
 
 
 def register(app: typer.Typer) -> None:
@@ -42,13 +47,15 @@ def tune(
     json_out: Annotated[bool, typer.Option("--json", help="Machine-readable result on standard output.")] = False,
     plant: Annotated[Optional[Path], typer.Option("--plant", help="robust-pi/heading-model@1 from `robust-pi identify`: design and certify on it instead of identifying on the simulated plant.")] = None,
 ) -> None:
-    """Tune fixed Kp, Ki of the incremental heading PI and certify robust performance."""
+    """Tune fixed Kp, Ki of the incremental heading PI and certify robust performance (or, with a full-order
+    formulation such as formulations/full-order-dk-v1.toml, the study's full-order D-K controller)."""
     single_threaded_blas()
     require_folder(out)
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.formulation.loader import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import check_grid_below_nyquist
     from robust_pi.tuning.run import run_tune
+    from robust_pi.tuning.full_order_run import run_full_order_tune
 
     scenario_path = scenario or default_scenario_path()
     formulation_path = formulation or default_formulation_path()
@@ -63,7 +70,8 @@ def tune(
         model = load_heading_model(plant)
     sc = load_scenario(scenario_path)
     check_grid_below_nyquist(form, float(sc.firmware.control_period.value))   # before any work
-    result = run_tune(sc, form, scenario_path=scenario_path, plant=model,
+    runner = run_full_order_tune if form.is_full_order else run_tune
+    result = runner(sc, form, scenario_path=scenario_path, plant=model,
                       formulation_path=formulation_path, seed=form.solver.seed if seed is None else seed,
                       log=None if quiet else (lambda text: typer.echo(text, err=True)))
     announce(out, result.files, "tune", earlier_own=TUNE_NAMES)

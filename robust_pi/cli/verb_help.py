@@ -47,7 +47,12 @@ VERB_HELP = {
         files=("DIR/gains.json (robust-pi/gains@1)", "DIR/gains.csv", "DIR/certificate.json (when a level is certified)",
                "DIR/report.md", "DIR/plots/*.png"),
         exit_codes=_codes("the robust-performance goal is certified",
-                          "the goal was not met; everything is still written and the report says by how much")),
+                          "the goal was not met; everything is still written and the report says by how much"),
+        note="With a full-order formulation (controller.structure = \"full-order\", e.g. "
+             "formulations/full-order-dk-v1.toml): DIR/controller.json (robust-pi/controller@1), "
+             "DIR/comparison.json (robust-pi/comparison@1), DIR/certificate.json (when the full-order loop is "
+             "certified), DIR/report.md, DIR/plots/mu.png and comparison.png; the same exit codes, about the "
+             "full-order loop."),
     "certify": VerbHelp(
         files=("DIR/certificate.json (robust-pi/certificate@1) of the level certified, goal met or not",),
         exit_codes=_codes("the formulation's goal is certified",

@@ -6,6 +6,7 @@ control_period (s), form "incremental" (value_k = value_{k−1} + Kp Δe_k + Ki 
 correction = −value), mu_peak (μ upper bound on the design grid) and margin (1/β of the certificate; absent when
 nothing was certified) for the single cell, provenance, certificate file name. A schedule
 (kind "scheduled", ``schedule_document``) has the format of ``robust_pi.export.schedule``.
+gains.csv (docs/formats.md §gains-csv) has only the columns that apply to the document.
 """
 
 from __future__ import annotations
@@ -57,16 +58,17 @@ def _rows(grid) -> list[list[float]]:
 
 def gains_csv(doc: dict) -> str:
     """One row per cell: a fixed PI is one row without schedule coordinates; a schedule has one row per
-    grid node (cell = i * len(de_y) + j at |e_y| = axes.e_y[i] rad, |Δe_y| = axes.de_y[j] rad/period)."""
+    grid node (cell = i * len(de_y) + j at |e_y| = axes.e_y[i] rad, |Δe_y| = axes.de_y[j] rad/period).
+    Only columns that apply: ``mu_peak`` and ``margin`` only when the document has them (no empty cells)."""
+    optional = [k for k in ("mu_peak", "margin") if k in doc]
     if doc["kind"] != "scheduled":
-        margin = repr(doc["margin"]) if "margin" in doc else ""
-        return ("kp,ki,control_period,mu_peak,margin\n"
-                f"{doc['kp']!r},{doc['ki']!r},{doc['control_period']!r},{doc['mu_peak']!r},{margin}\n")
+        names = ["kp", "ki", "control_period", *optional]
+        return ",".join(names) + "\n" + ",".join(repr(doc[k]) for k in names) + "\n"
     e_bp, de_bp = doc["axes"]["e_y"], doc["axes"]["de_y"]
-    lines = ["cell,e_y,de_y,kp,ki,control_period,mu_peak,margin"]
+    lines = [",".join(["cell", "e_y", "de_y", "kp", "ki", "control_period", *optional])]
     for i, e in enumerate(e_bp):
         for j, de in enumerate(de_bp):
-            extra = [repr(doc[k][i][j]) if k in doc else "" for k in ("mu_peak", "margin")]
             lines.append(",".join([str(i * len(de_bp) + j), repr(e), repr(de), repr(doc["kp"][i][j]),
-                                   repr(doc["ki"][i][j]), repr(doc["control_period"]), *extra]))
+                                   repr(doc["ki"][i][j]), repr(doc["control_period"]),
+                                   *(repr(doc[k][i][j]) for k in optional)]))
     return "\n".join(lines) + "\n"

@@ -27,7 +27,7 @@ Objective kinds (their math is in ``robust_pi.tuning.multimodel`` and ``robust_p
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from robust_pi.errors import BadInputError
@@ -35,13 +35,20 @@ from robust_pi.io import fields as T
 from robust_pi.tuning.weights import TransferWeight, parse_weight
 
 OBJECTIVE_KINDS = ("multi-model-hinf", "robust-performance-mu", "robust-stability-max-kp")
+#: ``incremental-pi``: the study's fixed-gain PI (what ``tune`` tunes by default); ``full-order``: the
+#: study's full-order controller by classical D-K iteration (robust_pi.fullorder), compared with the PI.
+STRUCTURES = ("incremental-pi", "full-order")
+FIRST_D = ("tuned-pi", "identity")
 PERFORMANCE_MODES = ("fixed", "maximise")
 KINDS = ("fixed", "scheduled")
 
 
 @dataclass(frozen=True, kw_only=True)
 class ControllerSpec:
-    """Incremental PI, C(z) = Kp + Ki·T_c/(1 − z⁻¹); yaw-rate correction = −value (docs/firmware.md §conventions)."""
+    """Incremental PI, C(z) = Kp + Ki·T_c/(1 − z⁻¹); yaw-rate correction = −value (docs/firmware.md §conventions).
+
+    With ``structure = "full-order"`` the ranges are those of the structured PI the full-order
+    controller is compared with (and, with ``full_order.first_d = "tuned-pi"``, started from)."""
 
     structure: str
     kp_range: tuple[float, float]
@@ -103,6 +110,23 @@ class IdentificationSpec:
 
 
 @dataclass(frozen=True, kw_only=True)
+class FullOrderSpec:
+    """Options of the full-order classical D-K (robust_pi.fullorder.iteration.DkOptions), read from
+    ``[full_order]`` of a ``structure = "full-order"`` formulation (docs/scenarios.md §formulation-full-order).
+
+    ``first_d``: "tuned-pi" takes the first D step on the tuned structured PI's loop (the first H∞
+    problem then already contains a controller as good as that PI in the scaled norm), "identity"
+    starts unscaled (D = I). ``patience``: iterations without a relative decrease of the verified μ
+    above ``solver.tolerance`` before stopping. ``fit_order``: the largest order (0..2) of the fitted
+    D scalings. ``reduce``: try balanced truncation, kept only if its verified μ is within 1 %."""
+
+    first_d: str = "tuned-pi"
+    patience: int = 2
+    fit_order: int = 2
+    reduce: bool = True
+
+
+@dataclass(frozen=True, kw_only=True)
 class ScheduleSpec:
     e_breakpoints: tuple[float, ...]
     de_breakpoints: tuple[float, ...]
@@ -121,6 +145,11 @@ class Formulation:
     schedule: ScheduleSpec | None
     source: str
     identification: IdentificationSpec = IdentificationSpec()
+    full_order: FullOrderSpec | None = None     # set exactly when controller.structure == "full-order"
+
+    @property
+    def is_full_order(self) -> bool:
+        return self.controller.structure == "full-order"
 
 
 def default_formulation_path() -> Path:
@@ -150,13 +179,13 @@ def parse_formulation(doc: dict, *, source: str) -> Formulation:
         raise BadInputError("this is a scenario file (robust-pi/scenario@…), not a formulation: pass it as the "
                             "SCENARIO argument", source=source, key="schema")
     T.keys(doc, ("schema", "name", "kind", "description", "controller", "weights", "objective",
-                 "frequency", "solver", "schedule", "identification"), ("schema", "name", "kind", "controller", "weights",
+                 "frequency", "solver", "schedule", "identification", "full_order"), ("schema", "name", "kind", "controller", "weights",
                  "objective", "frequency", "solver"), T.at(source, ""))
     if doc["schema"] != "robust-pi/formulation@1":
         raise BadInputError(f"expected 'robust-pi/formulation@1', got {doc['schema']!r}", source=source, key="schema")
     kind = T.choice(doc["kind"], KINDS, T.at(source, "kind"))
     schedule = _schedule(doc.get("schedule"), kind, source)
-    return Formulation(
+    form = Formulation(
         name=T.string(doc["name"], T.at(source, "name")), kind=kind,
         description=T.string(doc.get("description", ""), T.at(source, "description"), empty=True),
         controller=_controller(T.table(doc["controller"], T.at(source, "controller")), source),
@@ -167,6 +196,36 @@ def parse_formulation(doc: dict, *, source: str) -> Formulation:
         schedule=schedule, source=source,
         identification=_identification(T.table(doc.get("identification", {}), T.at(source, "identification")), source),
     )
+    return replace(form, full_order=_full_order(doc.get("full_order"), form, source))
+
+
+def _full_order(value: object, form: Formulation, source: str) -> FullOrderSpec | None:
+    """``[full_order]`` (optional, defaults of FullOrderSpec) of a full-order formulation; refused in any other.
+
+    The full-order D-K minimises the robust-performance μ of fixed weights for a fixed-gain loop, so
+    it needs kind "fixed", objective kind "robust-performance-mu" and performance "fixed"."""
+    if not form.is_full_order:
+        if value is not None:
+            raise BadInputError("a [full_order] table is only allowed with controller.structure = 'full-order'",
+                                source=source, key="full_order")
+        return None
+    for ok, key, words in ((form.kind == "fixed", "kind", "kind 'fixed'"),
+                           (form.objective.kind == "robust-performance-mu", "objective.kind",
+                            "objective kind 'robust-performance-mu'"),
+                           (form.objective.performance == "fixed", "objective.performance", "performance 'fixed'")):
+        if not ok:
+            raise BadInputError(f"controller.structure = 'full-order' needs {words}", source=source, key=key)
+    t = T.table(value if value is not None else {}, T.at(source, "full_order"))
+    T.keys(t, ("first_d", "patience", "fit_order", "reduce"), (), T.at(source, "full_order"))
+    reduce = t.get("reduce", FullOrderSpec.reduce)
+    if not isinstance(reduce, bool):
+        raise BadInputError(f"expected true or false, got {reduce!r}", source=source, key="full_order.reduce")
+    return FullOrderSpec(
+        first_d=T.choice(t.get("first_d", FullOrderSpec.first_d), FIRST_D, T.at(source, "full_order.first_d")),
+        patience=T.integer(t.get("patience", FullOrderSpec.patience), T.at(source, "full_order.patience"), lo=1, hi=50),
+        fit_order=T.integer(t.get("fit_order", FullOrderSpec.fit_order), T.at(source, "full_order.fit_order"),
+                            lo=0, hi=2),
+        reduce=reduce)
 
 
 def _identification(t: dict, source: str) -> IdentificationSpec:
@@ -181,7 +240,7 @@ def _identification(t: dict, source: str) -> IdentificationSpec:
 def _controller(t: dict, source: str) -> ControllerSpec:
     T.keys(t, ("structure", "kp_range", "ki_range"), ("structure", "kp_range", "ki_range"), T.at(source, "controller"))
     return ControllerSpec(
-        structure=T.choice(t["structure"], ("incremental-pi",), T.at(source, "controller.structure")),
+        structure=T.choice(t["structure"], STRUCTURES, T.at(source, "controller.structure")),
         kp_range=T.positive_range(t["kp_range"], T.at(source, "controller.kp_range")),
         ki_range=T.positive_range(t["ki_range"], T.at(source, "controller.ki_range")),
     )

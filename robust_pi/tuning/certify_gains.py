@@ -35,9 +35,17 @@ LOW_BAND_SPLITS = 3
 
 def certify_gains(problem: TuneProblem, kp: float, ki: float, *, mu_grid: float, source: dict,
                   headroom: float = 0.03) -> CertifyOutcome:
+    """The PI (kp, ki)'s closed loop, certified as in the module docstring (``certify_loop``)."""
+    return certify_loop(problem, *closed_loop_matrices(problem, kp, ki), mu_grid=mu_grid, source=source,
+                        headroom=headroom)
+
+
+def certify_loop(problem: TuneProblem, A, B, C, D, *, mu_grid: float, source: dict,
+                 headroom: float = 0.03) -> CertifyOutcome:
+    """Any discrete closed loop M = (A, B, C, D) of ``problem``'s generalised plant (inputs [w_Δ; d],
+    outputs [z_Δ; z_p; z_u]; e.g. closed by a full-order controller), at the levels of the module docstring."""
     from robust_pi.certificate import CoverOptions, certify_cover
 
-    A, B, C, D = closed_loop_matrices(problem, kp, ki)
     blocks = [list(b) for b in problem.gp.blk_robust_performance]
     names = list(problem.loop.names) + ["performance"]
     goal = problem.formulation.objective.goal

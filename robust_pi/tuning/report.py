@@ -1,14 +1,14 @@
-"""report.md and plots/*.png of a tune run: the claim in words, the gains, μ bounds, S and step."""
+"""report.md of a tune run: what to flash, what it beats and risks (report_summary), then the proof:
+the claim in words, the gains, μ bounds, the plots (report_plots), the validation and the margins."""
 
 from __future__ import annotations
 
-import io
-
-import control
 import numpy as np
 
 from robust_pi.tuning.cover_words import cover_sentence
 from robust_pi.tuning.outcome import TuneOutcome
+from robust_pi.tuning.report_plots import plot_lines
+from robust_pi.tuning.report_summary import summary_lines
 from robust_pi.validation.outcome_report import outcome_markdown
 
 
@@ -32,7 +32,8 @@ def report_markdown(o: TuneOutcome) -> str:
              + ("This is robust performance for the full set (margin ≥ 1)." if beta <= 1.0 else
                 "The margin is below 1: robust performance for the full identified set is NOT proven.")
              if beta is not None else "**No certificate**: no level could be certified (see the attempts below).")
-    lines = [f"# robust-pi tune: {o.scenario} / {o.formulation}", "", f"**{o.verdict}**", "", claim, "",
+    lines = [f"# robust-pi tune: {o.scenario} / {o.formulation}", "", f"**{o.verdict}**", "", *summary_lines(o), "",
+             "## The proof", "", claim, "",
              "| controller | Kp (1/s) | Ki (1/s²) | peak μ upper bound (design grid) |", "|---|---|---|---|",
              f"| robust (tuned) | {o.kp:.6g} | {o.ki:.6g} | {o.mu_grid:.4g} |",
              f"| traditional (scenario baseline) | {o.baseline[0]:.6g} | {o.baseline[1]:.6g} | {o.mu_baseline:.4g} |", "",
@@ -40,7 +41,7 @@ def report_markdown(o: TuneOutcome) -> str:
              "Certification attempts: " + "; ".join(f"β = {b:.4g}: {how}" for b, how in o.tried), "",
              "The μ values in the table are upper bounds at the design-grid frequencies only; the certificate "
              "(certificate.json, `robust-pi check certificate.json`) is the every-frequency statement.", "",
-             "![mu](plots/mu.png)", "", "![sensitivity](plots/sensitivity.png)", "", "![step](plots/step.png)", ""]
+             *plot_lines(), ""]
     report = "\n".join(lines)
     if o.validation is not None:
         report += "\n" + outcome_markdown(o.validation)
@@ -86,46 +87,3 @@ def k_step_sentence(methods) -> str:
         return "D-K: no K step was run."
     return "D-K K steps: " + ", ".join(f"{n} × {name}" for name, n in counts.items()) + \
         " (casadi-bfgs: CasADi gradient + nonsmooth BFGS; nelder-mead-fallback: BFGS made no progress)."
-
-
-def plots(problem, kp: float, ki: float, omega, mu_tuned, mu_base) -> dict[str, bytes]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from robust_pi.tuning.genplant import pi_controller
-
-    out = {}
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.semilogx(omega, mu_tuned, label="robust PI")
-    ax.semilogx(omega, mu_base, "--", label="traditional PI")
-    ax.axhline(1.0, color="k", lw=0.8)
-    ax.set(xlabel="ω (rad/s)", ylabel="μ upper bound", title="robust-performance μ (grid)")
-    ax.legend()
-    out["plots/mu.png"] = _png(fig, plt)
-    T = problem.loop.period
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    fig2, ax2 = plt.subplots(figsize=(6, 3.5))
-    for gains, style in (((kp, ki), "-"), (problem.baseline, "--")):
-        K = pi_controller(*gains, T)
-        for plant in problem.loop.corners:
-            one = control.ss([], [], [], [[1.0]], T)
-            S = control.feedback(one, plant * K, sign=+1)         # u = K y: S = 1/(1 − P K)
-            w = np.logspace(-1, np.log10(0.99 * np.pi / T), 200)
-            ax.semilogx(w, 20 * np.log10(np.abs(S(np.exp(1j * w * T)))), style, lw=0.8)
-            d_to_y = control.feedback(plant, K, sign=+1)           # y = P (u + d)
-            t, y = control.step_response(d_to_y, T=np.arange(0, 1.0, T))
-            ax2.plot(t, y, style, lw=0.8)
-    ax.set(xlabel="ω (rad/s)", ylabel="|S| (dB)", title="sensitivity at the corners (— robust, -- traditional)")
-    ax2.set(xlabel="t (s)", ylabel="heading (rad)", title="heading after a 1 rad/s slip step (corners)")
-    out["plots/sensitivity.png"] = _png(fig, plt)
-    out["plots/step.png"] = _png(fig2, plt)
-    return out
-
-
-def _png(fig, plt) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=90, metadata={"Software": None})
-    plt.close(fig)
-    return buf.getvalue()

@@ -18,7 +18,8 @@ from robust_pi.tuning.margins import corner_margins
 from robust_pi.tuning.nominal import require_nominally_stable
 from robust_pi.tuning.outcome import TuneOutcome
 from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
-from robust_pi.tuning.report import CACHE_WORDS, plots, report_markdown
+from robust_pi.tuning.report import CACHE_WORDS, report_markdown
+from robust_pi.tuning.report_plots import plots
 
 CERTIFICATE_NAME = "certificate.json"
 #: Parameter draws of the short nonlinear validation in every tune run (about 1.5 s per gain set on

@@ -97,3 +97,18 @@ def comparison_metrics(c: Comparison) -> dict:
         doc["controllers"][s.name]["controller"] = s.describe()
     doc.update(scenario=c.scenario, seed=c.seed, runs=c.runs, unavailable=dict(c.unavailable))
     return doc
+
+
+def spec_margins(loop, spec: ControllerSpec) -> dict:
+    """Classical margins of ``spec`` on the corners of the identified (k, tau) box (robust_pi.tuning.margins),
+    as the ``margins`` object of a comparison@1 controller (docs/formats.md §comparison)."""
+    from robust_pi.tuning.margins import controller_margins, corner_margins
+
+    if spec.kind is ControllerKind.PI:
+        m = corner_margins(loop, spec.kp, spec.ki)
+    else:
+        S, n = spec.stage.packed(), spec.stage.order          # [[A, B], [C, D]]
+        m = controller_margins(loop, (S[:n, :n], S[:n, n:], S[n:, :n], S[n:, n:]))
+    return {"corners_stable": m.stable, "peak_sensitivity": m.peak_sensitivity if m.stable else None,
+            "phase_margin_deg": m.phase_margin_deg if m.stable and np.isfinite(m.phase_margin_deg) else None,
+            "worst_corner": m.worst_corner}

@@ -17,6 +17,10 @@ set is *robust* when no run of any case is unstable or in sustained oscillation 
 robust_pi.model.oscillation); each offending run is listed as a ``Failure``. This is a simulation
 verdict on finitely many runs, not a proof.
 
+A gain set may also be a state-space heading controller K(z) (a robust_pi.model.lti.LtiStage,
+value = K(z) e, e.g. the full-order D-K design): the firmware runs it in the PI's incremental form
+(robust_pi.model.firmware.heading_ss) and its ``kp``, ``ki`` are NaN.
+
 Every gain set sees the same parameter sets, latencies and gyro noise (one engine batch per
 manoeuvre and gain set, seeded with ``seed``), so the figures differ only by the gains. Near the
 edge of the robust set the verdict can depend on the gyro-noise realisation (a lightly damped mode
@@ -33,6 +37,7 @@ import numpy as np
 
 from robust_pi.errors import BadInputError
 from robust_pi.model.experiments import simulate
+from robust_pi.model.lti import LtiStage
 from robust_pi.model.metrics import heading_metrics
 from robust_pi.scenario import ParameterDraw, sample
 from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
@@ -129,15 +134,17 @@ def _joined(parts: list[ParameterDraw]) -> ParameterDraw:
 
 
 def simulate_cases(scenario, kp: float, ki: float, manoeuvre: str, draws: ParameterDraw,
-                   options: OutcomeOptions) -> dict[Case, list[dict]]:
-    """Per-run metrics of every case of one manoeuvre for one gain set (one engine batch)."""
+                   options: OutcomeOptions, controller: LtiStage | None = None) -> dict[Case, list[dict]]:
+    """Per-run metrics of every case of one manoeuvre for one gain set, or for the state-space
+    ``controller`` instead of the PI (one engine batch)."""
     chosen = cases(manoeuvre, options)
     parts = [_case_draw(scenario, c, draws, options) for c in chosen]
     inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=_joined(parts))
+    firmware = inputs.firmware if controller is None else replace(inputs.firmware, heading_controller=controller)
     extra = np.concatenate([np.full(p.n, c.extra_latency) for c, p in zip(chosen, parts)])
     sensors = replace(inputs.sensors, yaw_latency_samples=np.asarray(inputs.sensors.yaw_latency_samples) + extra)
     spec = manoeuvre_spec(scenario.manoeuvre(manoeuvre))
-    per_run = heading_metrics(simulate(inputs.plant, inputs.firmware, sensors, inputs.floor, spec,
+    per_run = heading_metrics(simulate(inputs.plant, firmware, sensors, inputs.floor, spec,
                                        seed=options.seed, batch=inputs.batch), spec)
     offsets = np.cumsum([0] + [p.n for p in parts])
     return {c: per_run[offsets[i]:offsets[i + 1]] for i, c in enumerate(chosen)}
@@ -158,29 +165,42 @@ def _worst(per_run: list[dict], key: str) -> float:
 
 
 def controller_outcome(scenario, name: str, kp: float, ki: float, options: OutcomeOptions,
-                       draws: ParameterDraw | None = None) -> ControllerOutcome:
-    """Figures and verdict of one gain set (module docstring)."""
+                       draws: ParameterDraw | None = None, controller: LtiStage | None = None) -> ControllerOutcome:
+    """Figures and verdict of one gain set, or of the state-space ``controller`` (module docstring)."""
     draws = draws or sample(scenario, np.random.default_rng(options.seed), options.runs)
     baseline = Case(parameters=DRAWS, extra_latency=0)
     failures, figures = [], {}
     for manoeuvre in outcome_manoeuvres(scenario):
-        results = simulate_cases(scenario, kp, ki, manoeuvre, draws, options)
+        results = simulate_cases(scenario, kp, ki, manoeuvre, draws, options, controller)
         failures += _failures(manoeuvre, results)
         figures[manoeuvre] = results.get(baseline)
-    return ControllerOutcome(name=name, kp=float(kp), ki=float(ki),
+    kp, ki = (math.nan, math.nan) if controller is not None else (float(kp), float(ki))
+    return ControllerOutcome(name=name, kp=kp, ki=ki,
                              launch_peak_deg=_worst(figures[LAUNCH], "peak_heading_deg"),
                              heading_step_iae_deg_s=_worst(figures[TURN], "iae_deg_s"), failures=tuple(failures))
 
 
-def run_outcome(scenario, gains: dict[str, tuple[float, float]],
+def _gains_or_stage(value) -> tuple[float, float, LtiStage | None]:
+    """(kp, ki, None) of a PI, (0, 0, stage) of a state-space controller (its kp, ki are not used)."""
+    if isinstance(value, LtiStage):
+        return 0.0, 0.0, value
+    kp, ki = value
+    return kp, ki, None
+
+
+def run_outcome(scenario, gains: dict[str, tuple[float, float] | LtiStage],
                 options: OutcomeOptions = OutcomeOptions()) -> Outcome:
-    """The outcome of each named gain set ``gains[name] = (kp, ki)`` (1/s, 1/s^2) on ``scenario``."""
+    """The outcome of each named gain set ``gains[name] = (kp, ki)`` (1/s, 1/s^2), or state-space
+    controller ``gains[name] = LtiStage``, on ``scenario``."""
     if options.runs < 1 or options.extra_latency < 1:
         raise BadInputError(f"need runs >= 1 and extra_latency >= 1, got {options.runs}, {options.extra_latency}",
                             key="OutcomeOptions")
     draws = sample(scenario, np.random.default_rng(options.seed), options.runs)
-    controllers = tuple(controller_outcome(scenario, name, kp, ki, options, draws) for name, (kp, ki) in gains.items())
+    controllers = []
+    for name, value in gains.items():
+        kp, ki, stage = _gains_or_stage(value)
+        controllers.append(controller_outcome(scenario, name, kp, ki, options, draws, controller=stage))
     values = options.corner.values(scenario)
     corner = {p: values[p] for p in options.corner.ends}
     return Outcome(scenario=scenario.name, latency=int(scenario.sensors.yaw_latency.value), options=options,
-                   corner_values=corner, manoeuvres=outcome_manoeuvres(scenario), controllers=controllers)
+                   corner_values=corner, manoeuvres=outcome_manoeuvres(scenario), controllers=tuple(controllers))

@@ -19,6 +19,11 @@ def _number(x: float, digits: int = 3) -> str:
     return "unbounded" if not math.isfinite(x) else f"{x:.{digits}g}"
 
 
+def _gain(x: float) -> str:
+    """A PI gain, or "—" for a state-space controller (NaN gains)."""
+    return "—" if math.isnan(x) else f"{x:.4g}"
+
+
 def failure_text(c: ControllerOutcome) -> str:
     """E.g. ``"oscillating: strafe-step (heavy / slow-wheel +1); unstable: ..."``."""
     if c.robust:
@@ -64,7 +69,7 @@ def outcome_markdown(o: Outcome, heading_level: int = 2) -> str:
              "| gain set | Kp [1/s] | Ki [1/s²] | worst launch peak [deg] | worst heading-step IAE [deg s] | robust |",
              "|---|---:|---:|---:|---:|---|"]
     for c in o.controllers:
-        lines.append(f"| {c.name} | {c.kp:.4g} | {c.ki:.4g} | {_number(c.launch_peak_deg)} | "
+        lines.append(f"| {c.name} | {_gain(c.kp)} | {_gain(c.ki)} | {_number(c.launch_peak_deg)} | "
                      f"{_number(c.heading_step_iae_deg_s)} | {'yes' if c.robust else '**no**'} |")
     lines += ["", *(_winner_sentence(o, key, label, unit) for key, label, unit in FIGURES)]
     robust = [c.name for c in o.controllers if c.robust]

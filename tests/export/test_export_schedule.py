@@ -44,10 +44,15 @@ def test_schedule_document_reads_back_and_csv_has_one_row_per_node(tmp_path):
     assert table.shape == (4, 3) and table.kp.tolist() == KP and table.ki.tolist() == KI
     assert table.e_breakpoints.tolist() == E_BP and table.de_breakpoints.tolist() == DE_BP
     rows = gains_csv(json.loads(path.read_text())).splitlines()
-    assert rows[0] == "cell,e_y,de_y,kp,ki,control_period,mu_peak,margin" and len(rows) == 1 + 12
-    assert rows[1 + 2 * 3 + 1] == "7,0.2,0.002,10.0,30.0,0.005,0.9,"
+    assert rows[0] == "cell,e_y,de_y,kp,ki,control_period,mu_peak" and len(rows) == 1 + 12   # no margin: no column
+    assert rows[1 + 2 * 3 + 1] == "7,0.2,0.002,10.0,30.0,0.005,0.9"
     fixed = gains_csv({"kind": "fixed", "kp": 1.5, "ki": 2.0, "control_period": 0.005, "mu_peak": 0.8})
-    assert fixed == "kp,ki,control_period,mu_peak,margin\n1.5,2.0,0.005,0.8,\n"
+    assert fixed == "kp,ki,control_period,mu_peak\n1.5,2.0,0.005,0.8\n"
+    certified = gains_csv({"kind": "fixed", "kp": 1.5, "ki": 2.0, "control_period": 0.005, "mu_peak": 0.8,
+                           "margin": 1.02})
+    assert certified == "kp,ki,control_period,mu_peak,margin\n1.5,2.0,0.005,0.8,1.02\n"
+    for text in (fixed, certified, "\n".join(rows)):      # no empty cell anywhere
+        assert all(cell != "" for line in text.strip().splitlines() for cell in line.split(","))
 
 
 BAD = [

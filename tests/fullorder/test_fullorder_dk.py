@@ -145,3 +145,32 @@ def test_full_order_controller_raises_when_no_iterate_is_stable(monkeypatch):
     problem = SimpleNamespace(gp=gp, omega=design_grid(0.001, 628, 6, gp.period))
     with pytest.raises(NumericalFailure, match="no controller stabilised"):
         full_order_controller(problem, options=DkOptions(iterations=2))
+
+
+def test_continuous_image_is_the_controller_whose_tustin_map_is_the_discrete_one(dev_dk, tmp_path):
+    from robust_pi.tuning.full_order_run import continuous_image
+
+    problem, _, (A, B, C, D) = dev_dk
+    T = problem.gp.period
+    Ac, Bc, Cc, Dc = continuous_image(A, B, C, D, T)
+    back = control.c2d(control.ss(Ac, Bc, Cc, Dc), T, method="tustin")
+    discrete = control.ss(A, B, C, D, T)
+    for w in (0.01, 1.0, 30.0, 600.0):                # K_d(e^{jwT}) = K_c(j (2/T) tan(wT/2)) exactly
+        z = np.exp(1j * w * T)
+        ref = complex(np.squeeze(discrete(z)))
+        assert abs(complex(np.squeeze(back(z))) - ref) <= 1e-8 * max(1.0, abs(ref))
+        nu = w_frequency(np.array([w]), T)[0]
+        assert abs(complex(np.squeeze(control.ss(Ac, Bc, Cc, Dc)(1j * nu))) - ref) <= 1e-8 * max(1.0, abs(ref))
+    doc = controller_document(A, B, C, D, dt=T, continuous=(Ac, Bc, Cc, Dc))
+    assert doc["continuous"]["discretisation"] == "tustin" and len(doc["continuous"]["A"]) == len(doc["A"])
+    path = write_controller(tmp_path / "c.json", doc)
+    assert read_controller(path)[4] == T
+    for change, key in (({"discretisation": "zoh"}, "continuous.discretisation"),
+                        ({"B": doc["continuous"]["B"][:-1]}, "continuous.B"),
+                        ({"extra": 1}, "continuous.extra")):
+        (tmp_path / "bad.json").write_text(json.dumps(dict(doc, continuous={**doc["continuous"], **change})))
+        with pytest.raises(BadInputError) as err:
+            read_controller(tmp_path / "bad.json")
+        assert err.value.key == key
+    with pytest.raises(BadInputError):                 # a continuous controller of another order
+        controller_document(A, B, C, D, dt=T, continuous=(Ac[:1, :1], Bc[:1], Cc[:, :1], Dc))
