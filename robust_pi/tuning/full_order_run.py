@@ -87,18 +87,29 @@ def grid_curves(problem, controllers: dict) -> dict[str, np.ndarray]:
 def run_full_order_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Path, seed: int, log=None,
                         plant=None, validation_runs: int = VALIDATION_RUNS) -> TuneRun:
     """The full-order design, its μ, its certificate when one is found, and its comparison (module docstring)."""
-    from robust_pi.export.controller import controller_document
-    from robust_pi.fullorder.iteration import full_order_controller
-    from robust_pi.tuning.full_order_report import plots, report_markdown
-    from robust_pi.tuning.genplant import lower_lft, pi_controller
-    from robust_pi.tuning.nominal import require_nominally_stable
-    from robust_pi.tuning.pipeline import build_problem, design_problem
+    from robust_pi.tuning.pipeline import build_problem
 
     say = log or (lambda text: None)
     say("identifying the uncertain heading plant on the slip plant ..." if plant is None else
         f"uncertain heading plant from the heading model {plant.path} (log {plant.log}) ...")
     scenario_sha256 = sha256_file(scenario_path)
     problem = build_problem(scenario, formulation, seed=seed, scenario_sha256=scenario_sha256, plant=plant)
+    return run_on_problem(problem, scenario_sha256=scenario_sha256, formulation_path=formulation_path, seed=seed,
+                          log=log, validation_runs=validation_runs)
+
+
+def run_on_problem(problem, *, scenario_sha256: str, formulation_path: Path, seed: int, log=None,
+                   validation_runs: int = VALIDATION_RUNS) -> TuneRun:
+    """Steps 2-6 of the module docstring on an assembled ``pipeline.TuneProblem``."""
+    from robust_pi.export.controller import controller_document
+    from robust_pi.fullorder.iteration import full_order_controller
+    from robust_pi.tuning.full_order_report import plots, report_markdown
+    from robust_pi.tuning.genplant import lower_lft, pi_controller
+    from robust_pi.tuning.nominal import require_nominally_stable
+    from robust_pi.tuning.pipeline import design_problem
+
+    say = log or (lambda text: None)
+    scenario, formulation = problem.scenario, problem.formulation
     say("structured mu-synthesis of the PI it is compared with (D-K) ...")
     problem, d, _ = design_problem(problem, seed=seed)
     require_nominally_stable(problem, d.kp, d.ki, "the designed gains")

@@ -69,9 +69,12 @@ def versus_lines(v, subject: str, subject_words: str, rival: str, rival_words: s
     for key, label, unit in (("launch_peak_deg", "worst split-friction-launch heading deviation", "deg"),
                              ("heading_step_iae_deg_s", "worst heading-step IAE", "deg s")):
         x, y = getattr(a, key), getattr(b, key)
-        verb = "beats" if x <= y else "gives up"
-        lines.append(f"- {_cap(subject_words)} {verb} {rival_words} on the {label}: {_deg(x, unit)} against "
-                     f"{_deg(y, unit)}.")
+        if x <= y:
+            lines.append(f"- {_cap(subject_words)} beats {rival_words} on the {label}: {_deg(x, unit)} against "
+                         f"{_deg(y, unit)}.")
+        else:
+            lines.append(f"- {_cap(rival_words)} is better on the {label}: {_deg(y, unit)} against "
+                         f"{_deg(x, unit)} for {subject_words}.")
     return lines
 
 
@@ -102,8 +105,8 @@ def risk_lines(o: TuneOutcome) -> list[str]:
                      f"worst phase margin {pm}" + (" — **poorly damped**." if poor else "."))
     if o.goal_met:
         lines.append(f"- What the proof covers: every plant of the identified uncertainty set, at every frequency, with "
-                     f"margin {1 / o.beta:.4g}; a robot outside that set (heavier, weaker motors, another floor than "
-                     "the scenario's ranges) is not covered.")
+                     f"margin {1 / o.beta:.4g}; a robot whose heading plant lies outside that set (e.g. outside the "
+                     "scenario's ranges of mass, motors and floor) is not covered.")
     else:
         lines.append("- **Risk**: robust performance for the identified set is not proven for these gains.")
     return lines
