@@ -117,6 +117,8 @@ def proof_lines(o: FullOrderOutcome) -> list[str]:
                  f"frequency, i.e. robust stability and ‖[W_p y; W_u u]/d‖∞ < {o.beta:.4g} for every plant of the "
                  f"identified set scaled by 1/{o.beta:.4g}. The certificate is about the loop's matrices "
                  "(system.A..D); its system.source.note names controller.json by its sha256.")
+    elif not o.certification_attempted:
+        claim = "**No certificate**: certification was not attempted in this run; the μ below is a grid bound only."
     else:
         claim = "**No certificate**: no level could be certified for the full-order loop; its μ below is a grid bound."
     r = o.dk
@@ -129,7 +131,7 @@ def proof_lines(o: FullOrderOutcome) -> list[str]:
             f"Full-order D-K: {r.iterations} iterations, verified grid μ per iteration "
             + ", ".join(f"{h:.4g}" for h in r.history) + f"; {r.status.value}; best iterate of order {r.full_order}"
             + reduced + f"; kept order {o.order}.", "",
-            "Certification attempts: " + "; ".join(f"β = {b:.4g}: {how}" for b, how in o.tried), "",
+            "Certification attempts: " + ("; ".join(f"β = {b:.4g}: {how}" for b, how in o.tried) or "none"), "",
             f"Method: {r.note}."]
 
 

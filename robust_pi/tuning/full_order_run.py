@@ -27,7 +27,7 @@ import numpy as np
 from robust_pi.errors import NumericalFailure
 from robust_pi.io.atomic import dumps_json
 from robust_pi.io.digest import sha256_bytes, sha256_file
-from robust_pi.tuning.certify_gains import certify_loop, refuse_solver_failures
+from robust_pi.tuning.certify_gains import CertifyOutcome, certify_loop, refuse_solver_failures
 from robust_pi.tuning.full_order_outcome import FullOrderOutcome
 from robust_pi.tuning.run import CERTIFICATE_NAME, VALIDATION_RUNS, TuneRun
 
@@ -99,12 +99,14 @@ def run_full_order_tune(scenario, formulation, *, scenario_path: Path, formulati
 
 
 def run_on_problem(problem, *, scenario_sha256: str, formulation_path: Path, seed: int, log=None,
-                   validation_runs: int = VALIDATION_RUNS) -> TuneRun:
-    """Steps 2-6 of the module docstring on an assembled ``pipeline.TuneProblem``."""
+                   validation_runs: int = VALIDATION_RUNS, certify: bool = True) -> TuneRun:
+    """Steps 2-6 of the module docstring on an assembled ``pipeline.TuneProblem``. ``certify=False``
+    skips step 5 (a quick design in a notebook or a test; `tune` always certifies): no certificate, the
+    verdict says none was attempted, and μ is the grid bound only."""
     from robust_pi.export.controller import controller_document
     from robust_pi.fullorder.iteration import full_order_controller
     from robust_pi.tuning.full_order_report import plots, report_markdown
-    from robust_pi.tuning.genplant import lower_lft, pi_controller
+    from robust_pi.tuning.genplant import pi_controller
     from robust_pi.tuning.nominal import require_nominally_stable
     from robust_pi.tuning.pipeline import design_problem
 
@@ -131,14 +133,8 @@ def run_on_problem(problem, *, scenario_sha256: str, formulation_path: Path, see
     controller = controller_document(A, B, C, D, dt=T, mu_peak=float(np.max(curves[FULL])), provenance=provenance,
                                      continuous=continuous)
     controller_bytes = dumps_json(controller).encode()
-    say("certifying the full-order loop for every frequency (GKYP cover, exact check) ...")
-    cl = lower_lft(problem.gp.system, control.ss(A, B, -C, -D, T), n_meas=1, n_ctrl=1)
-    note = (f"system.A..D is the closed loop F_l(G, K) with the full-order D-K controller K of {CONTROLLER_NAME} "
-            f"(sha256 {sha256_bytes(controller_bytes)}), u = -value")
-    cert = certify_loop(problem, *(np.asarray(x, dtype=float) for x in (cl.A, cl.B, cl.C, cl.D)),
-                        mu_grid=float(np.max(curves[FULL])), source={**source, "note": note})
-    if cert.certificate is None:
-        refuse_solver_failures(cert.tried, "tune certification of the full-order loop")
+    cert = (_certify(problem, (A, B, C, D), controller_bytes, float(np.max(curves[FULL])), source, say) if certify
+            else CertifyOutcome(certificate=None, beta=None, tried=()))
     say(f"validating the three controllers on the nonlinear slip plant ({validation_runs} draws and the heavy "
         "corner, +0/+1 latency; every manoeuvre on the draws) ...")
     validation = _outcome(scenario, problem, (d.kp, d.ki), (A, B, C, D), runs=validation_runs, seed=seed)
@@ -148,7 +144,7 @@ def run_on_problem(problem, *, scenario_sha256: str, formulation_path: Path, see
         pi=(d.kp, d.ki), baseline=tuple(problem.baseline), mu_grid={k: float(np.max(v)) for k, v in curves.items()},
         beta=cert.beta, goal=formulation.objective.goal, tried=tuple(cert.tried), plant_cache=problem.plant_cache,
         certificate=CERTIFICATE_NAME if cert.certificate is not None else None, comparison=comparison,
-        document=document, validation=validation)
+        document=document, validation=validation, certification_attempted=certify)
     files = {CONTROLLER_NAME: controller_bytes, COMPARISON_NAME: dumps_json(document).encode(),
              "report.md": report_markdown(outcome).encode()}
     if cert.certificate is not None:
@@ -159,6 +155,22 @@ def run_on_problem(problem, *, scenario_sha256: str, formulation_path: Path, see
             cert.certificate, goal_beta=formulation.objective.goal))).encode()
     files.update(plots(problem.omega, curves, comparison))
     return TuneRun(files=files, outcome=outcome)
+
+
+def _certify(problem, K, controller_bytes: bytes, mu_grid: float, source: dict, say):
+    """Step 5: the closed loop F_l(G, K) certified at the PI's levels; exit 3 when every level failed numerically."""
+    from robust_pi.tuning.genplant import lower_lft
+
+    A, B, C, D = K
+    say("certifying the full-order loop for every frequency (GKYP cover, exact check) ...")
+    cl = lower_lft(problem.gp.system, control.ss(A, B, -C, -D, problem.gp.period), n_meas=1, n_ctrl=1)
+    note = (f"system.A..D is the closed loop F_l(G, K) with the full-order D-K controller K of {CONTROLLER_NAME} "
+            f"(sha256 {sha256_bytes(controller_bytes)}), u = -value")
+    cert = certify_loop(problem, *(np.asarray(x, dtype=float) for x in (cl.A, cl.B, cl.C, cl.D)),
+                        mu_grid=mu_grid, source={**source, "note": note})
+    if cert.certificate is None:
+        refuse_solver_failures(cert.tried, "tune certification of the full-order loop")
+    return cert
 
 
 def _outcome(scenario, problem, pi, K, *, runs: int, seed: int):

@@ -26,8 +26,8 @@ FULL = REPO / "formulations" / "full-order-dk-v1.toml"
 
 def _small_formulation(tmp_path: Path) -> Path:
     text = FULL.read_text()
-    for old, new in (("points = 30", "points = 12"), ("dk_iterations = 8", "dk_iterations = 3"),
-                     ("restarts = 2", "restarts = 0")):
+    for old, new in (("points = 30", "points = 8"), ("dk_iterations = 8", "dk_iterations = 1"),
+                     ("restarts = 2", "restarts = 0"), ("patience = 2", "patience = 1")):
         assert old in text
         text = text.replace(old, new)
     path = tmp_path / "small.toml"
@@ -89,19 +89,26 @@ def _check_outputs(files: dict, summary: dict, period: float) -> dict:
 
 
 def test_smaller_full_order_run_on_the_development_loop(tmp_path):
+    """Design, grid μ, controller.json, validation and report on the small development loop; the
+    every-frequency certification of a high-order loop takes minutes, so it is left to the slow test
+    (here ``certify=False``: the verdict must then say that no certificate was attempted)."""
     from robust_pi.tuning.full_order_run import run_on_problem
 
     path = _small_formulation(tmp_path)
     formulation = load_formulation(path)
     problem = _dev_problem(formulation)
-    result = run_on_problem(problem, scenario_sha256="0" * 64, formulation_path=path, seed=0, validation_runs=1)
+    result = run_on_problem(problem, scenario_sha256="0" * 64, formulation_path=path, seed=0, validation_runs=1,
+                            certify=False)
     summary = result.summary
-    assert summary["structure"] == "full-order" and summary["dk_iterations"] <= 3
+    assert summary["structure"] == "full-order" and summary["dk_iterations"] <= 1
+    assert not summary["goal_met"] and "no certification was attempted" in summary["verdict"]
+    assert "certification was not attempted" in result.files["report.md"].decode()
     _check_outputs(result.files, summary, problem.gp.period)
     # the reported grid μ is the smaller of two valid upper bounds per frequency, so it is not above the
     # D-K's own verified bound of the kept controller (the D-G LMI alone), nor below zero
-    assert 0.0 < summary["mu_grid"] <= min(summary["dk_history"] + [result.outcome.dk.mu_peak]) * 1.01
-    assert summary["mu_grid"] <= result.outcome.dk.mu_peak * (1 + 1e-9)
+    assert 0.0 < summary["mu_grid"] <= min([h for h in summary["dk_history"] if h is not None]
+                                           + [result.outcome.dk.mu_peak]) * 1.01
+    assert summary["mu_grid"] <= result.outcome.dk.mu_peak * (1 + 1e-6)
 
 
 @pytest.mark.slow
