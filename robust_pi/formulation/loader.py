@@ -9,6 +9,10 @@ draws, the one place it is set). ``load_formulation`` is the single gatekeeper: 
 or unstable weight, an empty frequency range, an unknown objective kind, or a schedule grid in a
 fixed-gain formulation are ``BadInputError`` naming the file and the key path.
 
+``controller.structure = "full-order"`` (with the optional ``[full_order]`` table, ``FullOrderSpec``)
+asks for the study's full-order D-K controller instead of the PI (robust_pi.tuning.full_order_run);
+it needs kind "fixed", objective kind "robust-performance-mu" and performance "fixed".
+
 Objective kinds (their math is in ``robust_pi.tuning.multimodel`` and ``robust_pi.tuning.musyn``):
 
 * ``multi-model-hinf``: min over (Kp, Ki) of max over the parameter corners of the weighted H∞
