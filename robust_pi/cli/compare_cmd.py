@@ -18,7 +18,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Optional
 
-import numpy as np
 import typer
 
 from robust_pi.cli.out_folder import announce, require_folder
@@ -51,7 +50,7 @@ def compare(
 ) -> None:
     """Compare the traditional, robust, scheduled and full-order D-K heading controllers on the scenario's manoeuvres."""
     from robust_pi.scenario import default_scenario_path, load_scenario
-    from robust_pi.validation.compare import comparison_metrics, run_comparison
+    from robust_pi.validation.compare import comparison_metrics, run_comparison, spec_margins
     from robust_pi.validation.executors import job_executor
 
     say = (lambda text: None) if quiet else (lambda text: typer.echo(text, err=True))
@@ -67,7 +66,7 @@ def compare(
                                 executor=executor, progress=lambda text: say(f"simulated {text}"))
     document = comparison_metrics(result)
     for spec in specs:
-        document["controllers"][spec.name]["margins"] = _margins(problem.loop, spec)
+        document["controllers"][spec.name]["margins"] = spec_margins(problem.loop, spec)
     _write(out, result, document)
     if json_output:
         typer.echo(dumps_json(document), nl=False)
@@ -100,37 +99,6 @@ def _problem(loaded, scenario_path: Path, say):
     say("identified uncertain plant (for the margins; disk cache when valid) ...")
     form = load_formulation(default_formulation_path())
     return build_problem(loaded, form, seed=form.solver.seed, scenario_sha256=sha256_file(scenario_path))
-
-
-def _margins(loop, spec) -> dict:
-    """Classical margins on the corners of the identified (k, tau) box (robust_pi.tuning.margins)."""
-    from robust_pi.tuning.margins import controller_margins, corner_margins
-    from robust_pi.validation.compare import ControllerKind
-
-    if spec.kind is ControllerKind.PI:
-        m = corner_margins(loop, spec.kp, spec.ki)
-    elif spec.kind is ControllerKind.SCHEDULED:
-        return _frozen_node_margins(loop, spec.schedule)
-    else:
-        S, n = spec.stage.packed(), spec.stage.order          # [[A, B], [C, D]]
-        m = controller_margins(loop, (S[:n, :n], S[:n, n:], S[n:, :n], S[n:, n:]))
-    return {"corners_stable": m.stable, "peak_sensitivity": m.peak_sensitivity if m.stable else None,
-            "phase_margin_deg": m.phase_margin_deg if m.stable and np.isfinite(m.phase_margin_deg) else None,
-            "worst_corner": m.worst_corner}
-
-
-def _frozen_node_margins(loop, table) -> dict:
-    """The worst corner margins over the schedule's distinct frozen node gains (a frozen-point view only)."""
-    from robust_pi.tuning.margins import corner_margins
-
-    pairs = sorted({(float(p), float(i)) for p, i in zip(table.kp.ravel(), table.ki.ravel())})
-    ms = [(pair, corner_margins(loop, *pair)) for pair in pairs]
-    stable = all(m.stable for _, m in ms)
-    worst_s = max(ms, key=lambda x: x[1].peak_sensitivity if x[1].stable else np.inf)
-    phases = [m.phase_margin_deg for _, m in ms if m.stable and np.isfinite(m.phase_margin_deg)]
-    return {"corners_stable": stable, "peak_sensitivity": worst_s[1].peak_sensitivity if stable else None,
-            "phase_margin_deg": min(phases) if stable and phases else None, "worst_corner": worst_s[1].worst_corner,
-            "worst_node_gains": list(worst_s[0])}
 
 
 def _schedule_spec(loaded, schedule, period: float):

@@ -110,3 +110,34 @@ def comparison_metrics(c: Comparison) -> dict:
         doc["controllers"][s.name]["controller"] = s.describe()
     doc.update(scenario=c.scenario, seed=c.seed, runs=c.runs, unavailable=dict(c.unavailable))
     return doc
+
+
+def spec_margins(loop, spec: ControllerSpec) -> dict:
+    """Classical margins of ``spec`` on the corners of the identified (k, tau) box (robust_pi.tuning.margins),
+    as the ``margins`` object of a comparison@1 controller (docs/formats.md §comparison)."""
+    from robust_pi.tuning.margins import controller_margins, corner_margins
+
+    if spec.kind is ControllerKind.PI:
+        m = corner_margins(loop, spec.kp, spec.ki)
+    elif spec.kind is ControllerKind.SCHEDULED:
+        return frozen_node_margins(loop, spec.schedule)
+    else:
+        S, n = spec.stage.packed(), spec.stage.order          # [[A, B], [C, D]]
+        m = controller_margins(loop, (S[:n, :n], S[:n, n:], S[n:, :n], S[n:, n:]))
+    return {"corners_stable": m.stable, "peak_sensitivity": m.peak_sensitivity if m.stable else None,
+            "phase_margin_deg": m.phase_margin_deg if m.stable and np.isfinite(m.phase_margin_deg) else None,
+            "worst_corner": m.worst_corner}
+
+
+def frozen_node_margins(loop, table) -> dict:
+    """The worst corner margins over the schedule's distinct frozen node gains (a frozen-point view only)."""
+    from robust_pi.tuning.margins import corner_margins
+
+    pairs = sorted({(float(p), float(i)) for p, i in zip(table.kp.ravel(), table.ki.ravel())})
+    ms = [(pair, corner_margins(loop, *pair)) for pair in pairs]
+    stable = all(m.stable for _, m in ms)
+    worst_s = max(ms, key=lambda x: x[1].peak_sensitivity if x[1].stable else np.inf)
+    phases = [m.phase_margin_deg for _, m in ms if m.stable and np.isfinite(m.phase_margin_deg)]
+    return {"corners_stable": stable, "peak_sensitivity": worst_s[1].peak_sensitivity if stable else None,
+            "phase_margin_deg": min(phases) if stable and phases else None, "worst_corner": worst_s[1].worst_corner,
+            "worst_node_gains": list(worst_s[0])}

@@ -18,10 +18,12 @@ set is *robust* when no run of any case is unstable or in sustained oscillation 
 robust_pi.model.oscillation); each offending run is listed as a ``Failure``. This is a simulation
 verdict on finitely many runs, not a proof.
 
-A controller is a fixed pair (Kp, Ki) or a gain schedule (an object with ``e_breakpoints``,
+A controller is a fixed pair (Kp, Ki), a gain schedule (an object with ``e_breakpoints``,
 ``de_breakpoints``, ``kp``, ``ki``: robust_pi.export.schedule.ScheduleTable), which the engine
-interpolates at every step (robust_pi.model.engine.schedule_pack); its ``kp``/``ki`` figures are
-then NaN and ``schedule`` holds it.
+interpolates at every step (robust_pi.model.engine.schedule_pack), or a state-space heading
+controller K(z) (a robust_pi.model.lti.LtiStage, value = K(z) e, e.g. the full-order D-K design),
+which the firmware runs in the PI's incremental form (robust_pi.model.firmware.heading_ss); for the
+last two the ``kp``/``ki`` figures are NaN (``schedule`` holds a schedule).
 
 Every gain set sees the same parameter sets, latencies and gyro noise (one engine batch per
 manoeuvre and gain set, seeded with ``seed``), so the figures differ only by the gains. Near the
@@ -39,6 +41,7 @@ import numpy as np
 
 from robust_pi.errors import BadInputError
 from robust_pi.model.experiments import simulate
+from robust_pi.model.lti import LtiStage
 from robust_pi.model.metrics import heading_metrics
 from robust_pi.scenario import ParameterDraw, sample
 from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
@@ -144,17 +147,20 @@ def case_latencies(scenario, chosen: tuple[Case, ...], parts: list[ParameterDraw
 
 
 def simulate_cases(scenario, kp: float, ki: float, manoeuvre: str, draws: ParameterDraw,
-                   options: OutcomeOptions, schedule=None) -> dict[Case, list[dict]]:
-    """Per-run metrics of every case of one manoeuvre for one gain set, or for ``schedule`` (then
-    kp, ki are unused), as one engine batch."""
+                   options: OutcomeOptions, schedule=None, controller: LtiStage | None = None) -> dict[Case, list[dict]]:
+    """Per-run metrics of every case of one manoeuvre for one gain set, or for ``schedule`` or the
+    state-space ``controller`` instead of the PI (then kp, ki are unused), as one engine batch."""
     chosen = cases(manoeuvre, options)
     parts = [_case_draw(scenario, c, draws, options) for c in chosen]
     inputs = engine_inputs(scenario, kp=kp, ki=ki, draw=_joined(parts))
+    firmware = inputs.firmware
     if schedule is not None:
-        inputs = replace(inputs, firmware=replace(inputs.firmware, heading_schedule=schedule))
+        firmware = replace(firmware, heading_schedule=schedule)
+    if controller is not None:
+        firmware = replace(firmware, heading_controller=controller)
     sensors = replace(inputs.sensors, yaw_latency_samples=case_latencies(scenario, chosen, parts))
     spec = manoeuvre_spec(scenario.manoeuvre(manoeuvre))
-    per_run = heading_metrics(simulate(inputs.plant, inputs.firmware, sensors, inputs.floor, spec,
+    per_run = heading_metrics(simulate(inputs.plant, firmware, sensors, inputs.floor, spec,
                                        seed=options.seed, batch=inputs.batch), spec)
     offsets = np.cumsum([0] + [p.n for p in parts])
     return {c: per_run[offsets[i]:offsets[i + 1]] for i, c in enumerate(chosen)}
@@ -175,39 +181,44 @@ def _worst(per_run: list[dict], key: str) -> float:
 
 
 def controller_outcome(scenario, name: str, kp: float, ki: float, options: OutcomeOptions,
-                       draws: ParameterDraw | None = None, schedule=None) -> ControllerOutcome:
-    """Figures and verdict of one gain set, or of ``schedule`` (kp, ki unused; module docstring)."""
+                       draws: ParameterDraw | None = None, schedule=None,
+                       controller: LtiStage | None = None) -> ControllerOutcome:
+    """Figures and verdict of one gain set, or of ``schedule`` or the state-space ``controller``
+    (kp, ki unused; module docstring)."""
     draws = draws or sample(scenario, np.random.default_rng(options.seed), options.runs)
     baseline = Case(parameters=DRAWS, extra_latency=0)
     failures, figures = [], {}
     if schedule is not None:
         kp = ki = math.nan
     for manoeuvre in outcome_manoeuvres(scenario):
-        results = simulate_cases(scenario, kp, ki, manoeuvre, draws, options, schedule)
+        results = simulate_cases(scenario, kp, ki, manoeuvre, draws, options, schedule, controller)
         failures += _failures(manoeuvre, results)
         figures[manoeuvre] = results.get(baseline)
-    return ControllerOutcome(name=name, kp=float(kp), ki=float(ki),
+    kp, ki = (math.nan, math.nan) if controller is not None else (float(kp), float(ki))
+    return ControllerOutcome(name=name, kp=kp, ki=ki,
                              launch_peak_deg=_worst(figures[LAUNCH], "peak_heading_deg"),
                              heading_step_iae_deg_s=_worst(figures[TURN], "iae_deg_s"), failures=tuple(failures),
                              schedule=schedule)
 
 
-def _one(scenario, name: str, controller, options: OutcomeOptions, draws: ParameterDraw) -> ControllerOutcome:
-    if hasattr(controller, "e_breakpoints"):
-        return controller_outcome(scenario, name, math.nan, math.nan, options, draws, schedule=controller)
-    kp, ki = controller
+def _one(scenario, name: str, value, options: OutcomeOptions, draws: ParameterDraw) -> ControllerOutcome:
+    if isinstance(value, LtiStage):
+        return controller_outcome(scenario, name, 0.0, 0.0, options, draws, controller=value)
+    if hasattr(value, "e_breakpoints"):
+        return controller_outcome(scenario, name, math.nan, math.nan, options, draws, schedule=value)
+    kp, ki = value
     return controller_outcome(scenario, name, kp, ki, options, draws)
 
 
 def run_outcome(scenario, gains: dict[str, object], options: OutcomeOptions = OutcomeOptions()) -> Outcome:
     """The outcome of each named controller on ``scenario``: ``gains[name]`` is a pair (kp, ki)
-    (1/s, 1/s^2) or a gain schedule (module docstring)."""
+    (1/s, 1/s^2), a gain schedule or a state-space controller (module docstring)."""
     if options.runs < 1 or options.extra_latency < 1:
         raise BadInputError(f"need runs >= 1 and extra_latency >= 1, got {options.runs}, {options.extra_latency}",
                             key="OutcomeOptions")
     draws = sample(scenario, np.random.default_rng(options.seed), options.runs)
-    controllers = tuple(_one(scenario, name, controller, options, draws) for name, controller in gains.items())
+    controllers = tuple(_one(scenario, name, value, options, draws) for name, value in gains.items())
     values = options.corner.values(scenario)
     corner = {p: values[p] for p in options.corner.ends}
-    return Outcome(scenario=scenario.name, latency=(scenario.sensors.yaw_latency.lo, scenario.sensors.yaw_latency.hi), options=options,
-                   corner_values=corner, manoeuvres=outcome_manoeuvres(scenario), controllers=controllers)
+    return Outcome(scenario=scenario.name, latency=(scenario.sensors.yaw_latency.lo, scenario.sensors.yaw_latency.hi),
+                   options=options, corner_values=corner, manoeuvres=outcome_manoeuvres(scenario), controllers=controllers)

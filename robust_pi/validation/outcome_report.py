@@ -20,7 +20,10 @@ def _number(x: float, digits: int = 3) -> str:
 
 
 def _gain(c: ControllerOutcome, x: float) -> str:
-    return "scheduled" if c.schedule is not None else f"{x:.4g}"
+    """A PI gain; "scheduled" for a gain schedule, "—" for a state-space controller (NaN gains)."""
+    if c.schedule is not None:
+        return "scheduled"
+    return "—" if math.isnan(x) else f"{x:.4g}"
 
 
 def failure_text(c: ControllerOutcome) -> str:
