@@ -14,7 +14,7 @@ from robust_pi.formulation.loader import load_formulation
 from robust_pi.schedule_design.cells import certify_nodes, distinct_pairs
 from robust_pi.schedule_design.certificate_doc import SCHEMA, schedule_certificate
 from robust_pi.schedule_design.sector import NodeSectors
-from robust_pi.tuning.dev_heading import dev_loop
+from dev_heading import dev_loop
 from robust_pi.tuning.freqdata import design_grid
 from robust_pi.tuning.genplant import build_generalised_plant
 from robust_pi.tuning.pipeline import TuneProblem, grid_mu

@@ -38,7 +38,7 @@ def _small_formulation(tmp_path: Path) -> Path:
 def _dev_problem(formulation):
     """A TuneProblem on the development loop (tuning.dev_heading) with the formulation's weights and grid."""
     from robust_pi.scenario import default_scenario_path, load_scenario
-    from robust_pi.tuning.dev_heading import dev_loop
+    from dev_heading import dev_loop
     from robust_pi.tuning.freqdata import design_grid
     from robust_pi.tuning.genplant import build_generalised_plant
     from robust_pi.tuning.pipeline import TuneProblem
