@@ -25,7 +25,11 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 FORMULATION = REPO / "formulations" / "scheduled-pi-v1.toml"
-BEST_FIXED = (35.34, 16.13)
+#: the best fixed robust PI found on the default scenario (gyro low-pass, yaw latency 1-2 samples):
+#: robust-pi-maxkp-v1's design, robust on 100 draws (seed 2) at 8.36 deg, against 8.80 deg for the best
+#: pair of the brute-force grid, (20.5, 16.13); (22.64, 16.13) and (24, 10) oscillate at the heavy
+#: corner (benchmarks/README.md, "outcome on the plant with the gyro low-pass")
+BEST_FIXED = (22.64, 10.0)
 LAUNCH_RATIO, IAE_RATIO = 0.9, 1.05
 
 
