@@ -1,11 +1,13 @@
-"""Writes notebooks/heading-study.ipynb (unexecuted) from the cells below: ``python notebooks/make_heading_study.py``.
+"""Writes notebooks/heading-study.ipynb, executed: ``python notebooks/make_heading_study.py`` (notebook_build.py).
 
-Keeping the cells in a script keeps the notebook reviewable as code; tests/notebooks executes it.
+Keeping the cells in a script keeps the notebook reviewable as code; tests/notebooks executes it. The full
+run identifies the plant from 16 runs (not from the disk cache, which holds the discrete plant only);
+``SMOKE`` is the fast run of the default test suite.
 """
 
-from pathlib import Path
+from notebook_build import main
 
-import nbformat
+SMOKE = """IDENTIFICATION_RUNS, SWEEP_POINTS = 4, 30"""
 
 CELLS = [
     ("md", """# Heading-loop study: the traditional PI on the slip plant and under the identified uncertainty
@@ -22,10 +24,9 @@ This study runs on the shipped default scenario. It
    `robust-pi tune` / `certify` write as certificate.json and `robust-pi check` re-proves.
 
 Every number below is computed here; nothing is typed in."""),
-    ("code", """import numpy as np
+    ("code", """%matplotlib inline
+import numpy as np
 import control
-import matplotlib
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 from robust_pi.scenario import default_scenario_path, load_scenario
@@ -40,6 +41,8 @@ kp0, ki0 = scenario.baseline.kp.value, scenario.baseline.ki.value
 robot = scenario.robot
 print(f"{scenario.name}: T_c = {Tc*1e3:.1f} ms, traditional PI Kp = {kp0} 1/s, Ki = {ki0} 1/s^2")
 print(f"mass {robot.mass.nominal} kg in [{robot.mass.lo}, {robot.mass.hi}]")"""),
+    ("code", """# identification runs on the slip plant; frequency-sweep grid points (a fast run uses fewer)
+IDENTIFICATION_RUNS, SWEEP_POINTS = 16, 100""", ["parameters"]),
     ("md", "## Kinematics: J from the roller geometry (rank 3, J⁺J = I)"),
     ("code", """J = inverse_jacobian(robot.wheel_radius.nominal, robot.half_track.nominal, robot.half_wheelbase.nominal)
 print(np.round(J * robot.wheel_radius.nominal, 4))
@@ -58,7 +61,7 @@ peak_off = runs["loop off"].manoeuvres[0].per_run[0]["peak_heading_deg"]
 peak_pi = runs["traditional PI"].manoeuvres[0].per_run[0]["peak_heading_deg"]
 assert peak_pi < peak_off"""),
     ("md", "## The uncertain heading plant identified on the slip plant"),
-    ("code", """plant = identified_plant(scenario, runs=16, seed=0, corners=False)
+    ("code", """plant = identified_plant(scenario, runs=IDENTIFICATION_RUNS, seed=0, corners=False)
 print(f"k in [{plant.k.lo:.3f}, {plant.k.hi:.3f}], tau in [{plant.tau.lo*1e3:.1f}, {plant.tau.hi*1e3:.1f}] ms, "
       f"delay in [{plant.delay_lo*1e3:.2f}, {plant.delay_hi*1e3:.2f}] ms")
 print("W_m(s) =", control.tf(plant.W_m))
@@ -81,7 +84,7 @@ def delta_loop(kp, ki):
 sweeps = {}
 for label, (kp, ki) in {"traditional PI": (kp0, ki0), "detuned PI (10, 25)": (10.0, 25.0)}.items():
     loop = delta_loop(kp, ki)
-    sweeps[label] = sweep = mu_sweep(loop, structure, options=SweepOptions(points=100))
+    sweeps[label] = sweep = mu_sweep(loop, structure, options=SweepOptions(points=SWEEP_POINTS))
     verdict = "robustly stable" if sweep.peak.upper < 1 else ("NOT robustly stable" if sweep.peak.lower >= 1 else "undecided")
     print(f"{label:22s} nominally stable {loop.stable()}, peak mu in [{sweep.peak.lower:.3f}, {sweep.peak.upper:.3f}] "
           f"at {sweep.peak.frequency:.1f} rad/s -> {verdict}; coverage: {sweep.coverage_json()['kind']}")
@@ -96,16 +99,5 @@ for sweep in sweeps.values():
 traditional gains with ones that minimise the robust-performance μ and certifies them at every frequency."""),
 ]
 
-
-def build() -> nbformat.NotebookNode:
-    notebook = nbformat.v4.new_notebook()
-    notebook.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
-    make = {"md": nbformat.v4.new_markdown_cell, "code": nbformat.v4.new_code_cell}
-    notebook.cells = [make[kind](text) for kind, text in CELLS]
-    return notebook
-
-
 if __name__ == "__main__":
-    target = Path(__file__).with_name("heading-study.ipynb")
-    nbformat.write(build(), target)
-    print(f"wrote {target}")
+    main(CELLS, __file__)
