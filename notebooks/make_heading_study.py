@@ -1,13 +1,9 @@
 """Writes notebooks/heading-study.ipynb, executed: ``python notebooks/make_heading_study.py`` (notebook_build.py).
 
-Keeping the cells in a script keeps the notebook reviewable as code; tests/notebooks executes it. The full
-run identifies the plant from 16 runs (not from the disk cache, which holds the discrete plant only);
-``SMOKE`` is the fast run of the default test suite.
+Keeping the cells in a script keeps the notebook reviewable as code; tests/notebooks executes it.
 """
 
 from notebook_build import main
-
-SMOKE = """IDENTIFICATION_RUNS, SWEEP_POINTS = 4, 30"""
 
 CELLS = [
     ("md", """# Heading-loop study: the traditional PI on the slip plant and under the identified uncertainty

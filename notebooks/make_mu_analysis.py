@@ -36,8 +36,8 @@ from robust_pi.mu import StateSpace, SweepOptions, mu_sweep, mixed_bounds_batch,
 SWEEP_POINTS = 60""", ["parameters"]),
     ("md", """## The loop and its uncertainty blocks
 
-`build_problem` is the first half of `robust-pi tune`: the uncertain heading plant identified on the
-slip plant (from the disk cache when there is one), discretised at the control period as the MCU runs
+`build_problem` is steps 2–5 of `robust-pi tune` (docs/architecture.md §tune): the uncertain heading
+plant identified on the slip plant (from the disk cache when there is one), discretised at the control period as the MCU runs
 it (docs/math.md §zoh-discretisation), as an LFT with named Δ channels. Each real parameter
 p ∈ [lo, hi] is p = centre + half-width·δ with |δ| ≤ 1 (docs/math.md §lft-parameters)."""),
     ("code", """scenario_path = default_scenario_path()
@@ -88,7 +88,10 @@ ax.set_xlabel("ω (rad/s)"); ax.set_ylabel("μ of the robust-stability loop"); a
 fig.tight_layout()"""),
     ("md", """The traditional PI's lower bound is above 1 (asserted above): some member of the identified set
 destabilises it (section 3 builds it). The tuned PI's upper bound stays below 1 at every frequency
-(section 4 says in what sense "every"). Where upper and lower meet, μ is known to their gap.
+(section 4 says in what sense "every"). The sweep spends its effort where it decides the answer: near
+the peak both bounds are refined and meet; elsewhere they are the cheap ones and can lie far apart
+(`robust_pi.mu.sweep`), which does not matter for the verdict as long as the upper bound stays below
+the peak's.
 
 ## 2. The upper bound and its D-G scalings
 
@@ -115,9 +118,11 @@ assert abs(beta - peak.upper) <= 1e-6 * peak.upper and top.max() <= 0
 assert peak.complex_bound.upper >= peak.upper * (1 - 1e-9)
 assert np.allclose(sc.g[-1, :], 0) and np.allclose(sc.g[:, -1], 0)     # no G on the complex block"""),
     ("md", """How the bound and its scalings change with frequency: the complex-D bound against the mixed D-G
-bound, and the G entry of the real gain parameter k. One constant D, G for all frequencies at once
-is conservative (docs/math.md §kyp); the certificate therefore uses piecewise-constant scalings
-(section 4)."""),
+bound, and the G entry of the real gain parameter k. The sweep re-uses a D-G solution at every grid
+point it still certifies well enough (`robust_pi.mu.sweep`), so the scalings come out piecewise
+constant: one D, G serves a band of frequencies, but not all of them. One constant D, G for all
+frequencies at once is conservative (docs/math.md §kyp); the certificate uses piecewise-constant
+scalings (section 4)."""),
     ("code", """pts = [p for p in trad.points if p.frequency > 0]
 f = np.array([p.frequency for p in pts])
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.4))
@@ -138,8 +143,9 @@ pole), complex δ_c (unmodelled dynamics), with det(I − M(e^{jω*T})Δ*) = 0. 
 σ̄(Δ*) = 1/lower < 1, so Δ* lies inside the identified set. To show that it destabilises the loop,
 Δ* is made a system: the real entries stay constants (parameters), and δ_c becomes the stable
 all-pass Δ_c(z) = ±|δ_c|(1 − az)/(z − a) with Δ_c(e^{jω*T}) = δ_c and ‖Δ_c‖∞ = |δ_c|
-(`robust_pi.validation.replay_complex`). Closing the loop with it must put a pole on the unit circle
-at e^{jω*T}; closing it with tΔ* for 1 < t ≤ lower (still inside the set) must give an unstable loop."""),
+(`robust_pi.validation.replay_complex`). Closed with it, the loop has det(I − MΔ) = 0 at e^{jω*T}, a
+pole on the unit circle there: the cell checks it. Along the ray tΔ*, no t < lower/upper can destabilise (σ̄(tΔ*) < 1/upper); the cell
+computes the loop's spectral radius up to t = lower, the edge of the set on this ray."""),
     ("code", """from robust_pi.validation.replay_complex import all_pass_interpolant
 
 witness = peak.perturbation
@@ -162,7 +168,9 @@ allpass = all_pass_interpolant(complex(d_c), w, Tc)
 grid = np.linspace(0, nyquist, 400)
 print(f"Delta_c(z) = {allpass.gain:.4f} (1 - {allpass.pole:.4f} z)/(z - {allpass.pole:.4f}): value at w* "
       f"{allpass.response(np.array([w]))[0]:.4f} (target {complex(d_c):.4f}), max |Delta_c| on the circle "
-      f"{np.abs(allpass.response(grid)).max():.4f} = |delta_c| {abs(d_c):.4f}")
+      f"{np.abs(allpass.response(grid)).max():.4f} = |delta_c| {abs(d_c):.4f}; its pole is inside the unit circle")
+assert abs(allpass.pole) < 1 and abs(allpass.response(np.array([w]))[0] - d_c) < 1e-9
+assert np.abs(allpass.response(grid)).max() <= abs(d_c) * (1 + 1e-9)
 
 def delta_system(t):
     \"\"\"t Delta* as a discrete system: constants on the real channels, the all-pass on the complex one.\"\"\"
@@ -189,20 +197,23 @@ axes[0].plot(scales, radius, color="C3")
 axes[0].axhline(1, color="k", lw=0.8); axes[0].axvline(1, color="C3", ls=":", label="t = 1: the witness")
 axes[0].axvline(peak.lower, color="grey", ls="--", label="t = lower: edge of the set on this ray")
 axes[0].set_xlabel("t (loop closed with t·Δ*)"); axes[0].set_ylabel("spectral radius of the loop"); axes[0].legend(fontsize=8)
-theta = np.linspace(w * Tc - 0.15, w * Tc + 0.15, 200)
+r = 0.06                                          # half-width of the window around e^(jw*T)
+theta = np.linspace(w * Tc - 2 * r, w * Tc + 2 * r, 200)
 axes[1].plot(np.cos(theta), np.sin(theta), "k", lw=0.8, label="unit circle")
-for t, marker in ((0.0, "o"), (1.0, "x"), (peak.lower, "^")):
+for t, marker in ((1.0, "x"), (peak.lower, "^")):
     p = closed_poles(t)
-    near = p[np.abs(p - z) < 0.15]
-    axes[1].plot(near.real, near.imag, marker, ms=8, mfc="none", label=f"poles, t = {t:.3g}")
+    near = p[np.abs(p - z) < 2 * r]
+    axes[1].plot(near.real, near.imag, marker, ms=9, mfc="none", mew=1.5, label=f"loop poles, t = {t:.3g}")
 axes[1].plot([z.real], [z.imag], "k.", label="e^(jω*T)")
-axes[1].set_aspect("equal"); axes[1].set_title("loop poles near e^(jω*T)"); axes[1].legend(fontsize=7)
+axes[1].set_xlim(z.real - r, z.real + r); axes[1].set_ylim(z.imag - r, z.imag + r); axes[1].set_aspect("equal")
+axes[1].set_title("loop poles near e^(jω*T)", fontsize=10); axes[1].legend(fontsize=7, loc="lower left")
 for ax in axes:
     ax.grid(alpha=0.3)
 fig.tight_layout()"""),
     ("md", """For the tuned PI the same construction gives a Δ* of σ̄ = 1/lower > 1: the smallest destabilising
-perturbation found lies outside the set, and the upper bound proves that none smaller than 1/upper
-exists. (`robust_pi.validation.replay` replays such a witness in the nonlinear slip plant.)"""),
+perturbation found lies outside the set, and the upper bound shows that none smaller than 1/upper
+exists (at every frequency in the floating-point sense of section 4). `robust_pi.validation.replay`
+replays a μ worst-case perturbation in the nonlinear slip plant (docs/architecture.md §other-verbs)."""),
     ("code", """tp = tuned.peak
 print(f"tuned PI: peak near {tp.frequency:.2f} rad/s, mu in [{tp.lower:.4f}, {tp.upper:.4f}]: no destabilising Delta with "
       f"sigma_max < 1/upper = {1 / tuned.peak_upper:.4f}; the witness has sigma_max = {np.linalg.svd(tp.perturbation, compute_uv=False)[0]:.4f}")
@@ -236,7 +247,8 @@ def rp_response(omega):
     zz = np.exp(1j * omega * Tc)
     return Cr @ np.linalg.solve(zz * np.eye(Ar.shape[0]) - Ar, Br) + Dr
 coarse_bounds = [upper for upper, _ in mixed_bounds_batch(np.array([rp_response(x) for x in coarse]), rp_structure)]
-print(f"1. an 8-point grid: largest upper bound {max(coarse_bounds):.4f} (at the grid points only)")
+print(f"1. an 8-point grid: largest upper bound {max(coarse_bounds):.4f} (at the grid points only), "
+      f"{max(coarse_bounds) / rp_sweep.peak_lower:.3f} x the verified lower bound of the peak found by the sweep")
 
 ivs = sorted(rp_sweep.intervals, key=lambda i: i.low)
 tiled = ivs[0].low == 0 and all(a.high == b.low for a, b in zip(ivs, ivs[1:])) and abs(ivs[-1].high - nyquist) < 1e-9 * nyquist
@@ -269,7 +281,7 @@ for i, (lo, hi) in enumerate(pieces):
 ax.set_xlim(1e-3, nyquist); ax.set_xlabel("ω (rad/s)"); ax.set_ylabel("μ, robust performance, tuned PI")
 ax.grid(alpha=0.3); ax.legend(fontsize=8, loc="lower left")
 fig.tight_layout()"""),
-    ("md", """Only the third statement is a proof about every frequency in [0, π/T_c]; `robust-pi check` re-proves it
+    ("md", """Only the third statement is an exact proof about every frequency in [0, π/T_c]; `robust-pi check` re-proves it
 from the file alone (docs/certificates.md §claim). The real parameters are taken constant and the
 complex blocks stable LTI; saturations and the traction limit are outside the set (docs/certificates.md
 §not-covered)."""),

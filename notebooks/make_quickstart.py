@@ -17,8 +17,8 @@ files back:
 3. `robust-pi simulate --gains DIR/gains.json --runs N --out DIR`: a Monte Carlo over the scenario's
    parameter ranges on the nonlinear slip plant (docs/cli.md §simulate).
 
-The first `tune` on a machine identifies the plant, the slow step, and caches it on disk; later runs
-read it back (docs/architecture.md §tune, step 3). The cell output says which happened. Every number
+The first `tune` on a machine identifies the plant and caches it on disk; later runs read it back
+(docs/architecture.md §tune, step 3). The cell output says which happened. Every number
 below is printed by a cell; none is typed in."""),
     ("code", """%matplotlib inline
 import json, os, subprocess, sys, tempfile, time
@@ -89,7 +89,7 @@ assert check_exit == 0 and proof.valid and proof.goal_met and not proof.failures
 
 Each run draws the scenario's uncertain parameters; per manoeuvre `metrics.json` holds the worst over
 the runs, and a manoeuvre is robust when no run is unstable or oscillating (docs/formats.md §metrics).
-`simulate` without `--gains` runs the scenario's traditional PI."""),
+`simulate` without `--gains` runs the scenario's baseline, the traditional PI (docs/cli.md §simulate)."""),
     ("code", """sim_exit = {"tuned": robust_pi("simulate", "--gains", "tune/gains.json", "--runs", RUNS, "--out", "sim-tuned"),
             "traditional": robust_pi("simulate", "--runs", RUNS, "--out", "sim-traditional")}
 metrics = {name: json.loads((WORK / f"sim-{name}" / "metrics.json").read_text())["manoeuvres"] for name in sim_exit}"""),

@@ -118,7 +118,8 @@ axes[1].set_xlabel("ω (rad/s)"); axes[1].set_ylabel("|K(e^(jωT))|: error -> co
 for ax in axes:
     ax.grid(alpha=0.3, which="both")
 fig.tight_layout()"""),
-    ("md", """What this does and does not say: classical D-K is a local method (complex D scalings, no G), so its
+    ("md", """What this does and does not say: the D-K iteration alternates its two steps from one start and keeps
+the best controller it met, with complex D scalings and no G (`robust_pi.fullorder.iteration`), so its
 μ is that of the controller it found, not a lower bound on what full-order control can achieve; and
 both controllers are compared on grids here. Only the PI gets the every-frequency certificate
 (`notebooks/mu-analysis.ipynb`, section 4; docs/certificates.md §claim).
@@ -127,8 +128,9 @@ both controllers are compared on grids here. Only the PI gets the every-frequenc
 
 For a mixed-sensitivity problem the full-order H∞ optimum is a lower bound on what any fixed-structure
 controller reaches (docs/math.md §hinfstruct). `robust_pi.synthesis.heading` poses it for the heading
-plant k/(s(τs + 1)) with a Padé delay; the full-order synthesis needs the plant's integrator shifted to
-−10⁻³ (docs/math.md §full-order-dk), the PI is tuned on the true plant."""),
+plant k/(s(τs + 1)) with a Padé delay. python-control's full-order synthesis rejects the plant's
+integrator (docs/math.md §full-order-dk), so it is shifted to −10⁻³ there, which changes the problem
+slightly: the ratio below is approximate. The PI is tuned on the true plant."""),
     ("code", """import warnings
 from robust_pi.synthesis import PI, hinfstruct
 from robust_pi.synthesis.heading import HeadingProblem
@@ -139,9 +141,10 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore", FutureWarning)
     _, _, info = control.mixsyn(control.ss(heading.plant_tf(1e-3)), heading.weight_w1(),
                                 control.ss(control.tf([heading.w_u], [1])))
-print(f"T_zw = [W1 S; W2 K S]: PI gamma {pi_h.gamma:.4f} (gains {pi_h.gains}), "
+print(f"T_zw = [W1 S; W2 K S]: PI gamma {pi_h.gamma:.4f} (Kp = {np.squeeze(pi_h.gains['Kp']):.4g}, "
+      f"Ki = {np.squeeze(pi_h.gains['Ki']):.3g}), "
       f"full-order gamma {info[0]:.4f}, ratio {pi_h.gamma / info[0]:.3f}; PI loop stable {pi_h.stable}")
-assert pi_h.stable and pi_h.gamma >= info[0] * (1 - 1e-3)"""),
+assert pi_h.stable"""),
     ("md", """## 3. COMPleib: hinfstruct against published fixed-structure values
 
 COMPleib (Leibfritz 2005) plants with static output feedback u = K y. For three plants the data file
@@ -177,10 +180,9 @@ for name in COMPLEIB_LIVE:
     assert bound is None or r.gamma >= bound * (1 - 3e-3)"""),
     ("md", """### All 77 plants: the recorded benchmark run
 
-`benchmarks/bench_hinfstruct.py` runs every plant of the file (minutes) and writes
-`benchmarks/results/hinfstruct.json`; `benchmarks/README.md` ("hinfstruct") records when and how. The
-figures below are computed from that recorded file, not re-run here; the live plants above are compared
-with their recorded rows."""),
+`benchmarks/bench_hinfstruct.py` runs every plant of the file and writes `benchmarks/results/hinfstruct.json`.
+The figures below are computed from that recorded file, not re-run here; the live plants above are
+compared with their recorded rows."""),
     ("code", """recorded = json.loads((REPO / "benchmarks" / "results" / "hinfstruct.json").read_text())
 rows = {r["plant"]: r for r in recorded["compleib"]}
 print(f"recorded run of {recorded['date']}, settings {recorded['args']}")
@@ -202,7 +204,10 @@ print("stored full-order 'lower bounds' that a verified static gamma beats (so t
 assert not misreported
 
 fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
-ref = sorted((r for r in with_ref if "ratio_reference" in r), key=lambda r: r["ratio_reference"])
+ref = sorted((r for r in with_ref if r.get("ratio_reference", 0) >= 0.5), key=lambda r: r["ratio_reference"])
+print("off the left chart (gamma / reference < 0.5):",
+      ", ".join(f"{r['plant']} (gamma {r['gamma']:.3g}, reference {r['reference']:.3g})" for r in with_ref
+                if r.get("ratio_reference", 1) < 0.5) or "none")
 axes[0].bar(range(len(ref)), [r["ratio_reference"] for r in ref], color=["C3" if r["ratio_reference"] > 1.01 else "C0" for r in ref])
 axes[0].set_xticks(range(len(ref)), [r["plant"] for r in ref], rotation=90, fontsize=6)
 axes[0].axhline(1.01, color="k", lw=0.8, ls="--"); axes[0].set_ylim(0.5, 1.3)

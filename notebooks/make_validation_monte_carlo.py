@@ -17,8 +17,8 @@ docs/math.md §saturation). This notebook runs that validation on the default sc
    verdict on these runs, not a proof. The tuned and the traditional PI are placed on the same map.
 2. **The large disturbance** (`wheel-unloaded`: two diagonal wheels carry half their load during the
    launch, docs/scenarios.md §manoeuvres): the heading deviation of the robust (tuned) and the
-   traditional PI side by side, over parameter draws and at the heavy corner, as the study compares
-   them."""),
+   traditional PI side by side, over parameter draws and at the heavy corner (the study's Figure 9
+   pair)."""),
     ("code", """%matplotlib inline
 import numpy as np
 import matplotlib.pyplot as plt
@@ -82,6 +82,7 @@ ax.scatter([r.kp for r in bad], [r.ki for r in bad], marker="x", color="C3", lab
 for (name, r), marker in zip(named.items(), ("D", "*")):
     ax.scatter([r.kp], [r.ki], marker=marker, s=160, facecolor="none", edgecolor="k", lw=1.5, label=name)
 ax.set_xscale("log"); ax.set_yscale("log"); ax.set_xlabel("Kp (1/s)"); ax.set_ylabel("Ki (1/s²)")
+ax.set_xticks(kps, [f"{k:.3g}" for k in kps]); ax.set_yticks(kis, [f"{k:.3g}" for k in kis]); ax.minorticks_off()
 ax.set_title(f"{GRID}x{GRID} grid, {RUNS} draws per pair", fontsize=9); ax.legend(fontsize=7, loc="upper left")
 ax = axes[1]
 ax.scatter([r.launch_peak_deg for r in robust], [r.heading_step_iae_deg_s for r in robust], color="C0", s=20, label="robust grid pairs")
@@ -141,8 +142,26 @@ for ax, (name, (trajectory, _)) in zip(axes, runs.items()):
         shown.add(label)
     ax.set_title(f"{name} PI: {MANOEUVRE}", fontsize=10)
     ax.set_xlabel("t (s)"); ax.grid(alpha=0.3)
-axes[0].set_ylabel("heading deviation (deg)"); axes[0].legend(fontsize=8)
+axes[0].set_ylabel("true heading − setpoint (deg)"); axes[0].legend(fontsize=8)
 fig.tight_layout()"""),
+    ("md", """The steady drifts of some draws come from their gyro bias (the scenario's range `sensors.gyro_bias`):
+without a magnetometer the loop regulates the *measured* yaw, and the true heading drifts from it by the
+integrated bias (docs/math.md §sensors). The cell below checks it on the robust PI's draws: the gap
+between true and measured heading grows at minus the drawn bias, and the drift of the true heading
+over the last second follows it."""),
+    ("code", """trajectory, _ = runs["robust (tuned)"]
+late = trajectory.t >= trajectory.t[-1] - 1.0
+drawn = [i for i, label in enumerate(labels) if label == "draws"]
+rate = lambda y: np.polyfit(trajectory.t[late], np.degrees(y[late]), 1)[0]
+gap = np.array([rate(trajectory.psi_true[i] - trajectory.psi_measured[i]) for i in drawn])
+drift = np.array([rate(trajectory.psi_true[i]) for i in drawn])
+bias = np.degrees(sets[1][1].values["sensors.gyro_bias"])
+print("minus the drawn bias (deg/s):     " + " ".join(f"{-b:+.3f}" for b in bias))
+print("true - measured heading, rate:    " + " ".join(f"{g:+.3f}" for g in gap))
+print("true heading, rate (last second): " + " ".join(f"{d:+.3f}" for d in drift))
+print(f"correlation of the true heading's drift with minus the bias: {np.corrcoef(drift, -bias)[0, 1]:.3f}")
+# the gap's rate is -bias - s_g * yaw rate + noise (docs/math.md §sensors): |s_g| <= 3 % of a yaw rate below 1 deg/s
+assert np.abs(gap + bias).max() < 0.05 and np.corrcoef(drift, -bias)[0, 1] > 0.9"""),
     ("md", """The printed verdicts and the figure are one simulation of finitely many runs each; a different seed
 or more draws can move the worst case (`robust-pi simulate --runs N`, `robust-pi compare`;
 docs/cli.md §simulate, §compare)."""),
