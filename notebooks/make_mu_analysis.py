@@ -1,6 +1,11 @@
-"""Writes notebooks/mu-analysis.ipynb, executed: ``python notebooks/make_mu_analysis.py`` (notebook_build.py)."""
+"""Writes notebooks/mu-analysis.ipynb, executed: ``python notebooks/make_mu_analysis.py`` (notebook_build.py).
+
+``SMOKE`` is the fast run of the default test suite; the saved notebook is the full run.
+"""
 
 from notebook_build import main
+
+SMOKE = """SWEEP_POINTS = 30"""
 
 CELLS = [
     ("md", """# μ analysis of the heading loop, explained

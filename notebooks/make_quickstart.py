@@ -1,6 +1,11 @@
-"""Writes notebooks/quickstart.ipynb, executed: ``python notebooks/make_quickstart.py`` (notebook_build.py)."""
+"""Writes notebooks/quickstart.ipynb, executed: ``python notebooks/make_quickstart.py`` (notebook_build.py).
+
+``SMOKE`` is the fast run of the default test suite; the saved notebook is the full run.
+"""
 
 from notebook_build import main
+
+SMOKE = """RUNS = 4"""
 
 CELLS = [
     ("md", """# Quickstart: tune, check, simulate

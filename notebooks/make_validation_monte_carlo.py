@@ -1,6 +1,13 @@
-"""Writes notebooks/validation-monte-carlo.ipynb, executed: ``python notebooks/make_validation_monte_carlo.py``."""
+"""Writes notebooks/validation-monte-carlo.ipynb, executed: ``python notebooks/make_validation_monte_carlo.py``
+(notebook_build.py).
+
+``SMOKE`` is the fast run of the default test suite; the saved notebook is the full run.
+"""
 
 from notebook_build import main
+
+SMOKE = """GRID, RUNS, SEED = 5, 4, 2
+FIGURE_RUNS = 8"""
 
 CELLS = [
     ("md", """# Validation on the nonlinear slip plant: a brute-force search and the large disturbance
