@@ -20,6 +20,11 @@ NAMES = {"full-order-dk": "full-order D-K controller", "robust": "tuned PI", "tr
 #: Loop margins beyond which a loop is poorly damped (as compare's report says).
 POOR_PEAK_S, POOR_PHASE_DEG = 2.0, 30.0
 
+#: the three controllers' names in the comparison, and in the short outcome (the PI tune's names for
+#: the two PIs, robust_pi.tuning.report_summary)
+TUNED, TRADITIONAL, FULL = "robust", "traditional", "full-order-dk"
+OUTCOME_NAMES = {FULL: "full-order D-K", TUNED: "robust (tuned)", TRADITIONAL: "traditional (scenario baseline)"}
+
 
 def report_markdown(o: FullOrderOutcome) -> str:
     """report.md of a full-order tune run, every line from ``o``."""
@@ -50,7 +55,6 @@ def flash_lines(o: FullOrderOutcome) -> list[str]:
 def beats_and_risks(o: FullOrderOutcome) -> list[str]:
     """What the full-order controller beats and what it risks: the short outcome against each PI, then
     per manoeuvre of the comparison which controller has the smallest worst figure."""
-    from robust_pi.tuning.full_order_run import FULL, OUTCOME_NAMES, TRADITIONAL, TUNED
     from robust_pi.tuning.report_summary import validation_intro, versus_lines
 
     lines = ["## What it beats and what it risks", ""]

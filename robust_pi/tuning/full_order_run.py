@@ -29,6 +29,7 @@ from robust_pi.io.atomic import dumps_json
 from robust_pi.io.digest import sha256_bytes, sha256_file
 from robust_pi.tuning.certify_gains import CertifyOutcome, certify_loop, refuse_solver_failures
 from robust_pi.tuning.full_order_outcome import FullOrderOutcome
+from robust_pi.tuning.full_order_report import FULL, OUTCOME_NAMES, TRADITIONAL, TUNED  # noqa: F401 (names of the outcome)
 from robust_pi.tuning.run import CERTIFICATE_NAME, VALIDATION_RUNS, TuneRun
 
 CONTROLLER_NAME = "controller.json"
@@ -36,9 +37,6 @@ COMPARISON_NAME = "comparison.json"
 #: Names a full-order tune run writes (the certificate only when one is found).
 FULL_ORDER_NAMES = (CONTROLLER_NAME, COMPARISON_NAME, CERTIFICATE_NAME, "report.md", "plots/mu.png",
                     "plots/comparison.png")
-TUNED, TRADITIONAL, FULL = "robust", "traditional", "full-order-dk"
-#: Their names in the short outcome (the PI tune's names for the two PIs, robust_pi.tuning.report_summary).
-OUTCOME_NAMES = {FULL: "full-order D-K", TUNED: "robust (tuned)", TRADITIONAL: "traditional (scenario baseline)"}
 
 
 def dk_options(formulation, pi: tuple[float, float], *, progress: bool):

@@ -114,19 +114,19 @@ def test_shipped_schedule_formulation_is_byte_identical_and_has_node_tables():
 
 
 @pytest.mark.parametrize("edit, key, message", [
-    ("kp = [[33.0, 33.0, 33.0],", "schedule.kp", "expected 5 rows"),
-    ("[60.0, 60.0, 25.0]", "schedule.kp[2]", "expected 3 numbers"),
-    ("[100.0, 100.0, 100.0]", "schedule.ki[2][1]", "must be >= 0"),
+    ("drop a kp row", "schedule.kp", "expected 5 rows"),
+    ("short kp row", "schedule.kp[2]", "expected 3 numbers"),
+    ("negative ki", "schedule.ki[2][1]", "must be >= 0"),
 ])
 def test_schedule_node_table_errors_name_the_key(tmp_path, edit, key, message):
     text = SCHEDULED.read_text()
-    replacement = {"kp = [[33.0, 33.0, 33.0],": "kp = [",
-                   "[60.0, 60.0, 25.0]": "[60.0, 25.0]",
-                   "[100.0, 100.0, 100.0]": "[100.0, -1.0, 100.0]"}[edit]
-    if edit.startswith("kp = "):
-        text = text.replace("kp = [[33.0, 33.0, 33.0],\n      [33.0, 33.0, 33.0],", "kp = [[33.0, 33.0, 33.0],")
-    else:
-        text = text.replace(edit, replacement, 1)
+    edits = {"drop a kp row": ("kp = [[22.64, 22.64, 22.64],\n      [22.64, 22.64, 22.64],", "kp = [[22.64, 22.64, 22.64],"),
+             "short kp row": ("[60.0, 60.0, 60.0]", "[60.0, 60.0]"),
+             "negative ki": ("ki = [[10.0, 10.0, 10.0],\n      [10.0, 10.0, 10.0],\n      [10.0, 10.0, 10.0],",
+                             "ki = [[10.0, 10.0, 10.0],\n      [10.0, 10.0, 10.0],\n      [10.0, -1.0, 10.0],")}
+    old, new = edits[edit]
+    assert old in text
+    text = text.replace(old, new, 1)
     path = tmp_path / "f.toml"
     path.write_text(text)
     with pytest.raises(BadInputError, match=rf"{re.escape(key)}: .*{message}"):

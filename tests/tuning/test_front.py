@@ -31,7 +31,7 @@ def test_family_takes_the_largest_kp_per_required_margin_then_the_largest_ki_nea
 
 def test_front_figures_of_the_tuned_and_traditional_pi_equal_the_validation():
     options = OutcomeOptions(runs=3, seed=1)
-    gains = {"tuned": (15.48, 19.11), "simc": (SCENARIO.baseline.kp.value, SCENARIO.baseline.ki.value)}
+    gains = {"tuned": (15.06, 19.03), "simc": (SCENARIO.baseline.kp.value, SCENARIO.baseline.ki.value)}
     points = simulate_points(SCENARIO, [FrontPoint(label=n, kp=kp, ki=ki, mu_rs=1.0) for n, (kp, ki) in gains.items()],
                              options)
     validation = run_outcome(SCENARIO, gains, options)
