@@ -71,18 +71,23 @@ def _choose(pairs, peaks, stable, bound: float, kp_slack: float):
     return max(near, key=lambda i: (pairs[i][1], pairs[i][0])), True
 
 
-def max_gain_design(problem, *, bound: float, kp_slack: float, points: int) -> MaxGainResult:
-    """The module docstring's search over the formulation's kp_range × ki_range."""
+def max_gain_design(problem, *, bound: float, kp_slack: float, points: int, cells=None) -> MaxGainResult:
+    """The module docstring's search over the formulation's kp_range × ki_range.
+
+    ``cells``: TuneProblems of a partitioned set (robust_pi.tuning.cell_union); the μ_RS of a pair is
+    then the largest over the cells and every cell's corner loops must be stable.
+    """
     c = problem.formulation.controller
+    problems = (problem,) if cells is None else tuple(cells)
     kps, kis = _grid(*c.kp_range, points), _grid(*c.ki_range, points)
     pairs = [(float(kp), float(ki)) for kp in kps for ki in kis]
     evaluated = 0
     for stage in range(2):
-        stable = [problem.stable(kp, ki) for kp, ki in pairs]
+        stable = [all(p.stable(kp, ki) for p in problems) for kp, ki in pairs]
         peaks = np.full(len(pairs), np.inf)      # an unstable corner loop is infeasible whatever its μ bound
         kept = [i for i, ok in enumerate(stable) if ok]
         if kept:
-            peaks[kept] = rs_peaks(problem, [pairs[i] for i in kept])
+            peaks[kept] = np.max([rs_peaks(p, [pairs[i] for i in kept]) for p in problems], axis=0)
         evaluated += len(kept)
         best, feasible = _choose(pairs, peaks, stable, bound, kp_slack)
         kp, ki = pairs[best]

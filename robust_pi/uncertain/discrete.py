@@ -188,8 +188,12 @@ class DiscreteUncertainHeadingPlant:
 
 
 def discretise(plant: UncertainHeadingPlant, Tc: float, *, weight: DiscreteWeight | None = None,
-               delay_samples: int | None = None, prove_sampled: bool = True) -> DiscreteUncertainHeadingPlant:
+               delay_samples: int | None = None, prove_sampled: bool = True,
+               shaped: bool = False) -> DiscreteUncertainHeadingPlant:
     """Discretise at Tc; without ``weight`` one is designed and its cover checked (design.py).
+
+    ``shaped``: design a lag-shaped weight whose rigorous sampled-data cover is the whole proof
+    (shaped.py; for cells of slow wheel loops); ``prove_sampled`` is then always on.
 
     ``prove_sampled``: also prove the sampled-data cover rigorously (cover.sampled_data_status;
     tens of seconds, cached per plant); False leaves it at the grid evidence (status None).
@@ -213,6 +217,11 @@ def discretise(plant: UncertainHeadingPlant, Tc: float, *, weight: DiscreteWeigh
     from robust_pi.uncertain.design import design_discrete_weight
 
     draft = DiscreteUncertainHeadingPlant(weight=DiscreteWeight(num=(1.0,), den=(), dt=Tc), **fields)
+    if shaped:
+        from robust_pi.uncertain.shaped import design_shaped_weight
+
+        designed, proof = design_shaped_weight(draft)
+        return DiscreteUncertainHeadingPlant(weight=designed, cover=proof, **fields)
     designed, proof = design_discrete_weight(draft, prove_sampled=prove_sampled)
     return DiscreteUncertainHeadingPlant(weight=designed, cover=proof, **fields)
 
