@@ -28,7 +28,7 @@ import numpy as np
 
 from robust_pi.errors import NumericalFailure
 from robust_pi.uncertain.cover import CoverProof, CoverStatus, grid_margin
-from robust_pi.uncertain.design import (Q_BOOSTS, RAISES, SAMPLED_HEADROOM, _continuous_fits,
+from robust_pi.uncertain.design import (Q_BOOSTS, SAMPLED_HEADROOM, _continuous_fits,
                                         discrete_envelope, sampled_errors, sampled_need)
 from robust_pi.uncertain.sampled_claim import with_sampled_claim
 from robust_pi.uncertain.weights import DiscreteWeight, nyquist_boost
@@ -36,6 +36,9 @@ from robust_pi.uncertain.weights import DiscreteWeight, nyquist_boost
 #: tau_s of the lag shape as multiples of the cell's smallest tau (1: |l_p| follows the fastest
 #: member's |R_a|; below 1: a gentler roll-off that leaves room for the fractional delay)
 SHAPE_FACTORS = (0.5, 0.75, 1.0)
+#: raise of a shaped weight whose proof failed, and how many raises per shape (1.1^5 = 1.61)
+RAISE_STEP = 1.1
+SHAPED_RAISES = 5
 
 
 def lag_shape(tau_s: float, Tc: float) -> DiscreteWeight:
@@ -74,16 +77,18 @@ def design_shaped_weight(draft, *, margin: float = 0.01, candidates: int = 3) ->
     """The least conservative shaped W_d whose sampled-data cover is PROVEN (module docstring).
 
     The best ``candidates`` shapes are tried in order; a shape whose proof is refuted or left open is
-    raised by (1 + margin) up to design.RAISES times before the next shape is tried.
+    raised by ``RAISE_STEP`` up to ``SHAPED_RAISES`` times before the next shape is tried (a weight that
+    hugs the need within 5 % can leave the branch and bound open after its box budget, about 40 s each:
+    coarse steps bound the cost).
     """
-    envelope, Tc = discrete_envelope(draft), draft.Tc
+    envelope = discrete_envelope(draft)
     sampled = sampled_errors(draft)
     for weight in shaped_fits(draft, margin)[:candidates]:
-        for _ in range(RAISES):
+        for _ in range(SHAPED_RAISES):
             proof = _proof(weight, envelope, sampled, draft)
             if proof.sampled_data_status is CoverStatus.PROVEN:
                 return weight, proof
-            weight = weight.scaled(1 + margin)
+            weight = weight.scaled(RAISE_STEP)
     raise NumericalFailure("shaped weight design", "no shaped weight's sampled-data cover could be proven",
                            "use the unshaped weight (design.design_discrete_weight)")
 
