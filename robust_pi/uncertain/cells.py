@@ -32,6 +32,7 @@ from robust_pi.uncertain.cover import Envelope
 from robust_pi.uncertain.design import best_continuous_fit, crossover
 from robust_pi.uncertain.identify import CREEPS, LAGS, IdentifiedRanges, inlier_rows, plant_with
 from robust_pi.uncertain.membership import membership_ratios
+from robust_pi.uncertain.discrete import discretise
 
 @dataclass(frozen=True, kw_only=True)
 class Cell:
@@ -98,7 +99,7 @@ def build_cell(ranges: IdentifiedRanges, lo: float, hi: float, *, headroom: floa
         plant = plant_with(restricted, creep, lag)
         screen = _screening(plant, freq.Tc)
         if np.all(membership_ratios(screen, freq.omega, G) <= 1.0 / headroom):
-            discrete = plant.discrete(freq.Tc, shaped=True)
+            discrete = discretise(plant, freq.Tc, shaped=True)
             ratios = membership_ratios(discrete, freq.omega, G)
             if np.all(ratios <= 1.0 / headroom):
                 return Cell(tau=(lo, hi), k=restricted.k, delay=restricted.delay, members=members,
@@ -112,7 +113,7 @@ def _screening(plant, Tc: float):
     from robust_pi.uncertain.discrete import DiscreteUncertainHeadingPlant
     from robust_pi.uncertain.shaped import shaped_fits
 
-    draft = plant.discrete(Tc, prove_sampled=False)
+    draft = discretise(plant, Tc, prove_sampled=False)
     fields = {f.name: getattr(draft, f.name) for f in dataclasses.fields(draft) if f.name not in ("weight", "cover")}
     return DiscreteUncertainHeadingPlant(weight=shaped_fits(draft)[0], **fields)
 

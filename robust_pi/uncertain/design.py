@@ -81,13 +81,13 @@ def fit_continuous_weight(envelope: Envelope, h: float, *, dc: float = 1.01,
 def best_continuous_fit(envelope: Envelope, *, margin: float = 0.01) -> ContinuousWeight:
     """The least conservative fitted (not yet proven) weight: for ranking candidates cheaply."""
     omega = envelope.grid()
-    return max(_continuous_fits(envelope, margin), key=lambda w: crossover(w.response, omega))
+    return max(continuous_fits(envelope, margin), key=lambda w: crossover(w.response, omega))
 
 
 def design_continuous_weight(envelope: Envelope, *, margin: float = 0.01) -> tuple[ContinuousWeight, CoverProof]:
     """The least conservative fitted weight over HF_FACTORS, then proven (module docstring)."""
     omega = envelope.grid()
-    fits = sorted(_continuous_fits(envelope, margin), key=lambda w: -crossover(w.response, omega))
+    fits = sorted(continuous_fits(envelope, margin), key=lambda w: -crossover(w.response, omega))
     for weight in fits:
         for _ in range(RAISES):
             proof = prove_continuous_cover(weight, envelope)
@@ -97,7 +97,8 @@ def design_continuous_weight(envelope: Envelope, *, margin: float = 0.01) -> tup
     raise NumericalFailure("weight design", "no first-order weight could be proven", "check the envelope")
 
 
-def _continuous_fits(envelope: Envelope, margin: float) -> list[ContinuousWeight]:
+def continuous_fits(envelope: Envelope, margin: float) -> list[ContinuousWeight]:
+    """The candidate continuous weights over the envelope: one fit per DC factor (only 1 without creep)."""
     dcs = DC_FACTORS if envelope.creep > 0.0 else (1.0,)
     return [fit_continuous_weight(envelope, f * envelope.cap * (1 + margin), dc=d, margin=margin)
             for f, d in itertools.product(HF_FACTORS, dcs)]
@@ -166,7 +167,7 @@ def _discrete_fits(envelope: Envelope, sampled, Tc: float, margin: float) -> lis
     omega = envelope.grid(math.pi / Tc)
     need_sd = sampled_need(sampled, envelope.creep)
     fits = []
-    for continuous, q in itertools.product(_continuous_fits(envelope, margin), Q_BOOSTS):
+    for continuous, q in itertools.product(continuous_fits(envelope, margin), Q_BOOSTS):
         shape = continuous.tustin(Tc).times(nyquist_boost(q, Tc))
         gamma = max(float(np.max(envelope.value(omega) / np.abs(shape.response(omega)))),
                     SAMPLED_HEADROOM * float(np.max(need_sd / np.abs(shape.response(sampled[0])))))

@@ -28,7 +28,7 @@ import numpy as np
 
 from robust_pi.errors import NumericalFailure
 from robust_pi.uncertain.cover import CoverProof, CoverStatus, grid_margin
-from robust_pi.uncertain.design import (Q_BOOSTS, SAMPLED_HEADROOM, _continuous_fits,
+from robust_pi.uncertain.design import (Q_BOOSTS, SAMPLED_HEADROOM, continuous_fits,
                                         discrete_envelope, sampled_errors, sampled_need)
 from robust_pi.uncertain.sampled_claim import with_sampled_claim
 from robust_pi.uncertain.weights import DiscreteWeight, nyquist_boost
@@ -66,7 +66,7 @@ def shaped_fits(draft, margin: float = 0.01) -> list[DiscreteWeight]:
         return float(np.max(np.abs(w.response(sampled[0][band])) / need_max))
 
     fits = []
-    for continuous, q, f in itertools.product(_continuous_fits(envelope, margin), Q_BOOSTS, SHAPE_FACTORS):
+    for continuous, q, f in itertools.product(continuous_fits(envelope, margin), Q_BOOSTS, SHAPE_FACTORS):
         shape = continuous.tustin(Tc).times(nyquist_boost(q, Tc)).times(lag_shape(f * draft.continuous.tau.lo, Tc))
         gamma = SAMPLED_HEADROOM * float(np.max(need / np.abs(shape.response(sampled[0]))))
         fits.append(shape.scaled(gamma * (1 + margin)))

@@ -11,6 +11,7 @@ from robust_pi.uncertain.heading import UncertainHeadingPlant
 from robust_pi.uncertain.parameters import UncertainParameter
 from robust_pi.uncertain.shaped import lag_shape
 from robust_pi.uncertain.weights import ContinuousWeight
+from robust_pi.uncertain.discrete import discretise
 
 TC = 0.005
 
@@ -51,7 +52,7 @@ def test_shaped_weight_is_proven_and_covers_the_sampled_need_off_grid():
     from robust_pi.uncertain.sampled import sampled_responses
 
     plant = slow_plant()
-    d = plant.discrete(TC, shaped=True)
+    d = discretise(plant, TC, shaped=True)
     assert d.cover.sampled_data_status is CoverStatus.PROVEN and d.cover.fully_proven
     rng = np.random.default_rng(11)
     cases = [(rng.uniform(0.12, 0.16), 0.0, rng.uniform(0.004, 0.007)) for _ in range(120)]
@@ -63,6 +64,6 @@ def test_shaped_weight_is_proven_and_covers_the_sampled_need_off_grid():
         a, c = d.curve(d.delta_for_tau(tau))
         model = TC * ((1 - c) * z + (c - a)) / ((z - 1) * (z - a)) * z ** (-d.delay_samples)
         assert np.all(rate_need(response, model, reference, plant.creep) < weight)
-    unshaped = plant.discrete(TC, prove_sampled=False)
+    unshaped = discretise(plant, TC, prove_sampled=False)
     crossover = np.array([10.0, 15.0, 25.0])
     assert np.all(np.abs(d.weight.response(crossover)) < 0.8 * np.abs(unshaped.weight.response(crossover)))
