@@ -74,7 +74,7 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
     source = {**provenance, "uncertain_plant": problem.loop.description,
               "identification_evidence": problem.loop.evidence}
     verdicts = certify_nodes(problem, table.kp, table.ki, source=source, log=say)
-    say(f"validating on the nonlinear slip plant ({VALIDATION_RUNS} draws and the heavy corner, +0/+1 latency) ...")
+    say(f"validating on the nonlinear slip plant ({VALIDATION_RUNS} draws and the heavy corner; latency in its range and one sample beyond) ...")
     small = (float(table.kp[0, 0]), float(table.ki[0, 0]))
     validation = run_outcome(scenario, {NAMES[0]: table, NAMES[1]: problem.baseline, NAMES[2]: small},
                              OutcomeOptions(runs=VALIDATION_RUNS, seed=seed))

@@ -134,7 +134,7 @@ def run_on_problem(problem, *, scenario_sha256: str, formulation_path: Path, see
     cert = (_certify(problem, (A, B, C, D), controller_bytes, float(np.max(curves[FULL])), source, say) if certify
             else CertifyOutcome(certificate=None, beta=None, tried=()))
     say(f"validating the three controllers on the nonlinear slip plant ({validation_runs} draws and the heavy "
-        "corner, +0/+1 latency; every manoeuvre on the draws) ...")
+        "corner; latency in its range and one sample beyond; every manoeuvre on the draws) ...")
     validation = _outcome(scenario, problem, (d.kp, d.ki), (A, B, C, D), runs=validation_runs, seed=seed)
     comparison, document = _compare(scenario, problem, (d.kp, d.ki), (A, B, C, D), runs=validation_runs, seed=seed)
     outcome = FullOrderOutcome(

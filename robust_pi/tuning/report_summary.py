@@ -47,10 +47,12 @@ def beats_lines(o: TuneOutcome) -> list[str]:
 
 def validation_intro(v, baseline: tuple[float, float]) -> list[str]:
     """Where the validation figures come from (robust_pi.validation.outcome), in one sentence."""
-    where = (f"{v.options.runs} parameter draws and the {v.options.corner.name} corner, at the scenario's yaw "
-             f"latency and one sample more")
+    lo, hi = v.latency
+    span = f"{lo:g}" if lo == hi else f"{lo:g}–{hi:g}"
+    where = (f"{v.options.runs} parameter draws (yaw latency {span} samples) and the {v.options.corner.name} corner "
+             f"(at {hi:g}), and both at {hi + v.options.extra_latency:g} samples")
     return [f"On the nonlinear slip plant ({where}; a simulation, not a proof; the figures are the worst over the "
-            f"draws at the scenario's latency; the traditional PI is the scenario's baseline, Kp = {baseline[0]:.4g} "
+            f"draws at their drawn latency; the traditional PI is the scenario's baseline, Kp = {baseline[0]:.4g} "
             f"1/s, Ki = {baseline[1]:.4g} 1/s²):", ""]
 
 

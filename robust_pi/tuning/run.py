@@ -74,7 +74,7 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     outcome = certify_gains(problem, d.kp, d.ki, mu_grid=mu_grid, source=source)
     if outcome.certificate is None:
         refuse_solver_failures(outcome.tried, "tune certification")
-    say(f"validating on the nonlinear slip plant ({VALIDATION_RUNS} draws and the heavy corner, +0/+1 latency) ...")
+    say(f"validating on the nonlinear slip plant ({VALIDATION_RUNS} draws and the heavy corner; latency in its range and one sample beyond) ...")
     validation = run_outcome(scenario, {"robust (tuned)": (d.kp, d.ki), "traditional (scenario baseline)":
                                         tuple(problem.baseline)}, OutcomeOptions(runs=VALIDATION_RUNS, seed=seed))
     say(f"launch-vs-margin front (max-Kp family; {VALIDATION_RUNS} draws and the heavy corner) ...")
