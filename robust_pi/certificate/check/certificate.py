@@ -60,12 +60,7 @@ class CheckReport:
 def check_certificate(doc: dict, source: str = "<certificate>") -> CheckReport:
     """Parse strictly (BadInputError if malformed) and prove every inequality exactly."""
     cert = certificate_from_json(doc, source)
-    results = list(_check(cert))
-    lines = tuple(("proven: " if ok else "NOT PROVEN: ") + text for ok, text in results)
-    failures = tuple(text for ok, text in results if not ok)
-    c = cert.claim
-    return CheckReport(valid=not failures, claim=claim_in_words(cert), lines=lines, failures=failures,
-                       goal=c.goal, goal_met=goal_met(c), summary=claim_summary(c))
+    return _report(cert, _check(cert))
 
 
 def check_certificate_on(doc: dict, matrices, source: str = "<certificate>") -> CheckReport:
@@ -77,7 +72,12 @@ def check_certificate_on(doc: dict, matrices, source: str = "<certificate>") -> 
     given = [tuple(getattr(m, "shape", ())) for m in matrices]
     if given != [tuple(x) for x in shapes]:
         raise ValueError(f"{source}: closed loop of shapes {given}, the certificate's are {shapes}")
-    results = list(_check(cert, matrices))
+    return _report(cert, _check(cert, matrices))
+
+
+def _report(cert: Certificate, results) -> CheckReport:
+    """The CheckReport of the (proven?, what) pairs ``results`` about ``cert``."""
+    results = list(results)
     lines = tuple(("proven: " if ok else "NOT PROVEN: ") + text for ok, text in results)
     failures = tuple(text for ok, text in results if not ok)
     c = cert.claim
