@@ -25,18 +25,20 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, replace
+from types import MappingProxyType
+
+import numpy as np
 
 from robust_pi.errors import BadInputError
 from robust_pi.model.wheel_loop import free_wheel_speed_loop
 from robust_pi.scenario.mapping import engine_inputs
+from robust_pi.scenario.sampling import ParameterDraw, nominal_draw
 
 #: the scenario parameters the free-wheel speed loop depends on (model/wheel_loop.py)
 WHEEL_LOOP_PARAMETERS = ("robot.wheel_inertia", "motor.efficiency", "motor.back_emf", "motor.resistance",
                          "motor.viscous_friction", "motor.battery_voltage")
 #: ... and the loaded one (the robot's mass reflected through the wheel radius)
 LOADED_PARAMETERS = WHEEL_LOOP_PARAMETERS + ("robot.mass",)
-_FIELDS = {"robot.wheel_inertia": "jw", "motor.efficiency": "eta", "motor.back_emf": "ke",
-           "motor.resistance": "resistance", "motor.viscous_friction": "b_v", "motor.battery_voltage": "v_bat"}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -55,26 +57,27 @@ class WheelLoopVerdict:
 
 def wheel_loop_verdict(scenario, *, loaded: bool) -> WheelLoopVerdict:
     """The speed loop's largest spectral radius over the nominal point and the box's vertices."""
-    nominal = engine_inputs(scenario, kp=0.0, ki=0.0)
+    firmware = engine_inputs(scenario, kp=0.0, ki=0.0).firmware
     quantities = scenario.parameters()
     paths = LOADED_PARAMETERS if loaded else WHEEL_LOOP_PARAMETERS
     worst, radius, points = {}, -1.0, 0
     vertices = itertools.product(*[(quantities[p].lo, quantities[p].hi) for p in paths])
     for values in itertools.chain([tuple(quantities[p].nominal for p in paths)], vertices):
         point = {path: float(v) for path, v in zip(paths, values)}
-        check = free_wheel_speed_loop(_plant_at(nominal.plant, point), nominal.firmware)
+        check = free_wheel_speed_loop(plant_at(scenario, point, loaded=loaded), firmware)
         points += 1
         if check.spectral_radius > radius:
             radius, worst = check.spectral_radius, point
     return WheelLoopVerdict(spectral_radius=radius, worst=worst, points=points, loaded=loaded)
 
 
-def _plant_at(plant, point: dict[str, float]):
-    """PlantParams at ``point``; with robot.mass given, J_w carries the reflected m r^2/4."""
-    fields = {_FIELDS[p]: v for p, v in point.items() if p in _FIELDS}
-    if "robot.mass" in point:
-        fields["jw"] = fields["jw"] + point["robot.mass"] * float(plant.r) ** 2 / 4.0
-    return replace(plant, **fields)
+def plant_at(scenario, point: dict[str, float], *, loaded: bool):
+    """PlantParams of the nominal parameter set with ``point``'s values (scenario key paths, SI), through
+    the scenario's own mapping (mapping.engine_inputs); ``loaded``: J_w carries the reflected m r^2/4."""
+    nominal = nominal_draw(scenario)
+    values = {path: np.array([point[path]]) if path in point else column for path, column in nominal.values.items()}
+    plant = engine_inputs(scenario, kp=0.0, ki=0.0, draw=ParameterDraw(n=1, values=MappingProxyType(values))).plant
+    return replace(plant, jw=plant.jw + plant.mass * plant.r ** 2 / 4.0) if loaded else plant
 
 
 def require_stable_wheel_loops(scenario) -> WheelLoopVerdict:

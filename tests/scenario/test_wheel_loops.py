@@ -15,7 +15,7 @@ from robust_pi.errors import BadInputError
 from robust_pi.model.wheel_loop import free_wheel_speed_loop
 from robust_pi.scenario import load_scenario
 from robust_pi.scenario.mapping import engine_inputs
-from robust_pi.scenario.wheel_loops import require_stable_wheel_loops, wheel_loop_verdict
+from robust_pi.scenario.wheel_loops import plant_at, require_stable_wheel_loops, wheel_loop_verdict
 
 SCENARIOS = sorted((Path(__file__).parents[2] / "scenarios").glob("*.toml"))
 DEFAULT = Path(__file__).parents[2] / "scenarios" / "mecanum-heading-v1.toml"
@@ -40,14 +40,21 @@ def test_verdict_is_the_worst_of_its_points():
     """The reported radius is the loop's own at the reported point, and no vertex is worse."""
     scenario = load_scenario(DEFAULT)
     verdict = wheel_loop_verdict(scenario, loaded=False)
-    nominal = engine_inputs(scenario, kp=0.0, ki=0.0)
-    fields = {"robot.wheel_inertia": "jw", "motor.efficiency": "eta", "motor.back_emf": "ke",
-              "motor.resistance": "resistance", "motor.viscous_friction": "b_v", "motor.battery_voltage": "v_bat"}
-    plant = replace(nominal.plant, **{fields[p]: v for p, v in verdict.worst.items()})
-    assert np.isclose(free_wheel_speed_loop(plant, nominal.firmware).spectral_radius, verdict.spectral_radius,
+    firmware = engine_inputs(scenario, kp=0.0, ki=0.0).firmware
+    plant = plant_at(scenario, verdict.worst, loaded=False)
+    assert plant.jw == verdict.worst["robot.wheel_inertia"] and plant.ke == verdict.worst["motor.back_emf"]
+    assert np.isclose(free_wheel_speed_loop(plant, firmware).spectral_radius, verdict.spectral_radius,
                       rtol=0, atol=1e-12)
     light = replace(plant, jw=scenario.parameters()["robot.wheel_inertia"].lo)
-    assert free_wheel_speed_loop(light, nominal.firmware).spectral_radius <= verdict.spectral_radius
+    assert free_wheel_speed_loop(light, firmware).spectral_radius <= verdict.spectral_radius
+
+
+def test_loaded_plant_carries_the_reflected_mass():
+    scenario = load_scenario(DEFAULT)
+    point = {"robot.wheel_inertia": 2e-4, "robot.mass": 5.0}
+    free, loaded = plant_at(scenario, point, loaded=False), plant_at(scenario, point, loaded=True)
+    assert free.jw == 2e-4 and free.mass == 5.0
+    assert np.isclose(loaded.jw, 2e-4 + 5.0 * free.r ** 2 / 4.0, rtol=1e-15, atol=0)
 
 
 def test_free_wheel_loop_of_the_default_scenario_is_unstable_at_the_light_end():
