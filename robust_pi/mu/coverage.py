@@ -57,8 +57,20 @@ def crossings(system: StateSpace, scalings: Scalings, level: float, axis_tol: fl
                   [-q + s @ r_inv_sh, -cont.a.conj().T + s @ r_inv_bh]])
     eig = np.linalg.eigvals(h)
     tol = axis_tol * max(1.0, float(np.linalg.norm(h, 2)))
-    nu = np.sort(eig[(np.abs(eig.real) <= tol) & (eig.imag >= -tol)].imag.clip(min=0.0))
-    return system.physical_frequency(nu)
+    near = eig[(np.abs(eig.real) <= tol) & (eig.imag >= -tol)]
+    return system.physical_frequency(np.sort(candidate_frequencies(near)))
+
+
+def candidate_frequencies(near: np.ndarray) -> np.ndarray:
+    """Axis frequencies nu >= 0 of the near-axis eigenvalues of H: Im(lambda), clipped at 0,
+    and exactly 0 for a numerically real eigenvalue (|Im lambda| <= sqrt(u) |lambda|, u = 2^-53).
+    A real eigenvalue -a of H lies on the real axis, so the only frequency it can stand for
+    under the generous axis tolerance is nu = 0 (checked directly where 0 is a grid point);
+    the rounding noise of its imaginary part (1e-21..1e-17 seen, of either sign) must not
+    become a crossing at some nu > 0, which would stop every reach at that tiny frequency
+    and leave [0, w1] unprovable (the interval would be bisected towards 0 without end)."""
+    real = np.abs(near.imag) <= np.sqrt(2.0**-53) * np.abs(near)
+    return np.where(real, 0.0, near.imag).clip(min=0.0)
 
 
 def reach(system: StateSpace, scalings: Scalings, level: float, omega: float, upper: float) -> tuple[float, float]:
