@@ -4,7 +4,13 @@ evaluated from a high-precision response.
 Data: tests/data/mu_distillation_dk*.json (provenance and generator next to them): the closed
 loop of a D-K design for Skogestad & Postlethwaite's distillation column (2nd ed., sec. 8.12),
 blocks two 1x1 complex (input uncertainty) and one 2x2 full complex (performance), and the same
-loop under a diagonal similarity with ||A|| ~ 1e10, cond(A) ~ 1e16.
+loop under a diagonal similarity with ||A|| ~ 1e10, cond(A) ~ 3e16. A diagonal similarity is
+what balancing undoes, and LU with partial pivoting is nearly immune to it (the plain float64
+response of the badly scaled file is within 1e-9 of the exact one): what this case exercises
+is the sweep's invariance under it, the slow W_P pole at -1e-6 and the frequency 0, where the
+coverage once failed (a Hamiltonian eigenvalue's rounding noise, coverage.py). Non-diagonal
+ill-conditioned realisations are in test_mu_sweep_response.py (a non-diagonal similarity of
+this size, rounded to float64, is no longer the same closed loop: its exact mu at 0 is 1e6).
 
 Reference mu: N(jw) of each file's own float data from a python-flint ball solve at 300 bits
 (its enclosure radius is checked to be < 1e-30 relative, so rounding it to float64 changes N by
@@ -117,9 +123,21 @@ def structured_lower(a: np.ndarray) -> float:
             c = np.exp(p[0] + 1j * p[1])
             return -_aligned(a, u[:, 0] + c * u[:, 1], v[:, 0] + c * v[:, 1])
         for p0 in ((0.0, 0.0), (0.0, 2.0), (0.0, 4.0), (-2.0, 1.0), (2.0, 1.0)):
+            if best >= (1.0 - 0.1 * REF_RTOL) * s[0]:
+                break  # the bracket is tight: no other start can matter
             sol = minimize(neg, p0, method="Nelder-Mead", options={"xatol": 1e-10, "fatol": 1e-14, "maxiter": 2000})
             best = max(best, -sol.fun)
     return best
+
+
+_CACHE: dict = {}
+
+
+def cached_reference(name: str, omega: float) -> tuple[float, float, np.ndarray]:
+    """reference_mu of the file's exact response at omega, computed once per test session."""
+    if (name, omega) not in _CACHE:
+        _CACHE[(name, omega)] = reference_mu(exact_response(_load(name), omega))
+    return _CACHE[(name, omega)]
 
 
 def _mu_result(tmp_path, name):
@@ -128,11 +146,12 @@ def _mu_result(tmp_path, name):
     return code, json.loads(out.read_text())
 
 
-def exact_peak(system, frequencies) -> tuple[float, float, float]:
+def exact_peak(name, frequencies) -> tuple[float, float, float]:
     """(lo, up, w) of the largest reference mu over the given frequencies, then maximised over
     w near the best one (bounded scalar search between its neighbours, on up)."""
+    system = _load(name)
     frequencies = np.sort(np.asarray(frequencies, float))
-    refs = [reference_mu(exact_response(system, w)) for w in frequencies]
+    refs = [cached_reference(name, float(w)) for w in frequencies]
     k = int(np.argmax([r[1] for r in refs]))
     lo_w = frequencies[max(k - 1, 0)]
     hi_w = frequencies[min(k + 1, len(frequencies) - 1)]
@@ -162,12 +181,11 @@ def test_the_badly_scaled_realisation_is_badly_scaled():
 def test_every_bound_brackets_the_high_precision_mu(results, name):
     """At every grid point (0 included): lower <= mu <= upper, mu from the 300-bit response."""
     _, doc = results[name]
-    system = _load(name)
     frequencies = [p["frequency"] for p in doc["points"]]
     assert 0.0 in frequencies
     false_lower, false_upper = [], []
     for point in doc["points"]:
-        lo, up, _ = reference_mu(exact_response(system, point["frequency"]))
+        lo, up, _ = cached_reference(name, point["frequency"])
         assert up - lo <= REF_RTOL * up, (point["frequency"], lo, up)
         if point["lower"] > up * (1.0 + REF_ERR):
             false_lower.append((point["frequency"], point["lower"], up))
@@ -184,7 +202,7 @@ def test_peak_matches_the_high_precision_peak_and_coverage_is_proven(results, na
     within the grid's resolution of it (2e-3: the peak's curvature between refined points)."""
     code, doc = results[name]
     assert code == 0 and doc["coverage"]["kind"] == "every-frequency-in-intervals", doc["coverage"]["statement"]
-    lo, up, w = exact_peak(_load(name), [p["frequency"] for p in doc["points"]])
+    lo, up, w = exact_peak(name, [p["frequency"] for p in doc["points"]])
     peak = doc["peak"]
     assert peak["upper"] >= lo * (1.0 - REF_ERR)
     assert peak["upper"] <= up * (1.0 + 1e-3) * (1.0 + 1e-4) ** 2

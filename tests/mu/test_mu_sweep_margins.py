@@ -87,8 +87,7 @@ def test_discrete_real_parametric_margin_never_above_the_true_one(seed):
         assert "upper" not in result.to_json()["peak"]
 
 
-@pytest.mark.parametrize("seed,dt", [(2, None), pytest.param(5, None, marks=pytest.mark.slow),
-                                     pytest.param(4, 0.1, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("seed,dt", [(2, None), (4, 0.1), pytest.param(5, None, marks=pytest.mark.slow)])
 def test_mixed_margin_is_certified_on_every_frequency_and_tight(seed, dt):
     """One real and one complex scalar: mu is continuous in frequency (well posed), so coverage
     must be proven everywhere at the level (1 + 1e-3) x the grid peak, and the certified margin
