@@ -6,7 +6,12 @@ It writes three files next to itself:
 * ``mu_distillation_dk.json``: mu-problem@1 of the closed loop N = F_l(P, K) (well scaled);
 * ``mu_distillation_dk_badly_scaled.json``: the same closed loop under a diagonal similarity
   T = diag(t_i), four of the t_i at 1e-5, 2e-2, 5e1, 1e5 (||A|| ~ 1e10, cond(A) ~ 3e16);
-* ``mu_distillation_dk.provenance.json``: what the two files are and how they were made (the
+* ``mu_distillation_dk_ill_conditioned.json``: the same closed loop under a non-diagonal
+  similarity T = diag(t) Q (Q random orthogonal, log10 t_i evenly over [-2.5, 2.5]; ||A|| ~ 2e6,
+  cond(A) ~ 7e15). Rounded to float64 this is a slightly different system near w = 0 (the slow
+  W_P pole at -1e-6 is sensitive: its exact mu at 0 is 0.78 against 0.86), the same one at the
+  peak (to 1e-7), and its plain float64 response is ~10 % off at low frequency;
+* ``mu_distillation_dk.provenance.json``: what the files are and how they were made (the
   problem format has no comment key).
 
 The problem (Skogestad & Postlethwaite, Multivariable Feedback Control, 2nd ed., sec. 8.12,
@@ -47,6 +52,7 @@ ITERATIONS = 3
 GRID = np.logspace(-4, 3, 120)
 SPAN = 5.0  # the similarity's t_i span 10^-SPAN..10^SPAN
 SCALED = 4  # on this many states (the others: t_i in [1, 1.3])
+ILL_SPAN = 2.5  # the non-diagonal similarity's diag(t) spans 10^-ILL_SPAN..10^ILL_SPAN
 
 
 def generalised_plant() -> control.StateSpace:
@@ -121,6 +127,19 @@ def badly_scaled(closed: control.StateSpace, seed: int = 12):
     return a * (t[None, :] / t[:, None]), b / t[:, None], c * t[None, :], d
 
 
+def ill_conditioned(closed: control.StateSpace, seed: int = 12):
+    """T^-1 A T, T^-1 B, C T with T = diag(t) Q, Q orthogonal (QR of a Gaussian matrix), log10 t_i
+    evenly over [-ILL_SPAN, ILL_SPAN] in a random order; T^-1 from a float64 inverse."""
+    a, b, c, d = (np.asarray(x, float) for x in (closed.A, closed.B, closed.C, closed.D))
+    n = a.shape[0]
+    rng = np.random.default_rng(seed)
+    t = 10.0 ** rng.permutation(np.linspace(-ILL_SPAN, ILL_SPAN, n))
+    q = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    tt = t[:, None] * q
+    ti = np.linalg.inv(tt)
+    return ti @ a @ tt, ti @ b, c @ tt, d
+
+
 def problem(a, b, c, d) -> dict:
     system = {"A": a.tolist(), "B": b.tolist(), "C": c.tolist(), "D": d.tolist(), "dt": None}
     return {"schema": "robust-pi/mu-problem@1", "blocks": BLOCKS, "system": system}
@@ -133,8 +152,11 @@ def main() -> None:
     bad = badly_scaled(closed)
     (HERE / "mu_distillation_dk.json").write_text(json.dumps(problem(*mats)) + "\n")
     (HERE / "mu_distillation_dk_badly_scaled.json").write_text(json.dumps(problem(*bad)) + "\n")
+    ill = ill_conditioned(closed)
+    (HERE / "mu_distillation_dk_ill_conditioned.json").write_text(json.dumps(problem(*ill)) + "\n")
     meta = {
-        "files": ["mu_distillation_dk.json", "mu_distillation_dk_badly_scaled.json"],
+        "files": ["mu_distillation_dk.json", "mu_distillation_dk_badly_scaled.json",
+                  "mu_distillation_dk_ill_conditioned.json"],
         "source": "Skogestad & Postlethwaite, Multivariable Feedback Control, 2nd ed., sec. 8.12 "
                   "(distillation column, LV model, D-K iteration for robust performance)",
         "plant": "G(s) = 1/(75 s + 1) [[87.8, -86.4], [108.2, -109.6]]",
@@ -153,6 +175,12 @@ def main() -> None:
                           "every t_i times (1 + 0.3 U), seed 12",
             "norm_A": float(np.linalg.norm(bad[0], 2)),
             "cond_A": float(np.linalg.cond(bad[0])),
+        },
+        "ill_conditioned": {
+            "similarity": f"diag(t) Q: log10 t_i evenly over [-{ILL_SPAN:g}, {ILL_SPAN:g}] (random order), "
+                          "Q orthogonal from the QR of a Gaussian matrix, seed 12",
+            "norm_A": float(np.linalg.norm(ill[0], 2)),
+            "cond_A": float(np.linalg.cond(ill[0])),
         },
         "well_scaled": {"norm_A": float(np.linalg.norm(mats[0], 2)), "cond_A": float(np.linalg.cond(mats[0]))},
         "generator": "tests/data/make_distillation_dk.py",

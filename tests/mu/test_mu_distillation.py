@@ -4,13 +4,14 @@ evaluated from a high-precision response.
 Data: tests/data/mu_distillation_dk*.json (provenance and generator next to them): the closed
 loop of a D-K design for Skogestad & Postlethwaite's distillation column (2nd ed., sec. 8.12),
 blocks two 1x1 complex (input uncertainty) and one 2x2 full complex (performance), and the same
-loop under a diagonal similarity with ||A|| ~ 1e10, cond(A) ~ 3e16. A diagonal similarity is
-what balancing undoes, and LU with partial pivoting is nearly immune to it (the plain float64
-response of the badly scaled file is within 1e-9 of the exact one): what this case exercises
-is the sweep's invariance under it, the slow W_P pole at -1e-6 and the frequency 0, where the
-coverage once failed (a Hamiltonian eigenvalue's rounding noise, coverage.py). Non-diagonal
-ill-conditioned realisations are in test_mu_sweep_response.py (a non-diagonal similarity of
-this size, rounded to float64, is no longer the same closed loop: its exact mu at 0 is 1e6).
+loop under a diagonal similarity with ||A|| ~ 1e10, cond(A) ~ 3e16, and under a non-diagonal
+one (diag(t) Q, ||A|| ~ 2e6, cond(A) ~ 7e15). A diagonal similarity is what balancing undoes,
+and LU with partial pivoting is nearly immune to it (the plain float64 response of that file is
+within 1e-9 of the exact one): it exercises the sweep's invariance, the slow W_P pole at -1e-6
+and the frequency 0, where the coverage once failed (a Hamiltonian eigenvalue's rounding noise,
+coverage.py). The non-diagonal one is what the response's error bound is for: its plain float64
+response is ~10 % off at low frequency. Rounded to float64 it is a slightly different system
+near w = 0 (exact mu 0.78 at 0 against 0.86; the slow pole is sensitive), the same at the peak.
 
 Reference mu: N(jw) of each file's own float data from a python-flint ball solve at 300 bits
 (its enclosure radius is checked to be < 1e-30 relative, so rounding it to float64 changes N by
@@ -39,7 +40,7 @@ from scipy.optimize import minimize, minimize_scalar
 from robust_pi.cli.main import run
 
 DATA = Path(__file__).parent.parent / "data"
-FILES = ["mu_distillation_dk.json", "mu_distillation_dk_badly_scaled.json"]
+FILES = ["mu_distillation_dk.json", "mu_distillation_dk_badly_scaled.json", "mu_distillation_dk_ill_conditioned.json"]
 ROWS = (slice(0, 1), slice(1, 2), slice(2, 4))  # the three blocks' rows (= columns: N is 4 x 4)
 BITS = 300
 #: relative width of the reference bracket [lo, up] accepted as "mu to this precision"
@@ -171,10 +172,16 @@ def results(tmp_path_factory):
     return {name: _mu_result(tmp, name) for name in FILES}
 
 
-def test_the_badly_scaled_realisation_is_badly_scaled():
+def test_the_badly_scaled_realisations_are_badly_scaled():
     a = _load(FILES[1])[0]
     assert np.linalg.norm(a, 2) > 1e9 and np.linalg.cond(a) > 1e15
     assert np.linalg.norm(_load(FILES[0])[0], 2) < 1e4
+    system = _load(FILES[2])
+    a, b, c, d = system
+    assert np.linalg.cond(a) > 1e15
+    plain = c @ np.linalg.solve(-a, b) + d  # w = 0: one float64 LU solve
+    exact = exact_response(system, 0.0)
+    assert np.linalg.norm(plain - exact, 2) > 1e-3 * np.linalg.norm(exact, 2)
 
 
 @pytest.mark.parametrize("name", FILES)
@@ -211,7 +218,10 @@ def test_peak_matches_the_high_precision_peak_and_coverage_is_proven(results, na
     assert peak["frequency"] == pytest.approx(w, rel=0.05)
 
 
-def test_both_realisations_give_the_same_peak(results):
+def test_every_realisation_gives_the_same_peak(results):
+    """The peak (at 0.03 rad/s) is the same closed loop's in all three files (the float data of
+    the ill-conditioned one differ from the others' only near w = 0)."""
     peaks = [results[name][1]["peak"] for name in FILES]
-    assert peaks[0]["upper"] == pytest.approx(peaks[1]["upper"], rel=2e-3)
-    assert peaks[0]["lower"] == pytest.approx(peaks[1]["lower"], rel=2e-3)
+    for other in peaks[1:]:
+        assert other["upper"] == pytest.approx(peaks[0]["upper"], rel=2e-3)
+        assert other["lower"] == pytest.approx(peaks[0]["lower"], rel=2e-3)
