@@ -7,9 +7,12 @@ identified plant from the disk cache; robust_pi.tuning.pipeline) — not certifi
 tune`` writes the certificate; ``scheduled`` = the gain schedule of ``--schedule`` (robust-pi/gains@1 of
 kind "scheduled") or, without it, the node table of the shipped formulation scheduled-pi-v1 (its
 nodes are certified at their frozen points only where ``robust-pi tune`` proves them); ``full-order-dk``
-= the robust-pi/controller@1 file of ``--controller``. Writes
-DIR/metrics.json (robust-pi/comparison@1), DIR/report.md and DIR/plots/heading.png all at the end
-(OutputSet). Exit 1 (after writing) when a run of a compared controller was flagged unstable or in
+= the robust-pi/controller@1 file of ``--controller`` or, without it, the full-order D-K design of
+``robust-pi tune --formulation full-order-dk-v1.toml`` (discrete at the control period; from the D-K
+disk cache when a tune or compare already designed it: robust_pi.tuning.full_order_design) — not
+certified here either. Writes DIR/metrics.json (robust-pi/comparison@1), DIR/report.md,
+DIR/plots/heading.png and the large-disturbance figures (compare_figures.LARGE_PAIR, LARGE_ALL) all
+at the end (OutputSet). Exit 1 (after writing) when a run of a compared controller was flagged unstable or in
 sustained oscillation (robust_pi.model.metrics).
 """
 
@@ -27,7 +30,6 @@ from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
 
 SCHEDULED_FORMULATION = "scheduled-pi-v1.toml"
-DK_REASON = "no --controller given (a robust-pi/controller@1 file, e.g. the full-order D-K controller)"
 
 
 def register(app: typer.Typer) -> None:
@@ -37,7 +39,7 @@ def register(app: typer.Typer) -> None:
 def compare(
     scenario: ScenarioArg = None,
     gains: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 of the robust PI (default: a D-K design run now).")] = None,
-    controller: Annotated[Optional[Path], typer.Option(help="robust-pi/controller@1 state-space controller (full-order-dk).")] = None,
+    controller: Annotated[Optional[Path], typer.Option(help="robust-pi/controller@1 state-space controller (full-order-dk; default: the full-order D-K design of full-order-dk-v1, designed now or from the cache).")] = None,
     schedule: Annotated[Optional[Path], typer.Option(help="robust-pi/gains@1 gain schedule (kind 'scheduled'; default: the node table of the shipped formulation scheduled-pi-v1).")] = None,
     manoeuvre: ManoeuvreOpt = None,
     runs: Annotated[int, typer.Option(min=1, help="Runs; > 1 samples the scenario's ranges and reports the worst.")] = 1,
@@ -71,7 +73,7 @@ def compare(
     if json_output:
         typer.echo(dumps_json(document), nl=False)
     else:
-        say(f"wrote {out}/metrics.json, report.md, plots/heading.png")
+        say(f"wrote {out}/metrics.json, report.md, plots/ (heading.png and the large-disturbance figures)")
     if result.any_unstable() or result.any_oscillating():
         raise typer.Exit(1)
 
@@ -122,9 +124,9 @@ def _controllers(loaded, scenario_path: Path, gains, controller, say, problem, s
     period = float(loaded.firmware.control_period.value)
     specs = [pi_controller_spec("traditional", loaded.baseline.kp.value, loaded.baseline.ki.value,
                                 f"the scenario's baseline ({loaded.name})")]
-    unavailable, dk = {}, None
+    unavailable = {}
     if controller is None:
-        unavailable["full-order-dk"] = DK_REASON
+        dk = _designed_dk(loaded, scenario_path, period, say)
     else:
         from robust_pi.export.controller import read_controller
 
@@ -136,7 +138,20 @@ def _controllers(loaded, scenario_path: Path, gains, controller, say, problem, s
     else:
         specs.append(_designed(problem, say))
     specs.append(_schedule_spec(loaded, schedule, period))
-    return tuple(specs) + ((dk,) if dk is not None else ()), unavailable
+    return tuple(specs) + (dk,), unavailable
+
+
+def _designed_dk(loaded, scenario_path: Path, period: float, say):
+    """The full-order D-K controller of ``robust-pi tune --formulation full-order-dk-v1.toml`` (no certificate)."""
+    from robust_pi.tuning.full_order_design import designed_controller
+    from robust_pi.validation.compare import state_space_spec
+
+    say("no --controller: the full-order D-K controller as robust-pi tune designs it ...")
+    k = designed_controller(loaded, scenario_path, log=say)
+    where = f"from the D-K cache {k.cached}" if k.cached is not None else "designed now"
+    return state_space_spec("full-order-dk", k.A, k.B, k.C, k.D, dt=k.period, period=period,
+                            source=f"full-order D-K design as robust-pi tune ({k.formulation}, seed {k.seed}, order "
+                                   f"{k.order}, discrete at T = {k.period:g} s; {where}), not certified here")
 
 
 def _designed(problem, say):
@@ -152,12 +167,16 @@ def _designed(problem, say):
 
 
 def _write(out: Path, result, document: dict) -> None:
+    from robust_pi.validation.compare_figures import large_disturbance_figures
     from robust_pi.validation.compare_report import heading_png, report_markdown
 
+    figures, words = large_disturbance_figures(result)
     files = OutputSet(out)
     files.add_json("metrics.json", document)
-    files.add_text("report.md", report_markdown(result, document))
+    files.add_text("report.md", report_markdown(result, document, words))
     files.add_bytes("plots/heading.png", heading_png(result))
+    for name, data in figures.items():
+        files.add_bytes(name, data)
     announce(out, files.names(), "compare")
     try:
         files.commit()

@@ -29,7 +29,9 @@ SIGNATURES = {
     "identify": ("plant.json",),
 }
 #: Further files of those verbs, whose names alone do not tell which verb wrote them.
-SHARED_NAMES = {"simulate": ("plots/heading.png",), "compare": ("report.md", "plots/heading.png")}
+SHARED_NAMES = {"simulate": ("plots/heading.png",),
+                "compare": ("report.md", "plots/heading.png", "plots/large-disturbance-robust-vs-traditional.png",
+                            "plots/large-disturbance-all.png")}   # validation.compare_figures.LARGE_PAIR, LARGE_ALL
 #: The schema of metrics.json tells simulate and compare apart.
 METRICS_SCHEMAS = {"robust-pi/metrics@1": "simulate", "robust-pi/comparison@1": "compare"}
 

@@ -66,8 +66,11 @@ def write_controller(path: str | Path, document: dict) -> Path:
 
 def read_controller(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
     """(A, B, C, D, dt) of a robust-pi/controller@1 file; ``BadInputError`` naming file and key."""
-    source = str(path)
-    doc = load_json(path)
+    return parse_controller(load_json(path), str(path))
+
+
+def parse_controller(doc, source: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+    """(A, B, C, D, dt) of a loaded robust-pi/controller@1 document; ``BadInputError`` naming ``source`` and key."""
     check_schema(doc, "controller", (1,), source)
     check_keys(doc, KEYS, ("schema", "kind", "dt", "A", "B", "C", "D"), source)
     if doc["kind"] != "state-space":

@@ -5,7 +5,8 @@ bytes of every output file (no I/O here; docs/cli.md §tune-full-order).
 2. The structured PI of the same formulation (``pipeline.design_problem``): the comparison, and
    with ``full_order.first_d = "tuned-pi"`` the loop of the first D step.
 3. The full-order classical D-K (``robust_pi.fullorder.iteration.full_order_controller``), its
-   continuous w-plane image (``fullorder.wplane``: the controller whose Tustin map is the discrete one).
+   continuous w-plane image (``fullorder.wplane``: the controller whose Tustin map is the discrete one);
+   stored in the D-K cache (``fullorder.cache``), from which ``robust-pi compare`` reuses it.
 4. μ of the three loops on the design grid, the same evaluation for each: per frequency the
    smaller of two mixed-μ upper bounds (real blocks real), the D-G LMI with 3 Dinkelbach passes of
    ``fullorder.verify`` and the batched D-G step the PI design uses (``mu.grid_dstep``); each is a
@@ -110,6 +111,9 @@ def run_on_problem(problem, *, scenario_sha256: str, formulation_path: Path, see
 
     say = log or (lambda text: None)
     scenario, formulation = problem.scenario, problem.formulation
+    from robust_pi.fullorder import cache
+
+    key = cache.cache_key(problem, formulation_sha256=sha256_file(formulation_path), seed=seed)
     say("structured mu-synthesis of the PI it is compared with (D-K) ...")
     problem, d, _ = design_problem(problem, seed=seed)
     require_nominally_stable(problem, d.kp, d.ki, "the designed gains")
@@ -131,6 +135,7 @@ def run_on_problem(problem, *, scenario_sha256: str, formulation_path: Path, see
     controller = controller_document(A, B, C, D, dt=T, mu_peak=float(np.max(curves[FULL])), provenance=provenance,
                                      continuous=continuous)
     controller_bytes = dumps_json(controller).encode()
+    cache.store(key, controller)       # for robust-pi compare (robust_pi.fullorder.cache)
     cert = (_certify(problem, (A, B, C, D), controller_bytes, float(np.max(curves[FULL])), source, say) if certify
             else CertifyOutcome(certificate=None, beta=None, tried=()))
     say(f"validating the three controllers on the nonlinear slip plant ({validation_runs} draws and the heavy "

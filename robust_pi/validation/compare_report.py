@@ -65,7 +65,8 @@ def _margin_lines(document: dict, names) -> list[str]:
     return out
 
 
-def report_markdown(c: Comparison, document: dict) -> str:
+def report_markdown(c: Comparison, document: dict, figures: str | None = None) -> str:
+    """The report (module docstring); ``figures``: words naming the figure files beyond plots/heading.png."""
     lines = [f"# Controller comparison on {c.scenario}", "",
              f"Nonlinear slip plant, seed {c.seed}, "
              + ("nominal parameters (one run per manoeuvre)." if c.runs == 1 else
@@ -82,6 +83,8 @@ def report_markdown(c: Comparison, document: dict) -> str:
         for name in names:
             m = document["controllers"][name]["manoeuvres"][manoeuvre]
             lines.append(f"| {name} | " + " | ".join(cell_text(k, m[k], 4) for k in columns) + " |")
+    lines += ["", "## Figures", "", "`plots/heading.png`: every controller's heading deviation, one panel per manoeuvre."]
+    lines += [] if figures is None else ["", figures]
     if c.any_unstable():
         lines += ["", "**Some runs were flagged unstable** (diverged, or the heading deviation did not decay)."]
     if c.any_oscillating():

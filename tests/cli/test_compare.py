@@ -62,16 +62,16 @@ def test_compare_writes_every_controller_and_says_which_are_not_run(tmp_path):
     assert (out / "plots" / "heading.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_same_seed_gives_identical_files_and_no_controller_means_not_run(tmp_path, capsys):
-    args = ["compare", "--manoeuvre", "heading-step", "--gains", str(_gains(tmp_path)), "--quiet", "--json"]
+def test_same_seed_gives_identical_files(tmp_path, capsys):
+    args = ["compare", "--manoeuvre", "heading-step", "--gains", str(_gains(tmp_path)), "--controller",
+            str(_pi_controller(tmp_path)), "--quiet", "--json"]
     assert run([*args, "--out", str(tmp_path / "a")]) == 0
     printed = json.loads(capsys.readouterr().out)
     assert run([*args, "--out", str(tmp_path / "b")]) == 0
     for name in ("metrics.json", "report.md", "plots/heading.png"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
     assert printed == json.loads((tmp_path / "a" / "metrics.json").read_text())
-    assert set(printed["controllers"]) == {"traditional", "robust", "scheduled"}
-    assert "--controller" in printed["unavailable"]["full-order-dk"]
+    assert set(printed["controllers"]) == {"traditional", "robust", "scheduled", "full-order-dk"}
 
 
 @pytest.mark.parametrize("make, key", [
@@ -109,7 +109,8 @@ def test_monte_carlo_runs_use_the_same_draws_for_every_controller(tmp_path):
 @pytest.mark.slow
 def test_without_gains_the_robust_pi_is_designed_here(tmp_path):
     out = tmp_path / "out"
-    assert run(["compare", "--manoeuvre", "weak-motor", "--out", str(out), "--quiet"]) == 0
+    assert run(["compare", "--manoeuvre", "weak-motor", "--controller", str(_pi_controller(tmp_path)), "--out",
+                str(out), "--quiet"]) == 0
     robust = json.loads((out / "metrics.json").read_text())["controllers"]["robust"]["controller"]
     assert robust["kind"] == "pi" and robust["kp"] > 0 and "D-K design" in robust["source"]
 
@@ -123,6 +124,7 @@ def test_a_schedule_file_is_compared_and_equal_nodes_give_the_fixed_pi(tmp_path)
                                                  kp=[[KP, KP]] * 2, ki=[[KI, KI]] * 2, period=T)))
     out = tmp_path / "out"
     assert run(["compare", "--manoeuvre", LAUNCH, "--gains", str(_gains(tmp_path)), "--schedule", str(path),
+                "--controller", str(_pi_controller(tmp_path)),
                 "--out", str(out), "--quiet"]) == 0
     doc = json.loads((out / "metrics.json").read_text())
     scheduled, robust = (doc["controllers"][c] for c in ("scheduled", "robust"))
