@@ -60,7 +60,7 @@ def export_c(
 
     spec = read_export_spec(gains, scenario, allow_mismatch=allow_mismatch, simulation_path=simulation)
     check, words = recheck_for_export(gains, Path(spec.scenario_source), formulation, fixed_point=fixed_point,
-                                      allow=allow_mismatch)
+                                      allow=allow_mismatch, spec=spec)
     if words is not None:
         spec = replace(spec, overrides=spec.overrides + (words,))
     generated = generate_c(spec, fixed_point=fixed_point)
