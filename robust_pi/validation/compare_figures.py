@@ -45,9 +45,13 @@ def _deviation(c, name: str, manoeuvre: str):
 
 
 def _label(spec) -> str:
-    if np.isfinite(spec.kp):
+    from robust_pi.validation.compare import ControllerKind
+
+    if spec.kind is ControllerKind.PI:
         return f"{spec.name} PI (Kp = {spec.kp:.4g} 1/s, Ki = {spec.ki:.4g} 1/s²)"
-    return spec.name
+    if spec.kind is ControllerKind.SCHEDULED:
+        return f"{spec.name} PI ({spec.schedule.kp.shape[0]} x {spec.schedule.kp.shape[1]} nodes)"
+    return f"{spec.name} (state-space K(z), order {spec.stage.order})"
 
 
 def _png(fig) -> bytes:
