@@ -126,7 +126,9 @@ def _controllers(loaded, scenario_path: Path, gains, controller, say, problem, s
                                 f"the scenario's baseline ({loaded.name})")]
     unavailable = {}
     if controller is None:
-        dk = _designed_dk(loaded, scenario_path, period, say)
+        dk, reason = _designed_dk(loaded, scenario_path, period, say)
+        if dk is None:
+            unavailable["full-order-dk"] = reason
     else:
         from robust_pi.export.controller import read_controller
 
@@ -138,20 +140,26 @@ def _controllers(loaded, scenario_path: Path, gains, controller, say, problem, s
     else:
         specs.append(_designed(problem, say))
     specs.append(_schedule_spec(loaded, schedule, period))
-    return tuple(specs) + (dk,), unavailable
+    return tuple(specs) + ((dk,) if dk is not None else ()), unavailable
 
 
 def _designed_dk(loaded, scenario_path: Path, period: float, say):
-    """The full-order D-K controller of ``robust-pi tune --formulation full-order-dk-v1.toml`` (no certificate)."""
+    """(spec, None): the full-order D-K controller of ``robust-pi tune --formulation full-order-dk-v1.toml``
+    (no certificate); (None, reason) when the design fails numerically (the comparison runs without it)."""
+    from robust_pi.errors import NumericalFailure
     from robust_pi.tuning.full_order_design import designed_controller
     from robust_pi.validation.compare import state_space_spec
 
     say("no --controller: the full-order D-K controller as robust-pi tune designs it ...")
-    k = designed_controller(loaded, scenario_path, log=say)
+    try:
+        k = designed_controller(loaded, scenario_path, log=say)
+    except NumericalFailure as exc:
+        say(f"full-order D-K design failed: {exc}")
+        return None, f"the full-order D-K design failed ({exc}); give one with --controller"
     where = f"from the D-K cache {k.cached}" if k.cached is not None else "designed now"
     return state_space_spec("full-order-dk", k.A, k.B, k.C, k.D, dt=k.period, period=period,
                             source=f"full-order D-K design as robust-pi tune ({k.formulation}, seed {k.seed}, order "
-                                   f"{k.order}, discrete at T = {k.period:g} s; {where}), not certified here")
+                                   f"{k.order}, discrete at T = {k.period:g} s; {where}), not certified here"), None
 
 
 def _designed(problem, say):

@@ -100,3 +100,21 @@ def test_cold_compare_designs_the_full_order_controller(tmp_path, monkeypatch):
     dk = json.loads((out / "metrics.json").read_text())["controllers"]["full-order-dk"]
     assert "designed now" in dk["controller"]["source"] and dk["margins"]["corners_stable"]
     assert list((tmp_path / "cache").glob("dk-*.json"))
+
+
+def test_a_failed_design_is_listed_as_unavailable_not_replaced(tmp_path, monkeypatch):
+    """A numerical failure of the D-K design (exit 3 in tune) leaves compare's other three controllers."""
+    import robust_pi.tuning.full_order_design as fod
+    from robust_pi.errors import NumericalFailure
+
+    def fail(*args, **kwargs):
+        raise NumericalFailure("full-order D-K", "no controller stabilised the true discrete plant")
+
+    monkeypatch.setattr(fod, "designed_controller", fail)
+    out = tmp_path / "out"
+    assert run(["compare", "--manoeuvre", "strafe-step", "--gains", str(_gains(tmp_path)), "--out", str(out),
+                "--quiet"]) == 0
+    doc = json.loads((out / "metrics.json").read_text())
+    assert set(doc["controllers"]) == {"traditional", "robust", "scheduled"}
+    assert "no controller stabilised" in doc["unavailable"]["full-order-dk"]
+    assert "**full-order-dk**: not run: the full-order D-K design failed" in (out / "report.md").read_text()

@@ -109,6 +109,12 @@ def test_smaller_full_order_run_on_the_development_loop(tmp_path):
     assert 0.0 < summary["mu_grid"] <= min([h for h in summary["dk_history"] if h is not None]
                                            + [result.outcome.dk.mu_peak]) * 1.01
     assert summary["mu_grid"] <= result.outcome.dk.mu_peak * (1 + 1e-6)
+    # the design is in the D-K cache, for compare (robust_pi.fullorder.cache)
+    from robust_pi.fullorder import cache
+    from robust_pi.io.digest import sha256_file
+
+    hit = cache.load(cache.cache_key(problem, formulation_sha256=sha256_file(path), seed=0), problem)
+    assert hit is not None and hit.document == json.loads(result.files["controller.json"])
 
 
 @pytest.mark.slow
