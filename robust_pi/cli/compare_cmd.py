@@ -156,10 +156,10 @@ def _designed_dk(loaded, scenario_path: Path, period: float, say):
     except NumericalFailure as exc:
         say(f"full-order D-K design failed: {exc}")
         return None, f"the full-order D-K design failed ({exc}); give one with --controller"
-    where = f"from the D-K cache {k.cached}" if k.cached is not None else "designed now"
+    # the source words do not say whether the cache was used: the files depend only on the design
     return state_space_spec("full-order-dk", k.A, k.B, k.C, k.D, dt=k.period, period=period,
                             source=f"full-order D-K design as robust-pi tune ({k.formulation}, seed {k.seed}, order "
-                                   f"{k.order}, discrete at T = {k.period:g} s; {where}), not certified here"), None
+                                   f"{k.order}, discrete at T = {k.period:g} s), not certified here"), None
 
 
 def _designed(problem, say):

@@ -79,11 +79,12 @@ def _recheck_schedule(problem, gains_path: Path, summary_path: Path, spec, repre
     """The schedule branch of ``recheck_for_export`` (module docstring)."""
     from robust_pi.tuning.quantised import recheck_schedule_quantised
 
-    pairs = _summary_pairs(summary_path, spec.schedule)
+    pairs = _summary_pairs(summary_path)
     exported = _exported_nodes(spec, representation)
     try:
+        _tie_to_table(pairs, spec.schedule, str(summary_path))
         check = recheck_schedule_quantised(problem, pairs, exported, representation)
-    except BadInputError as exc:          # a certificate about another loop or other gains
+    except BadInputError as exc:          # a summary or certificate about another table, loop or gains
         words = (f"the node certificates of schedule certificate {summary_path} named by gains {gains_path} cannot "
                  f"be re-checked with the exported gains: {exc}")
         return NotRechecked(str(exc)), refuse_unless(words, allow, source=str(gains_path), key="certificate")
@@ -96,10 +97,10 @@ def _recheck_schedule(problem, gains_path: Path, summary_path: Path, spec, repre
     return check, refuse_unless(words, allow, source=str(gains_path), key="certificate")
 
 
-def _summary_pairs(summary_path: Path, table):
+def _summary_pairs(summary_path: Path):
     """(nodes, table gains, certificate document or None, its source, reason) per pair of a
-    schedule-certificate@1 summary; BadInputError naming the summary and key for a malformed one or
-    one about another table."""
+    schedule-certificate@1 summary; BadInputError naming the summary and key for a malformed one (bad
+    input whatever --allow-mismatch)."""
     from robust_pi.schedule_design.certificate_doc import SCHEMA
 
     source = str(summary_path)
@@ -114,16 +115,11 @@ def _summary_pairs(summary_path: Path, table):
         where = f"nodes[{k}]"
         try:
             nodes = [(int(i), int(j)) for i, j in entry["nodes"]]
-            pair, proven = (entry["kp"], entry["ki"]), bool(entry["proven"])
+            pair, proven = (float(entry["kp"]), float(entry["ki"])), bool(entry["proven"])
         except (KeyError, TypeError, ValueError):
             raise BadInputError("expected nodes, kp, ki and proven", source=source, key=where) from None
-        for i, j in nodes:
-            if not (0 <= i < table.kp.shape[0] and 0 <= j < table.kp.shape[1]) or \
-                    (float(table.kp[i, j]), float(table.ki[i, j])) != pair:
-                raise BadInputError(f"node {[i, j]} is not Kp = {pair[0]!r}, Ki = {pair[1]!r} in the gains' table",
-                                    source=source, key=f"{where}.nodes")
         if not proven:
-            pairs.append((nodes, pair, None, source, entry.get("reason") or "not proven"))
+            pairs.append((nodes, pair, None, f"{source}: {where}", entry.get("reason") or "not proven"))
             continue
         name = entry.get("certificate")
         path = summary_path.parent / name if isinstance(name, str) else None
@@ -132,6 +128,23 @@ def _summary_pairs(summary_path: Path, table):
                                 key=f"{where}.certificate")
         pairs.append((nodes, pair, load_json(path), str(path), None))
     return pairs
+
+
+def _tie_to_table(pairs, table, source: str) -> None:
+    """BadInputError unless the summary's pairs are exactly the table's: each listed node holds the pair's
+    gains, and every node of the table is listed once."""
+    seen = []
+    for k, (nodes, pair, *_rest) in enumerate(pairs):
+        for i, j in nodes:
+            if not (0 <= i < table.kp.shape[0] and 0 <= j < table.kp.shape[1]) or \
+                    (float(table.kp[i, j]), float(table.ki[i, j])) != pair:
+                raise BadInputError(f"node {[i, j]} is not Kp = {pair[0]!r}, Ki = {pair[1]!r} in the gains' table",
+                                    source=source, key=f"nodes[{k}].nodes")
+            seen.append((i, j))
+    every = [(i, j) for i in range(table.kp.shape[0]) for j in range(table.kp.shape[1])]
+    if sorted(seen) != every:
+        raise BadInputError(f"the summary lists the nodes {sorted(seen)}, the gains' table has {len(every)} nodes "
+                            "(each once)", source=source, key="nodes")
 
 
 def _exported_nodes(spec, representation: str):

@@ -60,18 +60,18 @@ def test_key_follows_the_generalised_plant(inputs):
     assert cache.cache_key(shifted, formulation_sha256=key["formulation_sha256"], seed=key["seed"]) != key
 
 
-def test_without_controller_the_cached_design_is_compared_with_the_figure_pair(inputs, tmp_path):
+def test_without_controller_the_cached_design_is_compared_with_the_figure_pair(inputs, tmp_path, capsys):
     """The cached K (here the --gains PI as a state space) runs as full-order-dk: the same figures as the PI."""
     _, _, key = inputs
     cache.store(key, _pi_as_state_space())
     out = tmp_path / "out"
-    assert run(["compare", "--manoeuvre", "wheel-unloaded", "--gains", str(_gains(tmp_path)), "--out", str(out),
-                "--quiet"]) == 0
+    assert run(["compare", "--manoeuvre", "wheel-unloaded", "--gains", str(_gains(tmp_path)), "--out", str(out)]) == 0
+    assert f"full-order D-K controller from the cache ({cache.entry_path(key)})" in capsys.readouterr().err
     doc = json.loads((out / "metrics.json").read_text())
     assert set(doc["controllers"]) == {"traditional", "robust", "scheduled", "full-order-dk"}
     assert doc["unavailable"] == {}
     dk = doc["controllers"]["full-order-dk"]
-    assert dk["controller"]["order"] == 1 and "from the D-K cache" in dk["controller"]["source"]
+    assert dk["controller"]["order"] == 1 and "full-order-dk-v1" in dk["controller"]["source"]
     robust = doc["controllers"]["robust"]["manoeuvres"]["wheel-unloaded"]
     assert dk["manoeuvres"]["wheel-unloaded"]["iae_deg_s"] == pytest.approx(robust["iae_deg_s"], rel=1e-6)
     for name in (LARGE_PAIR, LARGE_ALL):
@@ -98,7 +98,7 @@ def test_cold_compare_designs_the_full_order_controller(tmp_path, monkeypatch):
     assert run(["compare", "--manoeuvre", "wheel-unloaded", "--gains", str(_gains(tmp_path)), "--out", str(out),
                 "--quiet"]) == 0
     dk = json.loads((out / "metrics.json").read_text())["controllers"]["full-order-dk"]
-    assert "designed now" in dk["controller"]["source"] and dk["margins"]["corners_stable"]
+    assert dk["controller"]["order"] == 3 and dk["margins"]["corners_stable"]
     assert list((tmp_path / "cache").glob("dk-*.json"))
 
 

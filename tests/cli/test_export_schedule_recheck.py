@@ -103,6 +103,12 @@ def test_a_summary_about_another_table_is_exit_2_naming_it(tuned, tmp_path, caps
     assert run(["export-c", str(other / "gains.json"), "--out", str(tmp_path / "c"), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "schedule-certificate.json: nodes[0].nodes" in err and not (tmp_path / "c").exists()
+    # overridden: exported, nothing re-checked, and the result says why
+    assert run(["export-c", str(other / "gains.json"), "--out", str(tmp_path / "c"), "--json",
+                "--allow-mismatch"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert not result["quantised_check"]["rechecked"] and "[0, 1]" in result["quantised_check"]["reason"]
+    assert any("cannot be re-checked" in words for words in result["overrides"])
 
 
 def test_a_node_certificate_about_other_gains_is_refused(tuned):
