@@ -52,7 +52,10 @@ VERB_HELP = {
              "formulations/full-order-dk-v1.toml): DIR/controller.json (robust-pi/controller@1), "
              "DIR/comparison.json (robust-pi/comparison@1), DIR/certificate.json (when the full-order loop is "
              "certified), DIR/report.md, DIR/plots/mu.png and comparison.png; the same exit codes, about the "
-             "full-order loop."),
+             "full-order loop. With a schedule (kind = \"scheduled\"): DIR/schedule-certificate.json, "
+             "DIR/certificates/node-I-J.json, and DIR/.tune-checkpoint/ while it runs (each finished node gain "
+             "pair, for resuming; removed at the end); --workers N / --scheduler ADDRESS run the node pairs as "
+             "independent jobs."),
     "certify": VerbHelp(
         files=("DIR/certificate.json (robust-pi/certificate@1) of the level certified, goal met or not",),
         exit_codes=_codes("the formulation's goal is certified",

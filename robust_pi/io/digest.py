@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+from functools import lru_cache
 from pathlib import Path
 
 from robust_pi.errors import BadInputError
@@ -20,3 +21,17 @@ def sha256_file(path: str | Path) -> str:
     except OSError as exc:
         raise BadInputError(f"cannot read file ({exc.strerror})", source=str(path)) from None
     return sha256_bytes(data)
+
+
+@lru_cache(maxsize=1)
+def package_digest() -> str:
+    """SHA-256 over the package version and every file of the installed package (sources and
+    shipped data such as the identified plants; no byte-code), by sorted relative path: what
+    keys a checkpoint to the code that computed it."""
+    import robust_pi
+
+    root = Path(robust_pi.__file__).parent
+    parts = [robust_pi.__version__.encode()]
+    for path in sorted(p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts):
+        parts += [path.relative_to(root).as_posix().encode(), path.read_bytes()]
+    return sha256_bytes(b"\0".join(parts))

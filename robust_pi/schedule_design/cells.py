@@ -55,25 +55,28 @@ def distinct_pairs(kp: np.ndarray, ki: np.ndarray) -> dict[tuple[float, float], 
 
 
 def certify_nodes(problem, kp: np.ndarray, ki: np.ndarray, *, source: dict, log=None) -> tuple[NodeVerdict, ...]:
-    """The verdict of every distinct node pair (module docstring)."""
+    """The verdict of every distinct node pair (module docstring), serially in this process."""
+    return tuple(certify_pair(problem, p, i, tuple(nodes), source=source, log=log)
+                 for (p, i), nodes in distinct_pairs(kp, ki).items())
+
+
+def certify_pair(problem, p: float, i: float, nodes: tuple[tuple[int, int], ...], *, source: dict,
+                 log=None) -> NodeVerdict:
+    """The verdict of one distinct gain pair (Kp, Ki) = (p, i) held by ``nodes`` (module docstring): a pure
+    function of its arguments, the unit of work an executor runs (robust_pi.schedule_design.jobs)."""
     say = log or (lambda text: None)
     goal = problem.formulation.objective.goal
-    out = []
-    for (p, i), nodes in distinct_pairs(kp, ki).items():
-        poles = nominal_poles(problem, p, i)
-        if np.max(np.abs(poles)) >= 1.0:
-            out.append(NodeVerdict(kp=p, ki=i, nodes=tuple(nodes), mu_grid=None, beta=None, certificate=None,
-                                   reason=f"nominal loop unstable: {unstable_words(poles, problem.loop.period)}"))
-            continue
-        mu = float(np.max(grid_mu(problem, p, i)))
-        if mu >= goal:
-            out.append(NodeVerdict(kp=p, ki=i, nodes=tuple(nodes), mu_grid=mu, beta=None, certificate=None,
-                                   reason=f"grid upper bound of mu {mu:.4g} >= goal {goal:g}: not provable on this set"))
-            continue
-        say(f"certifying node Kp = {p:g}, Ki = {i:g} (grid mu {mu:.4g}) ...")
-        result = certify_gains(problem, p, i, mu_grid=mu, source=source)
-        ok = result.certificate is not None and result.beta <= goal
-        out.append(NodeVerdict(kp=p, ki=i, nodes=tuple(nodes), mu_grid=mu, beta=result.beta if ok else None,
-                               certificate=result.certificate if ok else None,
-                               reason="certified" if ok else "; ".join(f"{b:.4g}: {t}" for b, t in result.tried)))
-    return tuple(out)
+    poles = nominal_poles(problem, p, i)
+    if np.max(np.abs(poles)) >= 1.0:
+        return NodeVerdict(kp=p, ki=i, nodes=nodes, mu_grid=None, beta=None, certificate=None,
+                           reason=f"nominal loop unstable: {unstable_words(poles, problem.loop.period)}")
+    mu = float(np.max(grid_mu(problem, p, i)))
+    if mu >= goal:
+        return NodeVerdict(kp=p, ki=i, nodes=nodes, mu_grid=mu, beta=None, certificate=None,
+                           reason=f"grid upper bound of mu {mu:.4g} >= goal {goal:g}: not provable on this set")
+    say(f"certifying node Kp = {p:g}, Ki = {i:g} (grid mu {mu:.4g}) ...")
+    result = certify_gains(problem, p, i, mu_grid=mu, source=source)
+    ok = result.certificate is not None and result.beta <= goal
+    return NodeVerdict(kp=p, ki=i, nodes=nodes, mu_grid=mu, beta=result.beta if ok else None,
+                       certificate=result.certificate if ok else None,
+                       reason="certified" if ok else "; ".join(f"{b:.4g}: {t}" for b, t in result.tried))

@@ -23,8 +23,8 @@ from robust_pi.export.gains import gains_csv, schedule_document
 from robust_pi.export.schedule import ScheduleTable
 from robust_pi.io.atomic import dumps_json
 from robust_pi.io.digest import sha256_file
-from robust_pi.schedule_design.cells import certify_nodes
 from robust_pi.schedule_design.certificate_doc import certificate_name, schedule_certificate
+from robust_pi.schedule_design.jobs import run_cells
 from robust_pi.schedule_design.report import schedule_report
 from robust_pi.schedule_design.sector import node_sectors
 from robust_pi.validation.outcome import OutcomeOptions, run_outcome
@@ -54,7 +54,9 @@ def formulation_table(formulation, period: float) -> ScheduleTable:
 
 
 def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Path, seed: int,
-                      log=None) -> ScheduleRun:
+                      log=None, executor=None, checkpoint=None) -> ScheduleRun:
+    """The run of the module docstring; the node pairs' certificates are jobs on ``executor`` (None: this
+    process), resumed from and kept in ``checkpoint`` (a jobs.CellCheckpoint, or None)."""
     from robust_pi.certificate import certificate_to_json
     from robust_pi.certificate.model import FixedGains
     from robust_pi.certificate.solve.certificate import describe
@@ -73,7 +75,7 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
                   "formulation": formulation.name, "formulation_sha256": sha256_file(formulation_path)}
     source = {**provenance, "uncertain_plant": problem.loop.description,
               "identification_evidence": problem.loop.evidence}
-    verdicts = certify_nodes(problem, table.kp, table.ki, source=source, log=say)
+    verdicts = run_cells(problem, table.kp, table.ki, source=source, executor=executor, checkpoint=checkpoint, log=say)
     say(f"validating on the nonlinear slip plant ({VALIDATION_RUNS} draws and the heavy corner; latency in its range and one sample beyond) ...")
     small = (float(table.kp[0, 0]), float(table.ki[0, 0]))
     validation = run_outcome(scenario, {NAMES[0]: table, NAMES[1]: problem.baseline, NAMES[2]: small},
