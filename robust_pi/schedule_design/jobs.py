@@ -216,7 +216,7 @@ def run_cells(problem, kp, ki, *, source: dict, executor: Executor | None = None
         for pair in todo:
             say(f"certifying gain pair Kp = {pair[0]:g}, Ki = {pair[1]:g} ...")
             keep(pair, verdict_record(certify_pair(problem, pair[0], pair[1], pairs[pair], source=source)))
-    else:
+    elif todo:
         say(f"certifying {len(todo)} gain pairs on the executor ...")
         shipped = ship(problem)
         futures = {executor.submit(cell_job, shipped, pair, pairs[pair], source): pair for pair in todo}
