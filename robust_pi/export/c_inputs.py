@@ -15,9 +15,10 @@ solver-free check, or proves a claim short of its goal. With ``allow_mismatch`` 
 exported anyway and the words are kept in ``ExportSpec.overrides`` for the output to record.
 With ``simulation_path`` (``export-c --simulation``, a ``simulate`` metrics.json) fixed gains are
 also refused when that simulation is about other gains or another scenario, or flags a run
-unstable or oscillating (``robust_pi.io.simulation_ties``). A schedule's certificate is not
-checked here (system.controller names fixed gains only); without ``--simulation`` nothing
-says whether the gains simulate stably.
+unstable or oscillating (``robust_pi.io.simulation_ties``). A schedule's named certificate
+summary (schedule-certificate@1) is refused when its cells were certified for another scenario or
+for other gains than the table's (``robust_pi.export.schedule_ties``); its node certificates are not
+re-checked here. Without ``--simulation`` nothing says whether the gains simulate stably.
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from robust_pi.io.jsonio import check_schema, load_json
 from robust_pi.io.simulation_ties import simulation_mismatches
 from robust_pi.export.c_example import Integration, integration_of
 from robust_pi.export.schedule import KIND as SCHEDULED, ScheduleTable, read_schedule
+from robust_pi.export.schedule_ties import schedule_ties
 from robust_pi.scenario import default_scenario_path, load_scenario
 from robust_pi.export.gains_reader import read_gains
 
@@ -99,6 +101,8 @@ def read_export_spec(gains_path: str | Path, scenario_path: str | Path | None = 
                                key="provenance")]
     if gains is not None:
         overrides += certificate_ties(gains_path, gains.kp, gains.ki, period, allow_mismatch)
+    else:
+        overrides += schedule_ties(gains_path, table, scenario_ref, allow_mismatch)
     if simulation_path is not None:
         if gains is None:
             raise BadInputError("simulate runs fixed gains only: a schedule cannot be tied to a simulation",

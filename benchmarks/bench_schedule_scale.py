@@ -1,0 +1,104 @@
+"""A 5 x 5 gain schedule tuned and certified on 1 and on 2 worker processes: both wall-clock times and their ratio.
+
+Run: ``python benchmarks/bench_schedule_scale.py [--workers 1 2] [--keep DIR]``.
+
+The schedule is formulations/scheduled-pi-v1.toml with a 5 x 5 node table (|e_y| breakpoints 0, 0.01, 0.04,
+0.1, 0.3 rad; |Δe_y| breakpoints 0, 0.004, 0.008, 0.012, 0.015 rad per period) whose 25 nodes are 25
+distinct gain pairs, so every node is its own job: the shipped table's regimes (the small-error robust PI,
+more proportional gain in the launch band, integral action at large errors), each node's Kp lowered by 2.5 %
+per |Δe_y| column and Ki raised by 5 % per column. Each run is ``robust-pi tune`` in a fresh process on a
+fresh output folder (identification loaded from the package's shipped plant, as for the default scenario),
+with ``--workers N``: the wall-clock time of the whole verb (start-up, sectors, the node certificates on N
+processes, the short nonlinear validation, the writes). The outputs of the runs are compared byte for byte
+(they must be identical) and the number of proven nodes is printed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+BASE = REPO / "formulations" / "scheduled-pi-v1.toml"
+E_BREAKPOINTS = (0.0, 0.01, 0.04, 0.1, 0.3)
+DE_BREAKPOINTS = (0.0, 0.004, 0.008, 0.012, 0.015)
+ROW_KP = (22.64, 22.0, 60.0, 24.0, 20.0)
+ROW_KI = (10.0, 9.0, 10.0, 11.0, 250.0)
+
+
+def table() -> tuple[list[list[float]], list[list[float]]]:
+    """(kp, ki) of the 5 x 5 table (module docstring), rounded to 4 significant digits."""
+    kp = [[float(f"{k * (1 - 0.025 * j):.4g}") for j in range(5)] for k in ROW_KP]
+    ki = [[float(f"{k * (1 + 0.05 * j):.4g}") for j in range(5)] for k in ROW_KI]
+    return kp, ki
+
+
+def distinct() -> int:
+    kp, ki = table()
+    return len({(a, b) for row_p, row_i in zip(kp, ki) for a, b in zip(row_p, row_i)})
+
+
+def formulation_text() -> str:
+    """The benchmark's formulation: the shipped schedule's with the 5 x 5 table in [schedule]."""
+    lines, kp, ki = BASE.read_text().splitlines(), *table()
+    start = lines.index("[schedule]")
+    end = next(i for i in range(start + 1, len(lines)) if lines[i].startswith("["))
+    schedule = ["[schedule]", f"e_breakpoints = {list(E_BREAKPOINTS)}", f"de_breakpoints = {list(DE_BREAKPOINTS)}",
+                f"kp = {kp}", f"ki = {ki}", f"sector_frequency = {tomllib.loads(BASE.read_text())['schedule']['sector_frequency']}", ""]
+    text = "\n".join(lines[:start] + schedule + lines[end:]) + "\n"
+    return text.replace('name = "scheduled-pi-v1"', 'name = "scheduled-pi-5x5-bench"')
+
+
+def tune(formulation: Path, out: Path, workers: int) -> tuple[float, int, str]:
+    """(wall-clock seconds, exit code, last line on standard error) of one ``robust-pi tune``."""
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    t0 = time.perf_counter()
+    done = subprocess.run([sys.executable, "-m", "robust_pi.cli.main", "tune", "--formulation", str(formulation),
+                           "--out", str(out), "--workers", str(workers)], env=env, capture_output=True, text=True)
+    seconds = time.perf_counter() - t0
+    if done.returncode not in (0, 1):
+        raise SystemExit(f"tune --workers {workers} failed ({done.returncode}):\n{done.stderr}")
+    return seconds, done.returncode, done.stderr.strip().splitlines()[-1]
+
+
+def files(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--keep", type=Path, default=None, help="Write the runs' folders here (default: a temporary folder).")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        root = args.keep or Path(tmp)
+        root.mkdir(parents=True, exist_ok=True)
+        formulation = root / "scheduled-pi-5x5-bench.toml"
+        formulation.write_text(formulation_text())
+        print(f"5 x 5 schedule, {distinct()} distinct gain pairs; "
+              f"{os.cpu_count()} CPUs")
+        times, outputs = {}, {}
+        for n in args.workers:
+            seconds, code, verdict = tune(formulation, root / f"workers-{n}", n)
+            times[n], outputs[n] = seconds, files(root / f"workers-{n}")
+            print(f"  --workers {n}: {seconds:6.1f} s (exit {code}): {verdict}")
+        first = args.workers[0]
+        same = all(outputs[n] == outputs[first] for n in args.workers)
+        print(f"outputs identical across worker counts: {'yes' if same else 'NO'}")
+        summary = json.loads(outputs[first]["schedule-certificate.json"])
+        print(f"proven: {summary['summary']}")
+        for n in args.workers[1:]:
+            print(f"ratio time(--workers {first}) / time(--workers {n}) = {times[first] / times[n]:.2f}")
+        if not same:
+            raise SystemExit(1)
+
+
+if __name__ == "__main__":
+    main()
