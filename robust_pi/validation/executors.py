@@ -5,11 +5,20 @@ a running Dask distributed scheduler, all behind ``concurrent.futures.Executor``
 fork of a process that holds threads, e.g. the progress bar's). ``--scheduler ADDRESS`` gives
 ``distributed.Client(ADDRESS).get_executor()``; Dask is the optional extra
 ``robust-pi[distributed]``, and a missing install is bad usage (exit 2), not a crash.
+
+A local worker does not outlive the process that started it (``_follow_parent``): on Linux it asks
+the kernel for SIGKILL when its parent ends (``prctl(PR_SET_PDEATHSIG)``, prctl(2)), so a run killed
+by SIGTERM or SIGKILL leaves no worker behind still computing, or blocked on a result nobody
+reads; elsewhere the pool's own shutdown is all there is.
 """
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
+import os
+import signal
+import sys
 from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import contextmanager
 from typing import Iterator
@@ -27,8 +36,25 @@ def job_executor(*, workers: int, scheduler: str | None) -> Iterator[Executor | 
     if workers <= 1:
         yield None
         return
-    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                             initializer=_follow_parent, initargs=(os.getpid(),)) as pool:
         yield pool
+
+
+#: prctl option: the signal a process gets when its parent ends (linux/prctl.h)
+PR_SET_PDEATHSIG = 1
+
+
+def _follow_parent(parent: int) -> None:
+    """Worker initializer: end this worker when ``parent`` ends (module docstring)."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:            # the parent ended before the request took effect
+        os._exit(1)
 
 
 def _dask_client(address: str):
