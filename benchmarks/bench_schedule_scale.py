@@ -10,7 +10,9 @@ per |Δe_y| column and Ki raised by 5 % per column. Each run is ``robust-pi tune
 fresh output folder (identification loaded from the package's shipped plant, as for the default scenario),
 with ``--workers N``: the wall-clock time of the whole verb (start-up, sectors, the node certificates on N
 processes, the short nonlinear validation, the writes). The outputs of the runs are compared byte for byte
-(they must be identical) and the number of proven nodes is printed.
+(they must be identical) and the number of proven nodes is printed, with each run's CPU seconds (the
+process and its workers) and the 1-minute load average: on a machine shared with other work the wall
+times, and so their ratio, depend on what else runs.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -56,16 +59,20 @@ def formulation_text() -> str:
     return text.replace('name = "scheduled-pi-v1"', 'name = "scheduled-pi-5x5-bench"')
 
 
-def tune(formulation: Path, out: Path, workers: int) -> tuple[float, int, str]:
-    """(wall-clock seconds, exit code, last line on standard error) of one ``robust-pi tune``."""
+def tune(formulation: Path, out: Path, workers: int) -> tuple[float, float, int, str]:
+    """(wall-clock seconds, CPU seconds of the process and its workers, exit code, last line on standard
+    error) of one ``robust-pi tune``."""
     env = dict(os.environ, PYTHONPATH=str(REPO))
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     done = subprocess.run([sys.executable, "-m", "robust_pi.cli.main", "tune", "--formulation", str(formulation),
                            "--out", str(out), "--workers", str(workers)], env=env, capture_output=True, text=True)
     seconds = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     if done.returncode not in (0, 1):
         raise SystemExit(f"tune --workers {workers} failed ({done.returncode}):\n{done.stderr}")
-    return seconds, done.returncode, done.stderr.strip().splitlines()[-1]
+    return seconds, cpu, done.returncode, done.stderr.strip().splitlines()[-1]
 
 
 def files(folder: Path) -> dict[str, bytes]:
@@ -86,9 +93,11 @@ def main() -> None:
               f"{os.cpu_count()} CPUs")
         times, outputs = {}, {}
         for n in args.workers:
-            seconds, code, verdict = tune(formulation, root / f"workers-{n}", n)
+            load = os.getloadavg()[0]
+            seconds, cpu, code, verdict = tune(formulation, root / f"workers-{n}", n)
             times[n], outputs[n] = seconds, files(root / f"workers-{n}")
-            print(f"  --workers {n}: {seconds:6.1f} s (exit {code}): {verdict}")
+            print(f"  --workers {n}: {seconds:6.1f} s wall, {cpu:6.1f} s CPU (1-min load average {load:.1f} at the "
+                  f"start, {os.getloadavg()[0]:.1f} at the end; exit {code}): {verdict}", flush=True)
         first = args.workers[0]
         same = all(outputs[n] == outputs[first] for n in args.workers)
         print(f"outputs identical across worker counts: {'yes' if same else 'NO'}")

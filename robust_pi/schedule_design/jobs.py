@@ -31,6 +31,7 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import math
 import pickle
 import shutil
 import threading
@@ -55,8 +56,15 @@ def verdict_record(v: NodeVerdict) -> dict:
     """A verdict as a JSON document (the certificate in its file format)."""
     from robust_pi.certificate import certificate_to_json
 
-    return {"kp": v.kp, "ki": v.ki, "nodes": [list(n) for n in v.nodes], "mu_grid": v.mu_grid, "beta": v.beta,
-            "reason": v.reason, "certificate": None if v.certificate is None else certificate_to_json(v.certificate)}
+    record = {"kp": v.kp, "ki": v.ki, "nodes": [list(n) for n in v.nodes], "mu_grid": _number(v.mu_grid),
+              "beta": _number(v.beta), "reason": v.reason,
+              "certificate": None if v.certificate is None else certificate_to_json(v.certificate)}
+    return json.loads(dumps_json(record))      # the JSON document itself: lists, not tuples; Python floats
+
+
+def _number(x: float | None) -> float | str | None:
+    """A float as JSON holds it: a non-finite one (a grid bound of an ill-posed loop) as its text ("inf")."""
+    return None if x is None else (float(x) if math.isfinite(x) else repr(float(x)))
 
 
 def verdict_from_record(doc: dict, source: str) -> NodeVerdict:

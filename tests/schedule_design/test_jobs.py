@@ -6,6 +6,7 @@ records are recomputed."""
 from __future__ import annotations
 
 import json
+import math
 import shutil
 from concurrent.futures import Executor, Future
 from pathlib import Path
@@ -17,8 +18,9 @@ from robust_pi.certificate import certificate_to_json
 from robust_pi.certificate.check import check_certificate
 from robust_pi.formulation.loader import load_formulation
 from robust_pi.io.atomic import dumps_json
-from robust_pi.schedule_design.jobs import (FOLDER, CellCheckpoint, record_name, run_cells, ship, verdict_record,
-                                            _problem)
+from robust_pi.schedule_design.cells import NodeVerdict
+from robust_pi.schedule_design.jobs import (FOLDER, CellCheckpoint, record_name, run_cells, ship, verdict_from_record,
+                                            verdict_record, _problem)
 from robust_pi.tuning.freqdata import design_grid
 from robust_pi.tuning.genplant import build_generalised_plant
 from robust_pi.tuning.pipeline import TuneProblem, grid_mu
@@ -168,3 +170,10 @@ def test_checkpoint_of_another_input_or_code_is_discarded(problem, serial, folde
                             log=lines.append)) == _texts(serial)
     assert len(executor.asked) == 3
     assert any("discarded the checkpoint" in line and next(iter(change)) in line for line in lines)
+
+
+def test_record_of_a_non_finite_grid_bound_round_trips():
+    v = NodeVerdict(kp=1.0, ki=2.0, nodes=((0, 0),), mu_grid=math.inf, beta=None, reason="x", certificate=None)
+    record = verdict_record(v)
+    assert record["mu_grid"] == "inf" and json.loads(dumps_json(record)) == record
+    assert verdict_from_record(record, "test") == v
