@@ -14,8 +14,8 @@ changed input or code never reuses a stale cell) and one ``pair-I-J.json`` per p
 node), each written atomically. A rerun of an interrupted tune loads the pairs it finds there and
 computes only the others; the folder is removed once the outputs are written.
 
-The tune problem goes to the workers once per job as bytes (``ship`` / ``cell_job``): a pickle in
-which each python-control ``StateSpace`` (whose I/O-system base holds lambdas, which ``pickle`` cannot
+The tune problem goes to the workers as bytes, pickled once and sent with every job, loaded once per
+worker process (``ship`` / ``cell_job``): a pickle in which each python-control ``StateSpace`` (whose I/O-system base holds lambdas, which ``pickle`` cannot
 store) is stored as its matrices, sampling time and signal names and rebuilt from them, the same
 numbers to the bit.
 
