@@ -43,3 +43,13 @@ def test_workers_need_a_schedule(tmp_path, capsys, flags, key):
     assert run(["tune", "--out", str(out), "--quiet", *flags]) == 2
     err = capsys.readouterr().err
     assert key in err and "scheduled" in err and not out.exists()
+
+
+def test_unreachable_scheduler_is_bad_usage_before_any_work(tmp_path, capsys):
+    """Dask installed (the test extra), no scheduler at the address: exit 2 after the client's 10 s timeout."""
+    pytest.importorskip("distributed")
+    out = tmp_path / "out"
+    assert run(["tune", "--formulation", str(SCHEDULED), "--scheduler", "tcp://127.0.0.1:1", "--out", str(out),
+                "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "--scheduler: cannot reach the Dask scheduler at 'tcp://127.0.0.1:1'" in err and not out.exists()
