@@ -102,7 +102,9 @@ def test_a_summary_about_another_table_is_exit_2_naming_it(tuned, tmp_path, caps
     (other / "gains.json").write_text(json.dumps(gains))
     assert run(["export-c", str(other / "gains.json"), "--out", str(tmp_path / "c"), "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert "schedule-certificate.json: nodes[0].nodes" in err and not (tmp_path / "c").exists()
+    # the gatekeeper of export-c's inputs (robust_pi.export.schedule_ties) refuses it before any re-check
+    assert "schedule-certificate.json" in err and "Kp 22.5" in err and "refused" in err
+    assert not (tmp_path / "c").exists()
     # overridden: exported, nothing re-checked, and the result says why
     assert run(["export-c", str(other / "gains.json"), "--out", str(tmp_path / "c"), "--json",
                 "--allow-mismatch"]) == 0
