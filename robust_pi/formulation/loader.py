@@ -98,6 +98,10 @@ class SolverSpec:
     certificate_eps: float
 
 
+#: ``[identification] pole_map`` values (IdentificationSpec).
+POLE_MAPS = ("linear", "rational")
+
+
 @dataclass(frozen=True, kw_only=True)
 class IdentificationSpec:
     """How the uncertain plant is identified on the slip plant (robust_pi.uncertain.identify).
@@ -107,10 +111,14 @@ class IdentificationSpec:
     place this number is set: 16 draws keep identification with corners under half a minute cold.
     ``corners``: also fit the box's extreme plants (one-at-a-time screening + directional corners),
     so that the set covers the scenario's corners and not only what random draws reach.
+    ``pole_map``: "linear" (the discrete pole affine in its normalised delta, robust_pi.uncertain.discrete)
+    or "rational" (the same set with the pole a rational function of delta that never reaches z = 1,
+    robust_pi.uncertain.pole_map: no controller-independent mu floor at DC).
     """
 
     runs: int = 16
     corners: bool = False
+    pole_map: str = "linear"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -240,12 +248,16 @@ def _full_order(value: object, form: Formulation, source: str) -> FullOrderSpec 
 
 
 def _identification(t: dict, source: str) -> IdentificationSpec:
-    T.keys(t, ("runs", "corners"), (), T.at(source, "identification"))
+    T.keys(t, ("runs", "corners", "pole_map"), (), T.at(source, "identification"))
     corners = t.get("corners", IdentificationSpec.corners)
     if not isinstance(corners, bool):
         raise BadInputError(f"expected true or false, got {corners!r}", source=source, key="identification.corners")
+    pole_map = t.get("pole_map", IdentificationSpec.pole_map)
+    if pole_map not in POLE_MAPS:
+        raise BadInputError(f"expected one of {', '.join(POLE_MAPS)}, got {pole_map!r}", source=source,
+                            key="identification.pole_map")
     return IdentificationSpec(runs=T.integer(t.get("runs", IdentificationSpec.runs), T.at(source, "identification.runs"),
-                                             lo=1, hi=1000), corners=corners)
+                                             lo=1, hi=1000), corners=corners, pole_map=pole_map)
 
 
 def _controller(t: dict, source: str) -> ControllerSpec:

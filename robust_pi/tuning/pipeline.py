@@ -87,6 +87,10 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
         disc, cache_use, evidence = identified_discrete_plant(scenario, scenario_sha256=scenario_sha256, runs=runs,
                                                               seed=seed, corners=corners)
         use = cache_use.value
+    if formulation.identification.pole_map == "rational":
+        from robust_pi.uncertain.pole_map import FloorFreeHeadingPlant
+
+        disc = FloorFreeHeadingPlant.of(disc)
     loop = uncertain_loop(disc, evidence=evidence)
     period = loop.period
     w = formulation.weights

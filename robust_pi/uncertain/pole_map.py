@@ -144,8 +144,21 @@ class FloorFreeHeadingPlant:
         return getattr(self.base, name)
 
     @property
+    def pole(self):
+        """The base plant's pole parameter (same range, a in [a_lo, a_hi]) entering 4 times: BLK row [-4, 0]."""
+        from dataclasses import replace
+
+        return replace(self.base.pole, repeats=4)
+
+    @property
     def blocks(self) -> list[list[int]]:
-        return [self.base.k.block, [-4, 0], [1, 1]]
+        return [self.base.k.block, self.pole.block, [1, 1]]
+
+    def description(self) -> dict:
+        """The map as plain data (summary.discrete_summary)."""
+        m = self.pole_map
+        return {"kind": "rational", "pole": "a(delta) = x^2/(1 + x^2), x = x0 + xs delta (robust_pi.uncertain.pole_map)",
+                "x0": m.x0, "xs": m.xs, "linear_coordinate": "phi = (a - a0)/s, the parameter's centre a0 and half width s"}
 
     @property
     def delta_names(self) -> tuple[str, ...]:

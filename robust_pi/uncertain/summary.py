@@ -54,7 +54,8 @@ def discrete_summary(plant) -> dict:
             "tau_range": [plant.continuous.tau.lo, plant.continuous.tau.hi], "blocks": plant.blocks,
             "weight": {"form": "sum num_i z^-i / (1 + sum den_i z^-i)", "num": list(weight.num),
                        "den": list(weight.den), "dt": weight.dt},
-            "cover": cover_summary(plant.cover)}
+            "cover": cover_summary(plant.cover),
+            **({"pole_map": plant.description()} if hasattr(plant, "pole_map") else {})}
 
 
 def identification_document(ranges, calibration) -> dict:

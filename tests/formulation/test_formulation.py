@@ -101,6 +101,16 @@ def test_identification_section_sets_runs_and_corners(tmp_path):
     assert info.value.key == "identification.runs"
 
 
+def test_identification_pole_map_is_linear_by_default_and_checked(tmp_path):
+    assert load_formulation(DEFAULT).identification.pole_map == "linear"
+    path = _variant(tmp_path, "[solver]", "[identification]\npole_map = \"rational\"\n\n[solver]")
+    assert load_formulation(path).identification.pole_map == "rational"
+    path = _variant(tmp_path, "[solver]", "[identification]\npole_map = \"moebius\"\n\n[solver]")
+    with pytest.raises(BadInputError, match="linear, rational") as info:
+        load_formulation(path)
+    assert info.value.key == "identification.pole_map"
+
+
 SCHEDULED = REPO / "formulations" / "scheduled-pi-v1.toml"
 
 
