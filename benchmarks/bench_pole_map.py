@@ -7,7 +7,7 @@ each gain pair, each scale of the unmodelled-dynamics weight W_d (``uncertainty_
 weight, anything below is *not* a cover — it asks what a tighter weight would buy) and each pole map
 (``linear``: robust_pi.uncertain.discrete; ``rational``: robust_pi.uncertain.pole_map, the same set):
 
-* the upper bound of μ over the uncertainty blocks on a 39-point grid (DC, 0.1, 1 rad/s, 30 points on
+* the upper bound of μ over the uncertainty blocks on a 36-point grid (10^-3, 0.1, 1 rad/s, 30 points on
   2–60 rad/s, 100, 300, 600 rad/s), its peak and frequency;
 * the verified lower bound at that frequency (robust_pi.mu.mixed_lower: a destabilising perturbation,
   re-checked; lower = upper means the set is not robustly stable at 1/μ of its size — for μ > 1 a member
