@@ -110,5 +110,20 @@ def report_markdown(log, ident, scenario) -> str:
               f"{max(a.step for a in ident.amplitudes):.3g} rad/s.",
               "", "## Linear regime", "", verdict(ident), "",
               "Limits derived from the scenario (robust_pi.uncertain.linear_regime):", linear_words(ident), "",
+              "## Against the scenario's slip plant", "", slip_plant_words(scenario, f), "",
               "## Using it", "", weight, "", "![fit](fit.png)", ""]
     return "\n".join(lines)
+
+
+def slip_plant_words(scenario, fit) -> str:
+    """The log's fit beside the scenario's nominal model and the lag of its own slip plant: the
+    63 % rise time of the simulated yaw-rate step (robust_pi.validation.baseline_check), which is
+    where the scenario's nominal tau comes from."""
+    from robust_pi.validation.baseline_check import CRUISE_VX, U_STEP, identify_lag
+
+    model, sim = scenario.baseline.model, identify_lag(scenario)
+    return (f"Scenario {scenario.name}: nominal model k = {model.k:.4g}, tau = {model.tau * 1e3:.4g} ms; its slip plant "
+            f"(a {U_STEP:g} rad/s step on u while cruising at {CRUISE_VX:g} m/s, nominal parameters, no sensor noise) "
+            f"has gain {sim.gain:.4g} and 63 % rise time {sim.t63 * 1e3:.4g} ms. The log's fit: k = {fit.k:.4g}, "
+            f"tau = {fit.tau * 1e3:.4g} ms. A fit far from the slip plant's lag says the scenario does not describe "
+            "this robot (its mass, friction or wheel drives).")

@@ -20,3 +20,16 @@ def sha256_file(path: str | Path) -> str:
     except OSError as exc:
         raise BadInputError(f"cannot read file ({exc.strerror})", source=str(path)) from None
     return sha256_bytes(data)
+
+
+def sources_sha256(packages: tuple[str, ...]) -> str:
+    """Hex SHA-256 over the Python sources of the given robust_pi sub-packages: for every ``.py``
+    file (sorted by path within each package, packages in the given order) its path relative to
+    the robust_pi folder (POSIX form), a NUL byte, its bytes and a NUL byte. What caches record
+    as the code their results were computed with."""
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for package in packages:
+        for path in sorted((root / package).rglob("*.py")):
+            digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()

@@ -25,13 +25,13 @@ from __future__ import annotations
 
 import dataclasses
 import enum
-import hashlib
 import json
 import math
 import os
 from pathlib import Path
 
 from robust_pi.io.atomic import atomic_write_text, dumps_json
+from robust_pi.io.digest import sha256_bytes, sources_sha256
 
 SCHEMA = "robust-pi/plant-cache@1"
 
@@ -55,13 +55,8 @@ CODE_PACKAGES = ("model", "scenario", "uncertain")
 
 
 def code_sha256() -> str:
-    """sha256 over the relative paths and bytes of every .py file of ``CODE_PACKAGES``."""
-    root = Path(__file__).resolve().parents[1]
-    digest = hashlib.sha256()
-    for package in CODE_PACKAGES:
-        for path in sorted((root / package).rglob("*.py")):
-            digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
-    return digest.hexdigest()
+    """sha256 over the relative paths and bytes of every .py file of ``CODE_PACKAGES`` (``io.digest``)."""
+    return sources_sha256(CODE_PACKAGES)
 
 
 def cache_key(*, scenario_sha256: str, runs: int, seed: int, period: float, corners: bool = False) -> dict:
@@ -74,7 +69,7 @@ def cache_key(*, scenario_sha256: str, runs: int, seed: int, period: float, corn
 
 def entry_name(key: dict) -> str:
     """``plant-<first 32 hex digits of sha256(key JSON)>.json``."""
-    return f"plant-{hashlib.sha256(dumps_json(key).encode()).hexdigest()[:32]}.json"
+    return f"plant-{sha256_bytes(dumps_json(key).encode())[:32]}.json"
 
 
 def entry_path(key: dict) -> Path:

@@ -25,7 +25,7 @@ import numpy as np
 import robust_pi
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import atomic_write_bytes, dumps_json, remove_stale_temporaries
-from robust_pi.io.digest import sha256_bytes
+from robust_pi.io.digest import sha256_bytes, sources_sha256
 from robust_pi.model.experiments import Trajectory
 from robust_pi.validation.chunks import METRIC_TYPES, SHARED_FIELDS, ChunkResult, Job
 from robust_pi.validation.metrics_doc import worst_run
@@ -40,13 +40,8 @@ _READ_ERRORS = (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZ
 
 @lru_cache(maxsize=1)
 def code_digest() -> str:
-    """SHA-256 over the package version and the sources of ``_SOURCES`` (sorted by path)."""
-    root = Path(robust_pi.__file__).parent
-    parts = [robust_pi.__version__.encode()]
-    for package in _SOURCES:
-        for path in sorted((root / package).rglob("*.py")):
-            parts += [str(path.relative_to(root)).encode(), path.read_bytes()]
-    return sha256_bytes(b"\0".join(parts))
+    """SHA-256 over the package version and the sources of ``_SOURCES`` (``io.digest.sources_sha256``)."""
+    return sha256_bytes(robust_pi.__version__.encode() + b"\0" + sources_sha256(_SOURCES).encode())
 
 
 def job_key(job: Job, scenario_sha256: str) -> dict:

@@ -93,7 +93,15 @@ def test_cli_writes_model_and_report(tmp_path):
     assert doc["k"]["nominal"] == pytest.approx(p["k"], rel=0.01)
     assert doc["linear_regime"]["linear"] is True
     assert (out / "fit.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "fit.png" in (out / "report.md").read_text()
+    report = (out / "report.md").read_text()
+    assert "fit.png" in report
+    # the default scenario's slip plant: 63 % rise time within 1 ms of the scenario's nominal tau
+    # (the tolerance of tests/scenario/test_baseline_model.py), printed beside the log's fit
+    section = report.split("## Against the scenario's slip plant")[1].split("##")[0]
+    rise = float(section.split("63 % rise time ")[1].split(" ms")[0])
+    nominal_tau = float(section.split("nominal model k = 1, tau = ")[1].split(" ms")[0])
+    assert abs(rise - nominal_tau) <= 1.0
+    assert f"tau = {doc['tau_s']['nominal'] * 1e3:.4g} ms" in section
 
 
 def test_large_amplitude_warns(tmp_path, capsys):

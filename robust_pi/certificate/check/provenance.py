@@ -8,23 +8,14 @@ written, and this only checks that the named scenario file is the one given.
 
 from __future__ import annotations
 
-import hashlib
 from pathlib import Path
 
-from robust_pi.errors import BadInputError
-
-
-def file_sha256(path: str | Path) -> str:
-    """Hex sha256 of a file's bytes."""
-    try:
-        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-    except OSError as exc:
-        raise BadInputError(f"cannot read file ({exc.strerror})", source=str(path)) from None
+from robust_pi.io.digest import sha256_file
 
 
 def scenario_checks(source: dict | None, scenario: str | Path) -> list[tuple[bool, str]]:
     """(ok, text) lines: does the certificate name this scenario file by its hash?"""
-    digest = file_sha256(scenario)
+    digest = sha256_file(scenario)
     recorded = (source or {}).get("scenario_sha256")
     if recorded is None:
         return [(False, f"system.source records no scenario_sha256, so the certificate is not tied to {scenario}")]

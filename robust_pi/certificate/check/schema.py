@@ -32,7 +32,8 @@ from robust_pi.certificate.model import (ALL, ALL_FREQUENCIES, Certificate, Clai
                                          System, TimeDomain)
 from robust_pi.certificate.check.structure import matrix_shape, parse_blk
 from robust_pi.errors import BadInputError
-from robust_pi.certificate.check.schema_fields import enum_value, integer, intervals, names, number, obj, positive, ranges, square
+from robust_pi.certificate.check.schema_fields import enum_value, intervals, names, ranges, square
+from robust_pi.io.fields import at, integer, number, positive, table
 from robust_pi.certificate.check.subject import controller_from_json, controller_to_json, source_from_json
 from robust_pi.io.jsonio import check_keys, check_schema, complex_matrix, complex_to_json, real_matrix
 
@@ -77,32 +78,33 @@ def certificate_from_json(doc: dict, source: str = "<certificate>") -> Certifica
     """Strict reader: every error is a BadInputError naming ``source`` and the key path."""
     check_schema(doc, "certificate", (1,), source)
     check_keys(doc, ("schema", "claim", "system", "proof"), ("schema", "claim", "system", "proof"), source)
-    claim = _claim(obj(doc["claim"], source, "claim"), source)
+    claim = _claim(table(doc["claim"], at(source, "claim")), source)
     p, q = matrix_shape(parse_blk(list(map(list, claim.blocks)), source, "claim.uncertainty.blocks"))
-    system = _system(obj(doc["system"], source, "system"), source, p, q)
-    proof = _proof(obj(doc["proof"], source, "proof"), source, claim, system.A.shape[0])
+    system = _system(table(doc["system"], at(source, "system")), source, p, q)
+    proof = _proof(table(doc["proof"], at(source, "proof")), source, claim, system.A.shape[0])
     return Certificate(claim=claim, system=system, proof=proof)
 
 
 def _claim(c: dict, src: str) -> Claim:
     check_keys(c, ("kind", "beta", "margin", "covers", "uncertainty", "time", "goal"),
                ("kind", "beta", "margin", "covers", "uncertainty", "time"), src, "claim")
-    kind = enum_value(ClaimKind, c["kind"], src, "claim.kind")
-    u = obj(c["uncertainty"], src, "claim.uncertainty")
+    kind = enum_value(ClaimKind, c["kind"], at(src, "claim.kind"))
+    u = table(c["uncertainty"], at(src, "claim.uncertainty"))
     check_keys(u, ("blocks", "names", "ranges"), ("blocks",), src, "claim.uncertainty")
     blocks = parse_blk(u["blocks"], src, "claim.uncertainty.blocks")
-    t = obj(c["time"], src, "claim.time")
+    t = table(c["time"], at(src, "claim.time"))
     check_keys(t, ("domain", "dt"), ("domain", "dt"), src, "claim.time")
-    domain = enum_value(TimeDomain, t["domain"], src, "claim.time.domain")
-    dt = None if domain is TimeDomain.CONTINUOUS else positive(t["dt"], src, "claim.time.dt")
+    domain = enum_value(TimeDomain, t["domain"], at(src, "claim.time.domain"))
+    dt = None if domain is TimeDomain.CONTINUOUS else positive(t["dt"], at(src, "claim.time.dt"))
     if domain is TimeDomain.CONTINUOUS and t["dt"] is not None:
         raise BadInputError("continuous time needs dt null", source=src, key="claim.time.dt")
-    covers = c["covers"] if c["covers"] == ALL_FREQUENCIES else intervals(c["covers"], src, "claim.covers")
-    return Claim(kind=kind, beta=positive(c["beta"], src, "claim.beta"),
-                 margin=positive(c["margin"], src, "claim.margin"), covers=covers,
+    covers = c["covers"] if c["covers"] == ALL_FREQUENCIES else intervals(c["covers"], at(src, "claim.covers"))
+    return Claim(kind=kind, beta=positive(c["beta"], at(src, "claim.beta")),
+                 margin=positive(c["margin"], at(src, "claim.margin")), covers=covers,
                  blocks=tuple(tuple(row) for row in u["blocks"]),
-                 names=names(u.get("names"), len(blocks), src), ranges=ranges(u.get("ranges"), len(blocks), src),
-                 domain=domain, dt=dt, goal=None if c.get("goal") is None else positive(c["goal"], src, "claim.goal"))
+                 names=names(u.get("names"), len(blocks), at(src, "claim.uncertainty.names")),
+                 ranges=ranges(u.get("ranges"), len(blocks), at(src, "claim.uncertainty.ranges")),
+                 domain=domain, dt=dt, goal=None if c.get("goal") is None else positive(c["goal"], at(src, "claim.goal")))
 
 
 def _system(s: dict, src: str, p: int, q: int) -> System:
@@ -121,26 +123,27 @@ def _system(s: dict, src: str, p: int, q: int) -> System:
 def _proof(pr: dict, src: str, claim: Claim, n: int) -> Proof:
     check_keys(pr, ("method", "eps", "rounding", "stability", "pieces"),
                ("method", "eps", "rounding", "stability", "pieces"), src, "proof")
-    rounding = obj(pr["rounding"], src, "proof.rounding")
+    rounding = table(pr["rounding"], at(src, "proof.rounding"))
     check_keys(rounding, ("bits",), ("bits",), src, "proof.rounding")
-    stab = obj(pr["stability"], src, "proof.stability")
+    stab = table(pr["stability"], at(src, "proof.stability"))
     check_keys(stab, ("P",), ("P",), src, "proof.stability")
-    lyap = square(real_matrix(stab["P"], src, "proof.stability.P"), n, src, "proof.stability.P")
+    lyap = square(real_matrix(stab["P"], src, "proof.stability.P"), n, at(src, "proof.stability.P"))
     if not isinstance(pr["pieces"], list) or not pr["pieces"]:
         raise BadInputError("expected a non-empty list of pieces", source=src, key="proof.pieces")
     blocks = parse_blk([list(b) for b in claim.blocks], src, "claim.uncertainty.blocks")
-    pieces = tuple(_piece(obj(x, src, f"proof.pieces[{i}]"), src, f"proof.pieces[{i}]", blocks, n, claim)
+    pieces = tuple(_piece(table(x, at(src, f"proof.pieces[{i}]")), src, f"proof.pieces[{i}]", blocks, n, claim)
                    for i, x in enumerate(pr["pieces"]))
     if not isinstance(pr["method"], str):
         raise BadInputError("expected a string", source=src, key="proof.method")
     return Proof(method=pr["method"], lyapunov=lyap, pieces=pieces,
-                 eps=positive(pr["eps"], src, "proof.eps"), rounding_bits=integer(rounding["bits"], src, "proof.rounding.bits"))
+                 eps=positive(pr["eps"], at(src, "proof.eps")),
+                 rounding_bits=integer(rounding["bits"], at(src, "proof.rounding.bits")))
 
 
 def _piece(x: dict, src: str, key: str, blocks, n: int, claim: Claim) -> Piece:
     check_keys(x, ("interval", "D", "G", "P", "Q", "arc", "slack", "dynamic"),
                ("interval", "D", "G", "P", "Q", "arc", "slack"), src, key)
-    interval = ALL if x["interval"] == ALL else intervals([x["interval"]], src, f"{key}.interval")[0]
+    interval = ALL if x["interval"] == ALL else intervals([x["interval"]], at(src, f"{key}.interval"))[0]
     dynamic = None if x.get("dynamic") is None else dynamic_basis(x["dynamic"], blocks, src, f"{key}.dynamic")
     if dynamic is not None and interval != ALL:
         raise BadInputError("dynamic multipliers are only for an 'all' piece", source=src, key=f"{key}.interval")
@@ -150,17 +153,17 @@ def _piece(x: dict, src: str, key: str, blocks, n: int, claim: Claim) -> Piece:
     for name in ("D", "G"):
         if not isinstance(x[name], list) or len(x[name]) != len(blocks):
             raise BadInputError(f"expected a list of {len(blocks)} per-block matrices", source=src, key=f"{key}.{name}")
-    d = tuple(square(complex_matrix(v, src, f"{key}.D[{i}]"), (r + 1) * b.d_size, src, f"{key}.D[{i}]")
+    d = tuple(square(complex_matrix(v, src, f"{key}.D[{i}]"), (r + 1) * b.d_size, at(src, f"{key}.D[{i}]"))
               for i, (v, b) in enumerate(zip(x["D"], blocks)))
     g = tuple(_g_block(v, b, r, src, f"{key}.G[{i}]") for i, (v, b) in enumerate(zip(x["G"], blocks)))
-    P = square(complex_matrix(x["P"], src, f"{key}.P"), n_P, src, f"{key}.P")
+    P = square(complex_matrix(x["P"], src, f"{key}.P"), n_P, at(src, f"{key}.P"))
     needs_q = interval != ALL
     if needs_q == (x["Q"] is None):
         raise BadInputError("an interval piece needs Q; an 'all' piece has Q null", source=src, key=f"{key}.Q")
-    Q = None if x["Q"] is None else square(complex_matrix(x["Q"], src, f"{key}.Q"), n, src, f"{key}.Q")
+    Q = None if x["Q"] is None else square(complex_matrix(x["Q"], src, f"{key}.Q"), n, at(src, f"{key}.Q"))
     arc = _arc(x["arc"], src, f"{key}.arc", needs_q and claim.domain is TimeDomain.DISCRETE)
     return Piece(interval=interval, d_blocks=d, g_blocks=g, P=P, Q=Q, arc=arc,
-                 slack=number(x["slack"], src, f"{key}.slack"), dynamic=dynamic)
+                 slack=number(x["slack"], at(src, f"{key}.slack")), dynamic=dynamic)
 
 
 def _g_block(v, block, r: int, src: str, key: str):
@@ -168,21 +171,21 @@ def _g_block(v, block, r: int, src: str, key: str):
         if v is not None:
             raise BadInputError("G is only defined on real blocks: expected null", source=src, key=key)
         return None
-    return None if v is None else square(complex_matrix(v, src, key), (r + 1) * block.m, src, key)
+    return None if v is None else square(complex_matrix(v, src, key), (r + 1) * block.m, at(src, key))
 
 
 def dynamic_basis(v, blocks, src: str, key: str) -> DynamicBasis:
     """{"poles": [p_1..p_r] (r >= 1), "positivity": [P_i (r d_i square) per block]}."""
-    v = obj(v, src, key)
+    v = table(v, at(src, key))
     check_keys(v, ("poles", "positivity"), ("poles", "positivity"), src, key)
     if not isinstance(v["poles"], list) or not v["poles"]:
         raise BadInputError("expected a non-empty list of real poles", source=src, key=f"{key}.poles")
-    poles = tuple(number(x, src, f"{key}.poles[{i}]") for i, x in enumerate(v["poles"]))
+    poles = tuple(number(x, at(src, f"{key}.poles[{i}]")) for i, x in enumerate(v["poles"]))
     if not isinstance(v["positivity"], list) or len(v["positivity"]) != len(blocks):
         raise BadInputError(f"expected {len(blocks)} matrices, one per block", source=src, key=f"{key}.positivity")
     r = len(poles)
-    positivity = tuple(square(complex_matrix(m, src, f"{key}.positivity[{i}]"), r * b.d_size, src,
-                              f"{key}.positivity[{i}]") for i, (m, b) in enumerate(zip(v["positivity"], blocks)))
+    positivity = tuple(square(complex_matrix(m, src, f"{key}.positivity[{i}]"), r * b.d_size,
+                              at(src, f"{key}.positivity[{i}]")) for i, (m, b) in enumerate(zip(v["positivity"], blocks)))
     return DynamicBasis(poles=poles, positivity=positivity)
 
 
@@ -193,6 +196,6 @@ def _arc(v, src: str, key: str, required: bool):
         return None
     if not required:
         raise BadInputError("only discrete-time interval pieces carry an arc: expected null", source=src, key=key)
-    v = obj(v, src, key)
+    v = table(v, at(src, key))
     check_keys(v, ("c_re", "c_im", "r"), ("c_re", "c_im", "r"), src, key)
-    return tuple(number(v[k], src, f"{key}.{k}") for k in ("c_re", "c_im", "r"))
+    return tuple(number(v[k], at(src, f"{key}.{k}")) for k in ("c_re", "c_im", "r"))

@@ -1,85 +1,60 @@
-"""Typed field readers for the certificate@1 reader: each error names the file and key path."""
+"""The certificate@1 reader's own field shapes, on the project's one typed field reader.
+
+Generic values (numbers, integers, tables, choices) are read by ``robust_pi.io.fields`` with its
+key-path convention (``Where``); this module adds only what is particular to certificate@1:
+frequency intervals ``[lo, hi|null]``, the per-block names and ranges of the uncertainty, square
+matrices of a given size and the enumerations of the certificate model.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
 from robust_pi.certificate.model import ALL_FREQUENCIES
-from robust_pi.errors import BadInputError
+from robust_pi.io.fields import Where, choice, number, numbers
 
 
-def intervals(value, src: str, key: str) -> tuple:
+def intervals(value, where: Where) -> tuple:
+    """A non-empty list of [lo, hi] (hi null: to the end of the axis) with 0 <= lo < hi."""
     if not isinstance(value, list) or not value:
-        raise BadInputError(f"expected '{ALL_FREQUENCIES}' or a non-empty list of [lo, hi|null]", source=src, key=key)
+        raise where.error(f"expected '{ALL_FREQUENCIES}' or a non-empty list of [lo, hi|null]")
     out = []
     for i, item in enumerate(value):
+        here = where.at(i)
         if not isinstance(item, list) or len(item) != 2:
-            raise BadInputError("expected [lo, hi|null]", source=src, key=f"{key}[{i}]")
-        lo = number(item[0], src, f"{key}[{i}][0]")
-        hi = None if item[1] is None else number(item[1], src, f"{key}[{i}][1]")
+            raise here.error("expected [lo, hi|null]")
+        lo = number(item[0], here.at(0))
+        hi = None if item[1] is None else number(item[1], here.at(1))
         if lo < 0 or (hi is not None and hi <= lo):
-            raise BadInputError(f"need 0 <= lo < hi, got {item}", source=src, key=f"{key}[{i}]")
+            raise here.error(f"need 0 <= lo < hi, got {item}")
         out.append((lo, hi))
     return tuple(out)
 
 
-def names(value, count: int, src: str):
+def names(value, count: int, where: Where):
+    """None, or one string per uncertainty block."""
     if value is None:
         return None
     if not isinstance(value, list) or len(value) != count or not all(isinstance(v, str) for v in value):
-        raise BadInputError(f"expected {count} strings, one per block", source=src, key="claim.uncertainty.names")
+        raise where.error(f"expected {count} strings, one per block")
     return tuple(value)
 
 
-def ranges(value, count: int, src: str):
+def ranges(value, count: int, where: Where):
+    """None, or per uncertainty block a pair [lo, hi] or null."""
     if value is None:
         return None
-    key = "claim.uncertainty.ranges"
     if not isinstance(value, list) or len(value) != count:
-        raise BadInputError(f"expected {count} entries ([lo, hi] or null), one per block", source=src, key=key)
-    return tuple(None if r is None else tuple(number(x, src, f"{key}[{i}]") for x in pair(r, src, f"{key}[{i}]"))
-                 for i, r in enumerate(value))
+        raise where.error(f"expected {count} entries ([lo, hi] or null), one per block")
+    return tuple(None if r is None else tuple(numbers(r, where.at(i), length=2)) for i, r in enumerate(value))
 
 
-def pair(r, src: str, key: str):
-    if not isinstance(r, list) or len(r) != 2:
-        raise BadInputError("expected [lo, hi]", source=src, key=key)
-    return r
-
-
-def obj(value, src: str, key: str) -> dict:
-    if not isinstance(value, dict):
-        raise BadInputError("expected an object", source=src, key=key)
-    return value
-
-
-def square(mat: np.ndarray, size: int, src: str, key: str) -> np.ndarray:
+def square(mat: np.ndarray, size: int, where: Where) -> np.ndarray:
     if mat.shape != (size, size):
-        raise BadInputError(f"expected a {size}x{size} matrix, got {mat.shape}", source=src, key=key)
+        raise where.error(f"expected a {size}x{size} matrix, got {mat.shape}")
     return mat
 
 
-def enum_value(enum, value, src: str, key: str):
-    try:
-        return enum(value)
-    except ValueError:
-        raise BadInputError(f"expected one of {[e.value for e in enum]}, got {value!r}", source=src, key=key) from None
-
-
-def number(value, src: str, key: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
-        raise BadInputError(f"expected a finite number, got {value!r}", source=src, key=key)
-    return float(value)
-
-
-def positive(value, src: str, key: str) -> float:
-    result = number(value, src, key)
-    if result <= 0:
-        raise BadInputError(f"expected a positive number, got {value!r}", source=src, key=key)
-    return result
-
-
-def integer(value, src: str, key: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise BadInputError(f"expected an integer, got {value!r}", source=src, key=key)
-    return value
+def enum_value(enum, value, where: Where):
+    """The member of ``enum`` whose value is the string ``value``."""
+    return enum(choice(value, tuple(e.value for e in enum), where))

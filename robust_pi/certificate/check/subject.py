@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import re
 
-from robust_pi.certificate.check.schema_fields import number, obj, positive
+from robust_pi.io.fields import at, number, positive, table
 from robust_pi.certificate.model import FixedGains
 from robust_pi.errors import BadInputError
 from robust_pi.io.jsonio import check_keys
@@ -41,7 +41,7 @@ def controller_to_json(gains: FixedGains) -> dict:
 
 def controller_from_json(value, src: str, key: str = "system.controller") -> FixedGains:
     """Strict reader of system.controller (BadInputError naming the file and key)."""
-    c = obj(value, src, key)
+    c = table(value, at(src, key))
     check_keys(c, CONTROLLER_KEYS, ("kind", "kp", "ki", "control_period"), src, key)
     if c["kind"] != "fixed":
         raise BadInputError(f"expected 'fixed' (the only controller kind of this version), got {c['kind']!r}",
@@ -50,14 +50,14 @@ def controller_from_json(value, src: str, key: str = "system.controller") -> Fix
         raise BadInputError(f"expected 'incremental', got {c['form']!r}", source=src, key=f"{key}.form")
     if c.get("units", UNITS) != UNITS:
         raise BadInputError(f"expected {UNITS}, got {c['units']!r}", source=src, key=f"{key}.units")
-    period = None if c["control_period"] is None else positive(c["control_period"], src, f"{key}.control_period")
-    return FixedGains(kp=number(c["kp"], src, f"{key}.kp"), ki=number(c["ki"], src, f"{key}.ki"),
+    period = None if c["control_period"] is None else positive(c["control_period"], at(src, f"{key}.control_period"))
+    return FixedGains(kp=number(c["kp"], at(src, f"{key}.kp")), ki=number(c["ki"], at(src, f"{key}.ki")),
                       control_period=period)
 
 
 def source_from_json(value, src: str, key: str = "system.source") -> dict:
     """Strict reader of system.source: known keys only, each of its type; returns the object."""
-    s = obj(value, src, key)
+    s = table(value, at(src, key))
     check_keys(s, tuple(SOURCE_KEYS), (), src, key)
     for name, kind in SOURCE_KEYS.items():
         if name not in s:
@@ -68,9 +68,9 @@ def source_from_json(value, src: str, key: str = "system.source") -> dict:
         if kind == "sha256" and not (isinstance(v, str) and _SHA256.fullmatch(v)):
             raise BadInputError(f"expected a sha256 as 64 lower-case hex digits, got {v!r}", source=src, key=where)
         if kind == "positive":
-            positive(v, src, where)
+            positive(v, at(src, where))
         if kind == "object":
-            obj(v, src, where)
+            table(v, at(src, where))
     return s
 
 
