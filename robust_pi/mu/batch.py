@@ -38,7 +38,7 @@ def mixed_bounds_batch(ms: np.ndarray, structure: BlockStructure, *,
         return [_python_bound(m, structure) for m in ms]
     if temperatures is None:
         temperatures = MIXED_TEMPERATURES if structure.has_real else COMPLEX_TEMPERATURES
-    ds, gs, scales = compiled_batch(ms, layout, tuple(temperatures))
+    ds, gs, scales = compiled_batch(ms, structure, layout, tuple(temperatures))
     return [_certified(m, structure, layout.scalings(d, g, structure.matrix_shape), s)
             for m, d, g, s in zip(ms, ds, gs, scales)]
 

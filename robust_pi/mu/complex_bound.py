@@ -23,6 +23,7 @@ import numpy as np
 
 from robust_pi.mu.batched_bfgs import batched_bfgs
 from robust_pi.mu.blocks import BlockStructure
+from robust_pi.mu.osborne import block_factors
 from robust_pi.mu.jit.bound import (COMPLEX_TEMPERATURES, compiled_complex_d, compiled_general, diagonal_layout,
                                    general_layout, osborne_d2)
 from robust_pi.mu.scalings import Scalings, certified_upper, well_conditioned
@@ -49,7 +50,7 @@ def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tupl
     layout = _Layout(structure)
     diagonal = diagonal_layout(structure) if compiled and optimise and layout.size > 1 else None
     if diagonal is not None:
-        start_d2 = None if start is None else np.array([abs(f[0, 0]) ** 2 for f in start])
+        start_d2 = osborne_d2(m, structure) if start is None else np.array([abs(f[0, 0]) ** 2 for f in start])
         d = compiled_complex_d(m, diagonal, start_d2, max_iter)
         factors = tuple(np.sqrt(v) * np.eye(1, dtype=complex) for v in d)
         scalings = factors_to_scalings(structure, factors)
@@ -89,12 +90,10 @@ def _compiled_general(m: np.ndarray, structure: BlockStructure, x0: np.ndarray, 
 
 
 def osborne_factors(m: np.ndarray, structure: BlockStructure, sweeps: int = 20) -> tuple[np.ndarray, ...]:
-    """Scalar per-block factors minimising the Frobenius norm of the scaled block-norm matrix
-    (Osborne 1960): d_i^2 = sqrt(sum_j d_j^2 B_ji^2 / sum_j B_ij^2 / d_j^2), j != i, B_ij = ||M_ij||_F,
-    in Gauss-Seidel sweeps, the geometric mean of d^2 normalised to 1 after each sweep."""
-    d2 = osborne_d2(m, structure, sweeps)  # the iteration above, compiled (jit.kernels.osborne_d2)
-    return tuple(np.sqrt(v) * np.eye(1 if not blk.is_scalar else blk.rows, dtype=complex)
-                 for v, blk in zip(d2, structure.blocks))
+    """Osborne's per-block factors f_i (robust_pi.mu.osborne) as F_i = f_i I (k x k for a k x k
+    repeated scalar block, 1 x 1 otherwise)."""
+    return tuple(v * np.eye(1 if not blk.is_scalar else blk.rows, dtype=complex)
+                 for v, blk in zip(block_factors(m, structure, sweeps), structure.blocks))
 
 
 def factors_to_scalings(structure: BlockStructure, factors: tuple[np.ndarray, ...]) -> Scalings:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
+from robust_pi.mu.osborne import block_factors
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -52,18 +53,10 @@ def pick(a: GridScalings, b: GridScalings) -> GridScalings:
 
 
 def osborne(M: np.ndarray, structure: BlockStructure, sweeps: int = 8) -> tuple[np.ndarray, np.ndarray]:
-    """Per-block factors f (rows of block i scaled by f_i, columns by 1/f_j) that balance the
-    block-norm matrix B_ij = ‖M_ij‖ (Osborne 1960): f_i² = sqrt(Σ_j B_ji² f_j² / Σ_j B_ij² / f_j²)."""
+    """Osborne's per-block factors (``osborne.block_factors``) spread over M's rows and columns:
+    the rows of block i are scaled by f_i, the columns of block j by 1/f_j."""
+    f = block_factors(M, structure, sweeps)
     rows, cols = structure.row_slices(), structure.col_slices()
-    B = np.array([[np.linalg.norm(M[r, c]) for c in cols] for r in rows]) ** 2 + 1e-300
-    f = np.ones(len(rows))
-    for _ in range(sweeps):
-        for i in range(len(f)):
-            num = sum(B[j, i] * f[j] ** 2 for j in range(len(f)) if j != i)
-            den = sum(B[i, j] / f[j] ** 2 for j in range(len(f)) if j != i)
-            if num > 0 and den > 0:
-                f[i] = (num / den) ** 0.25
-    f /= np.exp(np.mean(np.log(f)))
     return (np.concatenate([np.full(r.stop - r.start, fi) for r, fi in zip(rows, f)]),
             np.concatenate([np.full(c.stop - c.start, fi) for c, fi in zip(cols, f)]))
 

@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit
 
 from robust_pi.mu.jit.general import general_objective
-from robust_pi.mu.jit.kernels import LOG_CLIP, osborne_d2, pencil_eig, smoothed_objective
+from robust_pi.mu.jit.kernels import LOG_CLIP, pencil_eig, smoothed_objective
 
 ARMIJO = 1e-4
 MAX_BACKTRACKS = 30
@@ -133,9 +133,9 @@ def map_back(x, d0, scale, row_block, g_rows, nb):
 
 
 @njit(cache=True)
-def diagonal_bound(m, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
-    """(d per block, g per real block, s = the Osborne-balanced complex bound) for one matrix."""
-    d0 = osborne_d2(m, row_block, col_block, nb, 20)
+def diagonal_bound(m, d0, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
+    """(d per block, g per real block, s = the complex bound at the start d0) for one matrix; d0 per
+    block is Osborne's (robust_pi.mu.osborne, computed by the caller)."""
     balanced, scale = balance(m, row_block, col_block, d0)
     if not (scale > 0.0 and np.isfinite(scale)):
         return d0, np.zeros(g_rows.shape[0]), scale
@@ -146,13 +146,13 @@ def diagonal_bound(m, row_block, col_block, g_rows, g_cols, nb, temperatures, ma
 
 
 @njit(cache=True)
-def diagonal_bounds_batch(ms, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
-    """``diagonal_bound`` for each ms[k] (one compiled loop, no Python call per matrix)."""
+def diagonal_bounds_batch(ms, d0s, row_block, col_block, g_rows, g_cols, nb, temperatures, max_iter):
+    """``diagonal_bound`` for each ms[k] from the start d0s[k] (one compiled loop)."""
     count = ms.shape[0]
     ds = np.empty((count, nb))
     gs = np.empty((count, g_rows.shape[0]))
     scales = np.empty(count)
     for k in range(count):
-        ds[k], gs[k], scales[k] = diagonal_bound(ms[k], row_block, col_block, g_rows, g_cols, nb, temperatures,
-                                                 max_iter)
+        ds[k], gs[k], scales[k] = diagonal_bound(ms[k], d0s[k], row_block, col_block, g_rows, g_cols, nb,
+                                                 temperatures, max_iter)
     return ds, gs, scales

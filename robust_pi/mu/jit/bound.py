@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
+from robust_pi.mu.osborne import block_factors
 from robust_pi.mu.jit.bfgs import DIAGONAL, GENERAL, balance, diagonal_bounds_batch, map_back, optimise
-from robust_pi.mu.jit.kernels import osborne_d2 as osborne_kernel
 from robust_pi.mu.scalings import Scalings
 
 #: temperatures of the compiled mixed D-G path (relative to the normalised level 1): the bound at
@@ -28,6 +28,8 @@ MIXED_TEMPERATURES = (1e-2, 1e-4, 1e-6)
 #: the complex D bound: BFGS on lambda_max directly (its optimum is usually smooth)
 COMPLEX_TEMPERATURES = (0.0,)
 MAX_ITER = 100
+#: Gauss-Seidel sweeps of the Osborne start of the single-matrix bounds
+OSBORNE_SWEEPS = 20
 _EMPTY_DIAGONAL = (np.zeros(0, dtype=np.int64),) * 4 + (0,)  # unused layout arguments
 _EMPTY_GENERAL = (np.zeros(0, dtype=np.bool_),) + (np.zeros(0, dtype=np.int64),) * 7 + (0,)
 
@@ -91,19 +93,15 @@ def _cached_layout(blk: tuple[tuple[int, ...], ...]) -> DiagonalLayout | None:
                           blocks=len(structure.blocks))
 
 
-def osborne_d2(m: np.ndarray, structure: BlockStructure, sweeps: int = 20) -> np.ndarray:
-    """Osborne's per-block d_i^2, compiled (complex_bound.osborne_factors states the iteration)."""
-    row_block, col_block = block_index(structure)
-    return osborne_kernel(np.ascontiguousarray(m, dtype=complex), row_block, col_block, len(structure.blocks), sweeps)
+def osborne_d2(m: np.ndarray, structure: BlockStructure, sweeps: int = OSBORNE_SWEEPS) -> np.ndarray:
+    """Osborne's per-block d_i = f_i^2 (robust_pi.mu.osborne), the start of the compiled bounds."""
+    return block_factors(m, structure, sweeps) ** 2
 
 
-def compiled_complex_d(m: np.ndarray, layout: DiagonalLayout, start_d2: np.ndarray | None = None,
-                       max_iter: int = 200) -> np.ndarray:
-    """d per block for the complex D bound: Osborne (or ``start_d2``) then BFGS on lambda_max."""
+def compiled_complex_d(m: np.ndarray, layout: DiagonalLayout, start_d2: np.ndarray, max_iter: int = 200) -> np.ndarray:
+    """d per block for the complex D bound: BFGS on lambda_max from ``start_d2`` (Osborne's, ``osborne_d2``)."""
     m = np.ascontiguousarray(m, dtype=complex)
     lay = layout.without_g()
-    if start_d2 is None:
-        start_d2 = osborne_kernel(m, lay.row_block, lay.col_block, lay.blocks, 20)
     balanced, scale = balance(m, lay.row_block, lay.col_block, np.asarray(start_d2, dtype=float))
     if not (scale > 0.0 and np.isfinite(scale)):
         return np.asarray(start_d2, dtype=float)
@@ -120,10 +118,12 @@ def compiled_dg(m_tilde: np.ndarray, layout: DiagonalLayout, temperatures: tuple
     return np.exp(2.0 * np.clip(x[:layout.blocks], -30.0, 30.0)), x[layout.blocks:].copy()
 
 
-def compiled_batch(ms: np.ndarray, layout: DiagonalLayout, temperatures: tuple[float, ...],
+def compiled_batch(ms: np.ndarray, structure: BlockStructure, layout: DiagonalLayout, temperatures: tuple[float, ...],
                    max_iter: int = MAX_ITER) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(d per matrix and block, g per matrix and real block, Osborne-balanced complex bound)."""
-    return diagonal_bounds_batch(np.ascontiguousarray(ms, dtype=complex), layout.row_block, layout.col_block,
+    ms = np.ascontiguousarray(ms, dtype=complex)
+    d0s = np.array([osborne_d2(m, structure) for m in ms]).reshape(len(ms), layout.blocks)
+    return diagonal_bounds_batch(ms, d0s, layout.row_block, layout.col_block,
                                  layout.g_rows, layout.g_cols, layout.blocks, np.asarray(temperatures, dtype=float),
                                  max_iter)
 

@@ -1,4 +1,4 @@
-"""Compiled (numba) kernels of the diagonal-D bounds: Osborne balancing and the smoothed objective.
+"""Compiled (numba) kernels of the diagonal-D bounds: the pencil eigenvalues and the smoothed objective.
 
 "Diagonal" structures are those whose blocks are all 1x1 scalars (real or complex) or full
 complex blocks: every D_i is d_i I (on n_i rows and m_i columns) and every G_i is a real scalar
@@ -26,29 +26,6 @@ import numpy as np
 from numba import njit
 
 LOG_CLIP = 30.0
-
-
-@njit(cache=True)
-def osborne_d2(m, row_block, col_block, nb, sweeps):
-    """Per-block d_i^2 balancing the block-norm matrix B_ij = ||M_ij||_F^2 (Osborne 1960):
-    d_i^2 = sqrt(sum_j d_j^2 B_ji / sum_j B_ij / d_j^2), j != i; geometric mean normalised to 1."""
-    b = np.zeros((nb, nb))
-    for r in range(m.shape[0]):
-        for c in range(m.shape[1]):
-            b[row_block[r], col_block[c]] += m[r, c].real ** 2 + m[r, c].imag ** 2
-    for i in range(nb):
-        b[i, i] = 0.0
-    d2 = np.ones(nb)
-    for _ in range(sweeps):
-        for i in range(nb):
-            out_weight, in_weight = 0.0, 0.0
-            for j in range(nb):
-                out_weight += b[i, j] / d2[j]
-                in_weight += b[j, i] * d2[j]
-            if out_weight > 0.0 and in_weight > 0.0:
-                d2[i] = np.sqrt(in_weight / out_weight)
-        d2 /= np.exp(np.mean(np.log(d2)))
-    return d2
 
 
 @njit(cache=True)
