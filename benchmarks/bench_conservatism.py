@@ -49,7 +49,7 @@ def main() -> None:
     from robust_pi.formulation import default_formulation_path
     from robust_pi.scenario import default_scenario_path, load_scenario
     from robust_pi.tuning.conservatism import conservatism
-    from robust_pi.tuning.threads import single_threaded_blas
+    from robust_pi.io.threads import single_threaded_blas
     from robust_pi.validation.outcome import outcome_manoeuvres
 
     single_threaded_blas()

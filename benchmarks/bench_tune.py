@@ -35,7 +35,7 @@ def main(full_order: bool = True) -> None:
     from robust_pi.formulation.loader import default_formulation_path, load_formulation
     from robust_pi.tuning.multimodel import multimodel_hinf
     from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
-    from robust_pi.tuning.report_plots import plots
+    from robust_pi.report.tune_plots import plots
 
     scenario = load_scenario(default_scenario_path())
     formulation = load_formulation(default_formulation_path())

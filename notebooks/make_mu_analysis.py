@@ -35,7 +35,7 @@ from robust_pi.formulation import default_formulation_path, load_formulation
 from robust_pi.io.digest import sha256_file
 from robust_pi.tuning.pipeline import build_problem, design_problem, closed_loop_matrices
 from robust_pi.tuning.genplant import lower_lft, pi_controller
-from robust_pi.tuning.report import CACHE_WORDS
+from robust_pi.report.tune import CACHE_WORDS
 from robust_pi.mu import StateSpace, SweepOptions, mu_sweep, mixed_bounds_batch, certified_upper, lmi_matrix"""),
     ("code", """# grid points of each frequency sweep before its adaptive refinement (a fast run uses fewer)
 SWEEP_POINTS = 60""", ["parameters"]),

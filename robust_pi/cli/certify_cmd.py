@@ -38,7 +38,7 @@ import typer
 from robust_pi.cli.out_folder import announce, require_folder
 from robust_pi.cli.options import FormulationOpt, QuietProgress, default_out
 from robust_pi.io.atomic import OutputSet, dumps_json
-from robust_pi.tuning.threads import single_threaded_blas
+from robust_pi.io.threads import single_threaded_blas
 
 
 CERTIFICATE_NAME = "certificate.json"

@@ -27,7 +27,7 @@ from robust_pi.cli.out_folder import announce, require_folder
 from robust_pi.cli.options import FormulationOpt, OutDir, QuietProgress, ScenarioArg, default_out
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import OutputSet, dumps_json
-from robust_pi.tuning.threads import single_threaded_blas
+from robust_pi.io.threads import single_threaded_blas
 
 
 #: Names a tune run writes (some only when certified): in the folder but not written now = stale.

@@ -59,7 +59,7 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
     from robust_pi.certificate.model import FixedGains
     from robust_pi.certificate.solve.certificate import describe
     from robust_pi.tuning.pipeline import build_problem
-    from robust_pi.tuning.report import CACHE_WORDS
+    from robust_pi.report.tune import CACHE_WORDS
 
     say = log or (lambda text: None)
     period = float(scenario.firmware.control_period.value)

@@ -28,8 +28,8 @@ from robust_pi.errors import NumericalFailure
 from robust_pi.io.atomic import dumps_json
 from robust_pi.io.digest import sha256_bytes, sha256_file
 from robust_pi.tuning.certify_gains import CertifyOutcome, certify_loop, refuse_solver_failures
-from robust_pi.tuning.full_order_outcome import FullOrderOutcome
-from robust_pi.tuning.full_order_report import FULL, OUTCOME_NAMES, TRADITIONAL, TUNED  # noqa: F401 (names of the outcome)
+from robust_pi.fullorder.outcome import FullOrderOutcome
+from robust_pi.report.full_order import FULL, OUTCOME_NAMES, TRADITIONAL, TUNED  # noqa: F401 (names of the outcome)
 from robust_pi.tuning.run import CERTIFICATE_NAME, VALIDATION_RUNS, TuneRun
 
 CONTROLLER_NAME = "controller.json"
@@ -103,7 +103,7 @@ def run_on_problem(problem, *, scenario_sha256: str, formulation_path: Path, see
     verdict says none was attempted, and μ is the grid bound only."""
     from robust_pi.export.controller import controller_document
     from robust_pi.fullorder.iteration import full_order_controller
-    from robust_pi.tuning.full_order_report import plots, report_markdown
+    from robust_pi.report.full_order import plots, report_markdown
     from robust_pi.tuning.genplant import pi_controller
     from robust_pi.tuning.nominal import require_nominally_stable
     from robust_pi.tuning.pipeline import design_problem

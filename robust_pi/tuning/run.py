@@ -1,6 +1,6 @@
 """One tune run from loaded inputs to its typed outcome and the bytes of every output file (no I/O here).
 
-``CACHE_WORDS`` (robust_pi.tuning.report) is re-exported for the verbs that name the plant cache status."""
+``CACHE_WORDS`` (robust_pi.report.tune) is re-exported for the verbs that name the plant cache status."""
 
 from __future__ import annotations
 
@@ -15,14 +15,14 @@ from robust_pi.io.atomic import dumps_json
 from robust_pi.io.kernel_cache import first_run_note
 from robust_pi.tuning.certify_gains import certify_gains, refuse_solver_failures
 from robust_pi.tuning.front import margin_front
-from robust_pi.tuning.front_report import front_plot
+from robust_pi.report.front import front_plot
 from robust_pi.validation.outcome import OutcomeOptions, run_outcome
 from robust_pi.tuning.margins import corner_margins
 from robust_pi.tuning.nominal import require_nominally_stable
 from robust_pi.tuning.outcome import TuneOutcome
 from robust_pi.tuning.pipeline import build_problem, design_problem, grid_mu
-from robust_pi.tuning.report import CACHE_WORDS, report_markdown
-from robust_pi.tuning.report_plots import plots
+from robust_pi.report.tune import CACHE_WORDS, report_markdown
+from robust_pi.report.tune_plots import plots
 
 CERTIFICATE_NAME = "certificate.json"
 #: Parameter draws of the short nonlinear validation in every tune run (about 1.5 s per gain set on

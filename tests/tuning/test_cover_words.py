@@ -2,7 +2,7 @@
 
 from dataclasses import dataclass
 
-from robust_pi.tuning.cover_words import cover_sentence
+from robust_pi.report.cover_words import cover_sentence
 from robust_pi.uncertain.cover import CoverPiece
 
 

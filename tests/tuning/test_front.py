@@ -1,4 +1,4 @@
-"""The launch-vs-margin front of the tune report (robust_pi.tuning.front, front_report)."""
+"""The launch-vs-margin front of the tune report (robust_pi.tuning.front, robust_pi.report.front)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import pytest
 
 from robust_pi.scenario import default_scenario_path, load_scenario
 from robust_pi.tuning.front import REQUIRED_MARGINS, FrontPoint, MarginFront, family, simulate_points
-from robust_pi.tuning.front_report import front_markdown, front_plot
+from robust_pi.report.front import front_markdown, front_plot
 from robust_pi.validation.outcome import OutcomeOptions, run_outcome
 
 SCENARIO = load_scenario(default_scenario_path())

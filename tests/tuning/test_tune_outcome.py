@@ -4,7 +4,7 @@ import math
 
 from robust_pi.tuning.margins import CornerMargins
 from robust_pi.tuning.outcome import TuneOutcome
-from robust_pi.tuning.report import report_markdown
+from robust_pi.report.tune import report_markdown
 
 
 def _outcome(beta, goal=1.0, **changes):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from robust_pi.tuning.threads import VARIABLES, single_threaded_blas
+from robust_pi.io.threads import VARIABLES, single_threaded_blas
 
 
 def test_user_choice_is_kept_and_the_default_is_one(monkeypatch):

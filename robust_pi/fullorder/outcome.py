@@ -1,5 +1,5 @@
 """What one full-order tune run found, as data: report.md, the --json summary and the exit code are
-rendered from it (``full_order_report.report_markdown``, ``FullOrderOutcome.summary``)."""
+rendered from it (``robust_pi.report.full_order.report_markdown``, ``FullOrderOutcome.summary``)."""
 
 from __future__ import annotations
 

@@ -13,15 +13,15 @@ import io
 
 import numpy as np
 
-from robust_pi.tuning.full_order_outcome import FullOrderOutcome
-from robust_pi.tuning.report import CACHE_WORDS
+from robust_pi.fullorder.outcome import FullOrderOutcome
+from robust_pi.report.tune import CACHE_WORDS
 
 NAMES = {"full-order-dk": "full-order D-K controller", "robust": "tuned PI", "traditional": "traditional PI"}
 #: Loop margins beyond which a loop is poorly damped (as compare's report says).
 POOR_PEAK_S, POOR_PHASE_DEG = 2.0, 30.0
 
 #: the three controllers' names in the comparison, and in the short outcome (the PI tune's names for
-#: the two PIs, robust_pi.tuning.report_summary)
+#: the two PIs, robust_pi.report.tune_summary)
 TUNED, TRADITIONAL, FULL = "robust", "traditional", "full-order-dk"
 OUTCOME_NAMES = {FULL: "full-order D-K", TUNED: "robust (tuned)", TRADITIONAL: "traditional (scenario baseline)"}
 
@@ -55,7 +55,7 @@ def flash_lines(o: FullOrderOutcome) -> list[str]:
 def beats_and_risks(o: FullOrderOutcome) -> list[str]:
     """What the full-order controller beats and what it risks: the short outcome against each PI, then
     per manoeuvre of the comparison which controller has the smallest worst figure."""
-    from robust_pi.tuning.report_summary import validation_intro, versus_lines
+    from robust_pi.report.tune_summary import validation_intro, versus_lines
 
     lines = ["## What it beats and what it risks", ""]
     if o.validation is not None:

@@ -1,15 +1,15 @@
-"""report.md of a tune run: what to flash, what it beats and risks (report_summary), then the proof:
-the claim in words, the gains, μ bounds, the plots (report_plots), the validation and the margins."""
+"""report.md of a tune run: what to flash, what it beats and risks (tune_summary), then the proof:
+the claim in words, the gains, μ bounds, the plots (tune_plots), the validation and the margins."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from robust_pi.tuning.cover_words import cover_sentence
-from robust_pi.tuning.front_report import front_markdown
+from robust_pi.report.cover_words import cover_sentence
+from robust_pi.report.front import front_markdown
 from robust_pi.tuning.outcome import TuneOutcome
-from robust_pi.tuning.report_plots import plot_lines
-from robust_pi.tuning.report_summary import summary_lines
+from robust_pi.report.tune_plots import plot_lines
+from robust_pi.report.tune_summary import summary_lines
 from robust_pi.validation.outcome_report import outcome_markdown
 
 
