@@ -8,11 +8,9 @@ subset of complex ones), so the optimiser needs no care for soundness: it is re-
 
 Algorithm: Osborne balancing of the block-norm matrix (start), then BFGS on the parameters of F
 (compiled in numba, jit/bound.py / jit/general.py, where it minimises
-lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) = sigma^2 over the same parameters; the numpy BFGS of
-batched_bfgs.py with ``compiled=False``, which is the reference the compiled path is tested against).
-Gradient at a simple top singular value sigma with singular vectors u, v of S = F_L M F_R^{-1}:
-d sigma = sigma * Re tr(F_i^{-1} (u_i u_i^* - v_i v_i^*) dF_i) per block (u_i on M's rows of
-block i, v_i on its columns); for f_i = exp(x_i): d sigma / d x_i = sigma (|u_i|^2 - |v_i|^2).
+lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) = sigma^2 over the same parameters; with
+``compiled=False`` the same objective in numpy, smoothed_dg.SmoothedDG without G at t = 0,
+minimised by batched_bfgs.py: the reference the compiled path is tested against).
 """
 
 from __future__ import annotations
@@ -27,6 +25,7 @@ from robust_pi.mu.osborne import block_factors
 from robust_pi.mu.jit.bound import (COMPLEX_TEMPERATURES, compiled_complex_d, compiled_general, diagonal_layout,
                                    general_layout, osborne_d2)
 from robust_pi.mu.scalings import Scalings, certified_upper, well_conditioned
+from robust_pi.mu.smoothed_dg import SmoothedDG
 
 _LOG_CLIP = 30.0
 
@@ -65,9 +64,8 @@ def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tupl
     if layout.size > 1 and optimise:
         x = _compiled_general(m, structure, x0, max_iter) if compiled else None
         if x is None:
-            x = batched_bfgs(lambda X, rows: _rows_value_and_gradient(X, m, layout), x0[None],
-                             max_iter=max_iter, gtol=1e-9)[0][0]
-        x = x if _value_and_gradient(x, m, layout)[0] <= _value_and_gradient(x0, m, layout)[0] else x0
+            x = _numpy_complex_d(m, structure, x0, max_iter)
+        x = x if _sigma_max(x, m, layout) <= _sigma_max(x0, m, layout) else x0
     else:
         x = x0
     factors = layout.unpack(x)
@@ -134,28 +132,22 @@ class _Layout:
         return self.structure.block_diag(list(factors), side)  # F_i itself (not Hermitian in general)
 
 
-def _rows_value_and_gradient(X: np.ndarray, m: np.ndarray, layout: _Layout) -> tuple[np.ndarray, np.ndarray]:
-    """``_value_and_gradient`` of every row of X (the batched_bfgs calling convention)."""
-    values, grads = zip(*(_value_and_gradient(x, m, layout) for x in X))
-    return np.array(values), np.array(grads)
+def _numpy_complex_d(m: np.ndarray, structure: BlockStructure, x0: np.ndarray, max_iter: int) -> np.ndarray:
+    """The reference path: BFGS (batched_bfgs.py, a batch of one) on λ_max of the pencil
+    (M^* D_L M, D_R) for M / sigma_max(M), the objective of smoothed_dg.SmoothedDG without G at
+    t = 0 (the same parameters and packing as _Layout)."""
+    norm = float(np.linalg.norm(m, 2))
+    if not norm > 0.0:
+        return x0
+    objective, ms = SmoothedDG(structure, with_g=False), (m / norm)[None]
+    return batched_bfgs(lambda X, rows: objective.value_and_gradient(X, ms[rows], 0.0), x0[None],
+                        max_iter=max_iter, gtol=1e-9)[0][0]
 
 
-def _value_and_gradient(x: np.ndarray, m: np.ndarray, layout: _Layout) -> tuple[float, np.ndarray]:
+def _sigma_max(x: np.ndarray, m: np.ndarray, layout: _Layout) -> float:
+    """sigma_max(F_L M F_R^{-1}) for the factors packed in x (+inf where F_R is singular)."""
     factors = layout.unpack(x)
-    f_left, f_right = layout.full(factors, "left"), layout.full(factors, "right")
     try:
-        scaled = f_left @ np.linalg.solve(f_right.T, m.T).T
-        u, s, vh = np.linalg.svd(scaled)
+        return float(np.linalg.norm(layout.full(factors, "left") @ m @ np.linalg.inv(layout.full(factors, "right")), 2))
     except np.linalg.LinAlgError:
-        return 1e300, np.zeros_like(x)
-    sigma, uu, vv = s[0], u[:, 0], vh[0].conj()
-    grad, pos = [], 0
-    for k, f, rs, cs in zip(layout.sizes, factors, layout.structure.row_slices(), layout.structure.col_slices()):
-        ui, vi = uu[rs], vv[cs]
-        if k == 1:
-            grad.append([sigma * (np.vdot(ui, ui).real - np.vdot(vi, vi).real)])
-            pos += 1
-        else:
-            a = sigma * np.linalg.solve(f, np.outer(ui, ui.conj()) - np.outer(vi, vi.conj()))
-            grad.append(np.concatenate([a.T.real.ravel(), -a.T.imag.ravel()]))
-    return float(sigma), np.concatenate(grad)
+        return np.inf

@@ -1,8 +1,8 @@
 """The smoothed mixed D-G bound with a batch axis: many matrices at once, with its gradient (no conic solver).
 
 The one Python/numpy implementation of this objective in robust_pi: the grid D/G step
-(``grid_dstep``) evaluates a whole frequency grid per call, the single-matrix reference path of
-``fast_dg`` evaluates a batch of one; the compiled kernels (``jit.kernels.smoothed_objective``,
+(``grid_dstep``) evaluates a whole frequency grid per call, the single-matrix reference paths of
+``fast_dg`` and (without G, at t = 0) ``complex_bound`` evaluate a batch of one; the compiled kernels (``jit.kernels.smoothed_objective``,
 ``jit.general.general_objective``) are the same objective, in the same packing, tested equal to it
 (tests/mu/test_mu_compiled.py).
 
@@ -41,14 +41,16 @@ MAX_CONDITION = 1e7
 class SmoothedDG:
     """Packing of per-matrix (D, G) into rows of a real array, and the batched objective."""
 
-    def __init__(self, structure: BlockStructure):
+    def __init__(self, structure: BlockStructure, *, with_g: bool = True):
+        """``with_g=False``: D only (G = 0, no G parameters): the complex D-scaling bound, whose
+        λ_max(F_R⁻* M* D_L M F_R⁻¹) is σ_max(F_L M F_R⁻¹)² (complex_bound.py)."""
         self.structure = structure
         self.n, self.m = structure.matrix_shape
-        self.parts = []                            # (k, real, rows slice, cols slice, d offset, g offset)
+        self.parts = []                            # (k, has G, rows slice, cols slice, d offset, g offset)
         pos = 0
         for b, rs, cs in zip(structure.blocks, structure.row_slices(), structure.col_slices()):
             k = b.rows if b.is_scalar else 1
-            self.parts.append([k, b.kind == "real", rs, cs, pos, None])
+            self.parts.append([k, with_g and b.kind == "real", rs, cs, pos, None])
             pos += 1 if k == 1 else 2 * k * k
         for part in self.parts:
             if part[1]:
@@ -124,7 +126,9 @@ class SmoothedDG:
         return dl, finv, g, f1, factors, singular
 
     def value_and_gradient(self, X: np.ndarray, Ms: np.ndarray, temperature: float) -> tuple[np.ndarray, np.ndarray]:
-        """f_t per row (+∞ where a factor is near-singular, ``MAX_CONDITION``) and its gradient (module docstring)."""
+        """f_t per row (+∞ where a factor is near-singular, ``MAX_CONDITION``) and its gradient (module
+        docstring); ``temperature`` 0 gives λ_max and the gradient of its eigenvector (valid where
+        the top eigenvalue is simple)."""
         with np.errstate(all="ignore"):
             dl, finv, g, f1, factors, singular = self._assemble(X)
             MH = np.conj(np.swapaxes(Ms, 1, 2))
@@ -136,10 +140,15 @@ class SmoothedDG:
             At[bad] = np.eye(self.m)
             lam, U = np.linalg.eigh(At)
         top = lam[:, -1]
-        w = np.exp((lam - top[:, None]) / temperature)
-        total = w.sum(axis=1)
-        w /= total[:, None]
-        value = top + temperature * np.log(total)
+        if temperature > 0.0:
+            w = np.exp((lam - top[:, None]) / temperature)
+            total = w.sum(axis=1)
+            w /= total[:, None]
+            value = top + temperature * np.log(total)
+        else:                                  # t = 0: λ_max itself, gradient from its eigenvector
+            w = np.zeros_like(lam)
+            w[:, -1] = 1.0
+            value = top.copy()
         vecs = finv @ U
         Y = Ms @ vecs
         grad = np.zeros_like(X)

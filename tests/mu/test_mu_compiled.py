@@ -65,7 +65,7 @@ def test_unsmoothed_gradient_matches_central_differences():
                                            rel=1e-12)
 
 
-def test_compiled_osborne_is_the_textbook_iteration():
+def test_osborne_is_the_textbook_iteration():
     structure = BlockStructure.from_blk(NON_SQUARE)
     m = _matrix(np.random.default_rng(2), structure)
     rows, cols = structure.row_slices(), structure.col_slices()
