@@ -295,7 +295,7 @@ def certificate_cases() -> list[Case]:
         Case("certificate", "claim-kind.json", js(edit(cert, ("claim", "kind"), "robust-happiness")), "claim.kind",
              r"expected one of \['robust-stability', 'robust-performance'\]", "a claim kind the checker does not know"),
         Case("certificate", "margin-string.json", js(edit(cert, ("claim", "margin"), "1.57")), "claim.margin",
-             r"expected a finite number, got '1.57'", "the margin as a string"),
+             r"expected a number, got a string \('1\.57'\)", "the margin as a string"),
         Case("certificate", "blocks-vs-B.json", js(edit(edit(cert, ("claim", "uncertainty", "blocks"), [[-1, 0], [1, 1]]),
                                                       ("claim", "uncertainty", "names"), ["k", "unmodelled"])),
              "system.B", r"expected shape \(5, 2\) \(from A and the blocks\), got \(5, 3\)", "two blocks for a three-channel closed loop"),
