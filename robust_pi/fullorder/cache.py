@@ -19,7 +19,6 @@ error. A cached controller is a design, not a proof: the certificate is ``robust
 
 from __future__ import annotations
 
-import hashlib
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from robust_pi.io.atomic import atomic_write_text, dumps_json
+from robust_pi.io.digest import sha256_bytes, sources_sha256
 
 SCHEMA = "robust-pi/dk-cache@1"
 #: packages whose code decides the design from G (G itself is hashed, so the plant's packages are not)
@@ -35,20 +35,16 @@ CODE_PACKAGES = ("fullorder", "tuning", "mu")
 
 def code_sha256() -> str:
     """sha256 over the relative paths and bytes of every .py file of ``CODE_PACKAGES``."""
-    root = Path(__file__).resolve().parents[1]
-    digest = hashlib.sha256()
-    for package in CODE_PACKAGES:
-        for path in sorted((root / package).rglob("*.py")):
-            digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
-    return digest.hexdigest()
+    return sources_sha256(CODE_PACKAGES)
 
 
 def _array_sha256(*arrays) -> str:
-    digest = hashlib.sha256()
+    """sha256 over each array's shape and float64 bytes (C order), NUL-separated."""
+    parts = []
     for a in arrays:
         a = np.ascontiguousarray(np.asarray(a, dtype=float))
-        digest.update(repr(a.shape).encode() + b"\0" + a.tobytes() + b"\0")
-    return digest.hexdigest()
+        parts.append(repr(a.shape).encode() + b"\0" + a.tobytes() + b"\0")
+    return sha256_bytes(b"".join(parts))
 
 
 def cache_key(problem, *, formulation_sha256: str, seed: int) -> dict:
@@ -70,7 +66,7 @@ def cache_dir() -> Path:
 
 def entry_path(key: dict) -> Path:
     """``dk-<first 32 hex digits of sha256(key JSON)>.json`` in the cache folder."""
-    return cache_dir() / f"dk-{hashlib.sha256(dumps_json(key).encode()).hexdigest()[:32]}.json"
+    return cache_dir() / f"dk-{sha256_bytes(dumps_json(key).encode())[:32]}.json"
 
 
 def store(key: dict, controller: dict) -> Path | None:

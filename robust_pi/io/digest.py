@@ -35,3 +35,16 @@ def package_digest() -> str:
     for path in sorted(p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts):
         parts += [path.relative_to(root).as_posix().encode(), path.read_bytes()]
     return sha256_bytes(b"\0".join(parts))
+
+
+def sources_sha256(packages: tuple[str, ...]) -> str:
+    """Hex SHA-256 over the Python sources of the given robust_pi sub-packages: for every ``.py``
+    file (sorted by path within each package, packages in the given order) its path relative to
+    the robust_pi folder (POSIX form), a NUL byte, its bytes and a NUL byte. What caches record
+    as the code their results were computed with."""
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for package in packages:
+        for path in sorted((root / package).rglob("*.py")):
+            digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()

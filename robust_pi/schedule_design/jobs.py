@@ -28,7 +28,6 @@ are those of a serial one, byte for byte.
 
 from __future__ import annotations
 
-import hashlib
 import io
 import json
 import math
@@ -41,7 +40,7 @@ from typing import Callable, Iterator
 
 from robust_pi.errors import BadInputError
 from robust_pi.io.atomic import atomic_write_bytes, dumps_json, remove_stale_temporaries
-from robust_pi.io.digest import package_digest
+from robust_pi.io.digest import package_digest, sha256_bytes
 from robust_pi.schedule_design.cells import NodeVerdict, certify_pair, distinct_pairs
 
 FOLDER = ".tune-checkpoint"
@@ -107,7 +106,7 @@ _LOADING = threading.Lock()      # a Dask worker may run several jobs in threads
 
 def _problem(shipped: bytes):
     """The problem of ``ship``'s bytes, loaded once per worker process (the last one kept)."""
-    key = hashlib.sha256(shipped).hexdigest()
+    key = sha256_bytes(shipped)
     with _LOADING:
         if key not in _LOADED:
             _LOADED.clear()
