@@ -131,6 +131,18 @@ class FullOrderSpec:
 
 
 @dataclass(frozen=True, kw_only=True)
+class JointDesignSpec:
+    """``[schedule.joint]``: the joint CasADi design of all cells (robust_pi.schedule_design.joint): the
+    smoothness weight λ between neighbouring cells, the per-cell weights of log Kp and log Ki (one row per
+    e_y breakpoint), and the points per axis of the robust-stability map."""
+
+    smoothness: float
+    kp_weight: tuple[tuple[float, ...], ...]
+    ki_weight: tuple[tuple[float, ...], ...]
+    map_points: int = 20
+
+
+@dataclass(frozen=True, kw_only=True)
 class ScheduleSpec:
     """The schedule grid (|e_y| rad, |Δe_y| rad per period) and, for ``tune``, the node gains
     ``kp`` (1/s) and ``ki`` (1/s^2), one row per e_y breakpoint; ``sector_frequency`` (rad/s) is where
@@ -141,6 +153,7 @@ class ScheduleSpec:
     kp: tuple[tuple[float, ...], ...] | None = None
     ki: tuple[tuple[float, ...], ...] | None = None
     sector_frequency: float = 15.0
+    joint: JointDesignSpec | None = None      #: ``[schedule.joint]``: tune designs the table (schedule_design.joint)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -334,8 +347,8 @@ def _schedule(value: object, kind: str, source: str) -> ScheduleSpec | None:
     if value is None:
         raise BadInputError("a 'scheduled' formulation needs a schedule grid", source=source, key="schedule")
     t = T.table(value, T.at(source, "schedule"))
-    T.keys(t, ("e_breakpoints", "de_breakpoints", "kp", "ki", "sector_frequency"), ("e_breakpoints", "de_breakpoints"),
-           T.at(source, "schedule"))
+    T.keys(t, ("e_breakpoints", "de_breakpoints", "kp", "ki", "sector_frequency", "joint"),
+           ("e_breakpoints", "de_breakpoints"), T.at(source, "schedule"))
     e_bp = T.breakpoints(t["e_breakpoints"], T.at(source, "schedule.e_breakpoints"))
     de_bp = T.breakpoints(t["de_breakpoints"], T.at(source, "schedule.de_breakpoints"))
     if ("kp" in t) != ("ki" in t):
@@ -345,7 +358,19 @@ def _schedule(value: object, kind: str, source: str) -> ScheduleSpec | None:
         kp = _node_table(t["kp"], (len(e_bp), len(de_bp)), T.at(source, "schedule.kp"), positive=True)
         ki = _node_table(t["ki"], (len(e_bp), len(de_bp)), T.at(source, "schedule.ki"), positive=False)
     frequency = T.positive(t.get("sector_frequency", 15.0), T.at(source, "schedule.sector_frequency"))
-    return ScheduleSpec(e_breakpoints=e_bp, de_breakpoints=de_bp, kp=kp, ki=ki, sector_frequency=frequency)
+    joint = None if "joint" not in t else _joint(t["joint"], (len(e_bp), len(de_bp)), source)
+    return ScheduleSpec(e_breakpoints=e_bp, de_breakpoints=de_bp, kp=kp, ki=ki, sector_frequency=frequency, joint=joint)
+
+
+def _joint(value: object, shape: tuple[int, int], source: str) -> JointDesignSpec:
+    t = T.table(value, T.at(source, "schedule.joint"))
+    T.keys(t, ("smoothness", "kp_weight", "ki_weight", "map_points"), ("smoothness", "kp_weight", "ki_weight"),
+           T.at(source, "schedule.joint"))
+    return JointDesignSpec(
+        smoothness=T.non_negative(t["smoothness"], T.at(source, "schedule.joint.smoothness")),
+        kp_weight=_node_table(t["kp_weight"], shape, T.at(source, "schedule.joint.kp_weight"), positive=False),
+        ki_weight=_node_table(t["ki_weight"], shape, T.at(source, "schedule.joint.ki_weight"), positive=False),
+        map_points=T.integer(t.get("map_points", 20), T.at(source, "schedule.joint.map_points"), lo=4, hi=64))
 
 
 def _node_table(value: object, shape: tuple[int, int], where, *, positive: bool) -> tuple[tuple[float, ...], ...]:

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from robust_pi.schedule_design.certificate_doc import SCOPE
 from robust_pi.validation.outcome_report import outcome_markdown
 
@@ -15,6 +17,22 @@ def _grid(name: str, e_bp, de_bp, values, fmt) -> list[str]:
     for i, e in enumerate(e_bp):
         lines.append(f"| \\|e_y\\| = {e:g} | " + " | ".join(fmt(values[i][j]) for j in range(len(de_bp))) + " |")
     return lines
+
+
+def design_lines(joint, e_bp, de_bp) -> list[str]:
+    """How the table was made: as written, or the joint design with its exact robust-stability check."""
+    if joint is None:
+        return ["Node table: as written in the formulation.", ""]
+    r = joint.result
+    record = {None: "the formulation records no table",
+              True: "it reproduces the table recorded in the formulation",
+              False: "it does NOT reproduce the table recorded in the formulation"}[joint.recorded_matches]
+    return [f"Node table: joint design of all cells (CasADi / IPOPT, robust_pi/schedule_design/joint.py; {r.status}); "
+            f"{record}. Per-cell uncertainty: the effective-gain factor κ ∈ [κ_lo(U), κ_hi(U)] at U = Kp |e_y|, "
+            f"measured on the model at {joint.curve.frequency:g} rad/s (gain_curve.py). Exact μ_RS at the cells' "
+            f"effective gains: max {float(np.max(r.mu_exact)):.4f} against the bound {joint.bound:.4f} "
+            "(a frozen-point, describing-function argument, not a certificate).", "",
+            *_grid("exact μ_RS over the cell's κ", e_bp, de_bp, r.mu_exact, lambda x: f"{x:.3f}"), ""]
 
 
 def goal_lines(validation, scheduled: str, traditional: str, fixed: str) -> list[str]:
@@ -29,13 +47,13 @@ def goal_lines(validation, scheduled: str, traditional: str, fixed: str) -> list
 
 
 def schedule_report(*, name: str, scenario: str, table, sectors, verdicts, validation, names: tuple[str, str, str],
-                    goal: float, cache_words: str) -> str:
+                    goal: float, cache_words: str, joint=None) -> str:
     e_bp, de_bp = table.e_breakpoints, table.de_breakpoints
     proven = sum(len(v.nodes) for v in verdicts if v.proven)
     total = sum(len(v.nodes) for v in verdicts)
     lines = [f"# Gain schedule {name} on {scenario}", "",
              f"**{proven} of {total} nodes are proven at their frozen point** (goal μ ≤ {goal:g}). Scope: {SCOPE}", "",
-             f"Identified plant: {cache_words.rstrip('.')}.", "", "## Node gains", "",
+             f"Identified plant: {cache_words.rstrip('.')}.", "", *design_lines(joint, e_bp, de_bp), "## Node gains", "",
              *_grid("Kp [1/s]", e_bp, de_bp, table.kp, lambda x: f"{x:.4g}"), "",
              *_grid("Ki [1/s²]", e_bp, de_bp, table.ki, lambda x: f"{x:.4g}"), "",
              "## Effective-gain sector of each node", "",

@@ -1,7 +1,7 @@
 """One ``robust-pi tune`` run of a formulation of kind ``"scheduled"`` (no I/O here).
 
-Steps: the identified uncertain plant (as for fixed gains, cached), the node table of the
-formulation's ``[schedule]`` (kp, ki), each node's effective-gain sector on the slip plant
+Steps: the identified uncertain plant (as for fixed gains, cached), the node table (the formulation's
+``[schedule]`` kp, ki as written, or with ``[schedule.joint]`` the joint design of joint_run.py), each node's effective-gain sector on the slip plant
 (sector.py), frozen-point certificates of the distinct node pairs (cells.py), and the short nonlinear
 outcome (robust_pi.validation.outcome) of the schedule, the scenario's traditional PI and the
 small-error node's fixed PI. Outputs: gains.json (gains@1, kind "scheduled"), gains.csv,
@@ -25,6 +25,7 @@ from robust_pi.io.atomic import dumps_json
 from robust_pi.io.digest import sha256_file
 from robust_pi.schedule_design.cells import certify_nodes
 from robust_pi.schedule_design.certificate_doc import certificate_name, schedule_certificate
+from robust_pi.schedule_design.joint_run import design_table
 from robust_pi.schedule_design.report import schedule_report
 from robust_pi.schedule_design.sector import node_sectors
 from robust_pi.validation.outcome import OutcomeOptions, run_outcome
@@ -63,10 +64,14 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
 
     say = log or (lambda text: None)
     period = float(scenario.firmware.control_period.value)
-    table = formulation_table(formulation, period)
+    if formulation.schedule.joint is None:
+        table = formulation_table(formulation, period)
     say("identifying the uncertain heading plant on the slip plant ...")
     problem = build_problem(scenario, formulation, seed=seed, scenario_sha256=sha256_file(scenario_path))
     say(f"identified plant: {CACHE_WORDS[problem.plant_cache]}")
+    joint = None
+    if formulation.schedule.joint is not None:
+        table, joint = design_table(scenario, problem, formulation, period, log=say)
     say("measuring each node's effective-gain sector on the slip plant ...")
     sectors = node_sectors(scenario, table.e_breakpoints, table.kp, formulation.schedule.sector_frequency)
     provenance = {"scenario": scenario.name, "scenario_sha256": sha256_file(scenario_path),
@@ -86,6 +91,7 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
                               mu_peak=mu if all(x is not None for row in mu for x in row) else None,
                               provenance={**provenance, "seed": int(seed)}, certificate=SUMMARY_NAME)
     summary_doc = schedule_certificate(verdicts, sectors, goal=goal, provenance=provenance)
+    summary_doc["design"] = joint.describe() if joint is not None else {"method": "table as written in the formulation"}
     files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
              SUMMARY_NAME: dumps_json(summary_doc).encode()}
     for v in verdicts:
@@ -94,7 +100,7 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
             files[certificate_name(v)] = dumps_json(certificate_to_json(named)).encode()
     files["report.md"] = schedule_report(name=formulation.name, scenario=scenario.name, table=table, sectors=sectors,
                                          verdicts=verdicts, validation=validation, names=NAMES, goal=goal,
-                                         cache_words=CACHE_WORDS[problem.plant_cache]).encode()
+                                         cache_words=CACHE_WORDS[problem.plant_cache], joint=joint).encode()
     robust = validation.controller(NAMES[0]).robust
     all_proven = all(v.proven for v in verdicts)
     verdict = (f"{summary_doc['summary']}; only frozen-point guarantees hold; the schedule is "
@@ -102,5 +108,7 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
     summary = {"kind": "scheduled", "formulation": formulation.name, "scenario": scenario.name,
                "nodes_proven": sum(len(v.nodes) for v in verdicts if v.proven),
                "nodes": int(table.kp.size), "robust_in_simulation": robust, "goal_met": all_proven and robust,
-               "verdict": verdict}
+               "verdict": verdict, "design": "joint" if joint is not None else "as written"}
+    if joint is not None:
+        summary["recorded_table_matches"] = joint.recorded_matches
     return ScheduleRun(files=files, summary=summary)

@@ -131,3 +131,29 @@ def test_schedule_node_table_errors_name_the_key(tmp_path, edit, key, message):
     path.write_text(text)
     with pytest.raises(BadInputError, match=rf"{re.escape(key)}: .*{message}"):
         load_formulation(path)
+
+
+JOINT = REPO / "formulations" / "scheduled-pi-joint-v1.toml"
+
+
+def test_shipped_joint_schedule_formulation_is_byte_identical_and_asks_for_the_joint_design():
+    assert (default_formulation_path().parent / JOINT.name).read_bytes() == JOINT.read_bytes()
+    s = load_formulation(JOINT).schedule
+    assert s.kp is None and s.joint is not None and s.joint.smoothness > 0
+    assert len(s.joint.kp_weight) == len(s.e_breakpoints) and len(s.joint.ki_weight[0]) == len(s.de_breakpoints)
+
+
+@pytest.mark.parametrize("old, new, key, message", [
+    ("smoothness = 0.1", "smoothness = -0.1", "schedule.joint.smoothness", "must be >= 0"),
+    ("smoothness = 0.1\n", "", "schedule.joint.smoothness", "missing required key"),
+    ("map_points = 20", "map_points = 2", "schedule.joint.map_points", r"integer in \[4, 64\]"),
+    ("kp_weight = [[1.0, 1.0, 1.0], ", "kp_weight = [", "schedule.joint.kp_weight", "expected 5 rows"),
+    ("map_points = 20", "points = 20", "schedule.joint.points", "unknown key"),
+])
+def test_joint_design_errors_name_the_key(tmp_path, old, new, key, message):
+    text = JOINT.read_text()
+    assert old in text
+    path = tmp_path / "f.toml"
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(BadInputError, match=rf"{re.escape(key)}: .*{message}"):
+        load_formulation(path)
