@@ -134,12 +134,14 @@ class FullOrderSpec:
 class JointDesignSpec:
     """``[schedule.joint]``: the joint CasADi design of all cells (robust_pi.schedule_design.joint): the
     smoothness weight λ between neighbouring cells, the per-cell weights of log Kp and log Ki (one row per
-    e_y breakpoint), and the points per axis of the robust-stability map."""
+    e_y breakpoint), the points per axis of the robust-stability map, and the per-cell levels ℓ (a cell is
+    held to μ_RS <= ℓ · bound; chosen by robust_pi.schedule_design.outer on the nonlinear outcome)."""
 
     smoothness: float
     kp_weight: tuple[tuple[float, ...], ...]
     ki_weight: tuple[tuple[float, ...], ...]
     map_points: int = 20
+    level: tuple[tuple[float, ...], ...] | None = None   #: ℓ per cell (> 0), None: all 1
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -364,13 +366,15 @@ def _schedule(value: object, kind: str, source: str) -> ScheduleSpec | None:
 
 def _joint(value: object, shape: tuple[int, int], source: str) -> JointDesignSpec:
     t = T.table(value, T.at(source, "schedule.joint"))
-    T.keys(t, ("smoothness", "kp_weight", "ki_weight", "map_points"), ("smoothness", "kp_weight", "ki_weight"),
+    T.keys(t, ("smoothness", "kp_weight", "ki_weight", "map_points", "level"), ("smoothness", "kp_weight", "ki_weight"),
            T.at(source, "schedule.joint"))
     return JointDesignSpec(
         smoothness=T.non_negative(t["smoothness"], T.at(source, "schedule.joint.smoothness")),
         kp_weight=_node_table(t["kp_weight"], shape, T.at(source, "schedule.joint.kp_weight"), positive=False),
         ki_weight=_node_table(t["ki_weight"], shape, T.at(source, "schedule.joint.ki_weight"), positive=False),
-        map_points=T.integer(t.get("map_points", 20), T.at(source, "schedule.joint.map_points"), lo=4, hi=64))
+        map_points=T.integer(t.get("map_points", 20), T.at(source, "schedule.joint.map_points"), lo=4, hi=64),
+        level=None if "level" not in t else _node_table(t["level"], shape, T.at(source, "schedule.joint.level"),
+                                                        positive=True))
 
 
 def _node_table(value: object, shape: tuple[int, int], where, *, positive: bool) -> tuple[tuple[float, ...], ...]:

@@ -10,8 +10,9 @@ saturation and the μ·N traction limit multiply the loop gain the cell then see
 the measured path gain g). Here κ is tabulated once per plant on a log grid of U (one engine batch
 per plant: ``sector.path_gains`` on the probe amplitudes up to u_max, the clamp's describing
 function beyond), and the cell's uncertainty is the interval [κ_lo(U), κ_hi(U)], lo/hi over the
-plants (the scenario's nominal and its heavy / slow-wheel corner). ``log_kappa`` interpolates
-log κ linearly in log U, so that the joint design (joint.py) can move U with Kp. At U ≤ U_0, κ = 1 by
+plants (the scenario's nominal and its heavy / slow-wheel corner). ``interpolants`` are cubic
+B-splines of log κ in log U, so that the joint design (joint.py) can move U with Kp smoothly (a piecewise-
+linear κ has kinks at the probes, where IPOPT stalls). At U ≤ U_0, κ = 1 by
 definition. This is a measured description of the model at the probe frequency, not a bound over
 every plant of the scenario.
 """
@@ -43,10 +44,21 @@ class GainCurve:
     frequency: float              #: probe frequency ω_s, rad/s
     plants: tuple[str, ...]
 
+    def interpolants(self):
+        """CasADi cubic B-splines of log κ_lo and log κ_hi in log U (what the joint design differentiates)."""
+        import casadi as ca
+
+        return (ca.interpolant("log_kappa_lo", "bspline", [self.log_u], self.log_lo),
+                ca.interpolant("log_kappa_hi", "bspline", [self.log_u], self.log_hi))
+
     def kappa(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(κ_lo, κ_hi) at amplitudes u (κ = 1 at u <= U_0; u above the table: its last value)."""
-        x = np.log(np.maximum(np.asarray(u, float), SMALL_SIGNAL))
-        return np.exp(np.interp(x, self.log_u, self.log_lo)), np.exp(np.interp(x, self.log_u, self.log_hi))
+        """(κ_lo, κ_hi) at amplitudes u by the same splines (u clipped to the table's range)."""
+        x = np.clip(np.log(np.maximum(np.asarray(u, float), SMALL_SIGNAL)), self.log_u[0], self.log_u[-1])
+        lo, hi = self.interpolants()
+        shape = x.shape
+        flat = x.ravel()
+        return (np.exp(np.array([float(lo(v)) for v in flat])).reshape(shape),
+                np.exp(np.array([float(hi(v)) for v in flat])).reshape(shape))
 
 
 def amplitude_grid(limit: float) -> np.ndarray:

@@ -8,9 +8,12 @@ saturation and the traction limit, which multiply the loop gain by an unknown κ
 measured on the model (gain_curve.py). A static factor κ at the plant input is the same loop as the
 PI with gains (κ Kp, κ Ki), so the cell is robustly stable (frozen, describing-function view) when
 
-    μ_RS(κ Kp_c, κ Ki_c) <= bound   for κ ∈ {κ_lo(U_c), (κ_lo κ_hi)^½, κ_hi(U_c)}
+    μ_RS(κ Kp_c, κ Ki_c) <= ℓ_c · bound   for κ ∈ {κ_lo(U_c), (κ_lo κ_hi)^½, κ_hi(U_c)}
 
-with μ_RS the robust-stability map (rs_map.py; log μ_RS by a B-spline in log gains). The joint problem is
+with μ_RS the robust-stability map (rs_map.py; log μ_RS by a B-spline in log gains) and ℓ_c the cell's level:
+1 is the identified set's limit, and an outer loop on the nonlinear outcome (outer.py) may let a row of large
+errors go above it (then that row's frozen-point robust stability is no longer what the set proves). The joint
+problem is
 
     maximise  Σ_c [a_c log Kp_c + w_c log Ki_c]  −  λ Σ_{c~c'} ‖x_c − x_c'‖²
     subject to the constraints above for every cell, x in the formulation's gain box,
@@ -33,8 +36,7 @@ import numpy as np
 
 from robust_pi.errors import NumericalFailure
 from robust_pi.schedule_design.gain_curve import GainCurve
-from robust_pi.schedule_design.rs_map import CAP, RsMap
-from robust_pi.schedule_design.sector import SMALL_SIGNAL
+from robust_pi.schedule_design.rs_map import CAP_FACTOR, RsMap
 
 CORRECTIONS = 6          #: re-solves with the map held to a lower level (joint_design)
 EXACT_TOLERANCE = 2e-3   #: accepted relative excess of an exact μ_RS over the bound
@@ -49,6 +51,10 @@ class JointSpec:
     ki_weight: np.ndarray                  #: w_c
     bound: float                           #: μ_RS bound (the formulation's goal / migo.RS_HEADROOM)
     map_points: int = 20
+    level: np.ndarray | None = None        #: ℓ_c: cell c is held to μ_RS <= ℓ_c · bound (None: all 1)
+
+    def levels(self) -> np.ndarray:
+        return np.ones(self.kp_weight.shape) if self.level is None else np.asarray(self.level, float)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -59,6 +65,7 @@ class JointResult:
     kappa_hi: np.ndarray
     amplitude: np.ndarray
     mu_exact: np.ndarray          #: max over the three κ of the exact μ_RS grid peak at the effective gains
+    level: np.ndarray             #: ℓ_c of each cell
     status: str                   #: IPOPT's return status
     objective: float
     target: float                 #: the μ_RS level the interpolated map was held to (<= the bound)
@@ -73,10 +80,10 @@ def neighbour_edges(shape: tuple[int, int]) -> list[tuple[int, int]]:
 
 
 def _start(rsm: RsMap, spec: JointSpec) -> tuple[float, float]:
-    """The grid point with μ_RS <= bound maximising mean(a) log Kp + mean(w) log Ki."""
+    """The grid point with μ_RS <= min ℓ · bound maximising mean(a) log Kp + mean(w) log Ki."""
     a, w = float(np.mean(spec.kp_weight)), float(np.mean(spec.ki_weight))
     P, I = np.meshgrid(rsm.log_kp, rsm.log_ki, indexing="ij")
-    ok = rsm.mu <= spec.bound
+    ok = rsm.mu <= spec.bound * float(np.min(spec.levels()))
     if not ok.any():
         raise NumericalFailure("joint schedule design", "no gain pair of the robust-stability map meets the bound")
     score = np.where(ok, a * P + w * I, -np.inf)
@@ -105,27 +112,29 @@ def joint_design(rsm: RsMap, curve: GainCurve, e_breakpoints, spec: JointSpec, *
         klo, khi = curve.kappa(amplitude)
         if exact is None:
             return JointResult(kp=kp, ki=ki, kappa_lo=klo, kappa_hi=khi, amplitude=amplitude,
-                               mu_exact=np.full(shape, np.nan), status=status, objective=value, target=target)
+                               mu_exact=np.full(shape, np.nan), status=status, objective=value, target=target,
+                               level=spec.levels())
         kappas = np.stack([klo, np.sqrt(klo * khi), khi]).reshape(3, n)
         pairs = [(float(kappas[k, c] * kp.flat[c]), float(kappas[k, c] * ki.flat[c])) for c in range(n) for k in range(3)]
         mu_exact = np.asarray(exact(pairs), float).reshape(n, 3).max(axis=1).reshape(shape)
-        worst = float(np.max(mu_exact))
+        worst = float(np.max(mu_exact / spec.levels()))
         if worst <= spec.bound * (1.0 + EXACT_TOLERANCE):
             break
         target *= spec.bound / worst
     return JointResult(kp=kp, ki=ki, kappa_lo=klo, kappa_hi=khi, amplitude=amplitude, mu_exact=mu_exact,
-                       status=status, objective=value, target=target)
+                       status=status, objective=value, target=target, level=spec.levels())
 
 
 def _solve(rsm, curve, b, spec, shape, target, x0, kp_range, ki_range):
     """One IPOPT solve with the map held to ``target``; returns (x, status, objective value)."""
     import casadi as ca
 
-    mu = ca.interpolant("log_mu_rs", "bspline", [rsm.log_kp, rsm.log_ki], rsm.capped_log().ravel(order="F"))
-    lo = ca.interpolant("log_kappa_lo", "linear", [curve.log_u], curve.log_lo)
-    hi = ca.interpolant("log_kappa_hi", "linear", [curve.log_u], curve.log_hi)
+    cap = CAP_FACTOR * spec.bound * float(np.max(spec.levels()))
+    mu = ca.interpolant("log_mu_rs", "bspline", [rsm.log_kp, rsm.log_ki], rsm.capped_log(cap).ravel(order="F"))
+    lo, hi = curve.interpolants()
     n = shape[0] * shape[1]
     x = ca.MX.sym("x", 2 * n)               # [log Kp_0, log Ki_0, log Kp_1, ...] row-major nodes
+    log_level = np.log(spec.levels()).ravel()
     objective, terms = 0, []
     for c in range(n):
         i, j = divmod(c, shape[1])
@@ -133,19 +142,19 @@ def _solve(rsm, curve, b, spec, shape, target, x0, kp_range, ki_range):
         if b[i] == 0.0:
             klo = khi = 0
         else:
-            lu = ca.fmax(lp + np.log(b[i]), float(np.log(SMALL_SIGNAL)))
+            lu = ca.fmin(ca.fmax(lp + np.log(b[i]), float(curve.log_u[0])), float(curve.log_u[-1]))
             klo, khi = lo(lu), hi(lu)
         objective += float(spec.kp_weight[i, j]) * (lp + klo) + float(spec.ki_weight[i, j]) * (li + klo)
         if b[i] == 0.0:      # κ = 1: one constraint, two inactive constants in the other slots (no degenerate copies)
-            terms += [mu(ca.vertcat(lp, li)), ca.MX(-1.0), ca.MX(-1.0)]
+            terms += [mu(ca.vertcat(lp, li)) - log_level[c], ca.MX(-1.0), ca.MX(-1.0)]
         else:
-            terms += [mu(ca.vertcat(lp + k, li + k)) for k in (klo, 0.5 * (klo + khi), khi)]
+            terms += [mu(ca.vertcat(lp + k, li + k)) - log_level[c] for k in (klo, 0.5 * (klo + khi), khi)]
     for p, q in neighbour_edges(shape):
         objective -= spec.smoothness * ((x[2 * p] - x[2 * q]) ** 2 + (x[2 * p + 1] - x[2 * q + 1]) ** 2)
     terms = ca.vertcat(*terms)
     solver = ca.nlpsol("joint_schedule", "ipopt", {"x": x, "f": -objective, "g": terms},
-                       {"ipopt.print_level": 0, "print_time": False, "ipopt.max_iter": 500, "ipopt.tol": 1e-8,
-                        "ipopt.sb": "yes"})
+                       {"ipopt.print_level": 0, "print_time": False, "ipopt.max_iter": 3000, "ipopt.tol": 1e-8,
+                        "ipopt.acceptable_tol": 1e-5, "ipopt.acceptable_iter": 10, "ipopt.sb": "yes"})
     lbx = np.tile(np.log([kp_range[0], ki_range[0]]), n)
     ubx = np.tile(np.log([kp_range[1], ki_range[1]]), n)
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=-np.inf, ubg=float(np.log(target)))

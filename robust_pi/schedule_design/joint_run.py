@@ -34,7 +34,7 @@ class JointDesignRecord:
         r = self.result
         return {"method": "joint CasADi/IPOPT design (robust_pi.schedule_design.joint)", "bound": self.bound,
                 "map_level": r.target, "ipopt_status": r.status, "objective": r.objective,
-                "mu_rs_exact": r.mu_exact.tolist(), "kappa_lo": r.kappa_lo.tolist(), "kappa_hi": r.kappa_hi.tolist(),
+                "level": r.level.tolist(), "mu_rs_exact": r.mu_exact.tolist(), "kappa_lo": r.kappa_lo.tolist(), "kappa_hi": r.kappa_hi.tolist(),
                 "amplitude": r.amplitude.tolist(), "recorded_table_matches": self.recorded_matches,
                 "gain_curve": describe(self.curve)}
 
@@ -54,7 +54,8 @@ def design_table(scenario, problem, formulation, period: float, *, log=None):
     rsm = rs_map(problem, j.map_points)
     bound = formulation.objective.goal / RS_HEADROOM
     spec = JointSpec(smoothness=j.smoothness, kp_weight=np.array(j.kp_weight, float),
-                     ki_weight=np.array(j.ki_weight, float), bound=bound, map_points=j.map_points)
+                     ki_weight=np.array(j.ki_weight, float), bound=bound, map_points=j.map_points,
+                     level=None if j.level is None else np.array(j.level, float))
     say("joint design of all cells (CasADi / IPOPT) ...")
     c = formulation.controller
     result = joint_design(rsm, curve, s.e_breakpoints, spec, kp_range=c.kp_range, ki_range=c.ki_range,

@@ -30,8 +30,10 @@ def design_lines(joint, e_bp, de_bp) -> list[str]:
     return [f"Node table: joint design of all cells (CasADi / IPOPT, robust_pi/schedule_design/joint.py; {r.status}); "
             f"{record}. Per-cell uncertainty: the effective-gain factor κ ∈ [κ_lo(U), κ_hi(U)] at U = Kp |e_y|, "
             f"measured on the model at {joint.curve.frequency:g} rad/s (gain_curve.py). Exact μ_RS at the cells' "
-            f"effective gains: max {float(np.max(r.mu_exact)):.4f} against the bound {joint.bound:.4f} "
-            "(a frozen-point, describing-function argument, not a certificate).", "",
+            f"effective gains: max {float(np.max(r.mu_exact / r.level)):.4f} × the cell's level ℓ against the bound "
+            f"{joint.bound:.4f} (a frozen-point, describing-function argument, not a certificate; a cell with ℓ > 1 "
+            "is allowed more gain than the identified set proves robustly stable).", "",
+            *_grid("level ℓ", e_bp, de_bp, r.level, lambda x: f"{x:.4g}"), "",
             *_grid("exact μ_RS over the cell's κ", e_bp, de_bp, r.mu_exact, lambda x: f"{x:.3f}"), ""]
 
 

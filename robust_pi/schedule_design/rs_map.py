@@ -5,8 +5,8 @@ kp_range × ki_range: the grid peak over frequency of the mixed-μ upper bound o
 problem (uncertainty blocks only, the identified set; robust_pi.tuning.migo.rs_peaks, one batched D/G
 step), +∞ where the nominal or a corner loop is unstable. This is the frozen-point robust objective
 of the ``robust-stability-max-kp`` formulation evaluated on a grid; the joint schedule design (joint.py)
-interpolates log μ_RS between the grid points (a B-spline through the samples, capped at ``CAP``
-where the loop is unstable), and its result is then re-evaluated exactly at each cell.
+interpolates log μ_RS between the grid points (a B-spline through the samples, capped at ``CAP_FACTOR`` × the
+highest level asked for, also where the loop is unstable), and its result is then re-evaluated exactly at each cell.
 """
 
 from __future__ import annotations
@@ -17,7 +17,8 @@ import numpy as np
 
 from robust_pi.errors import NumericalFailure
 
-CAP = 1.5      #: μ_RS value written where the loop is unstable or the bound exceeds it (above any bound used; a low cap keeps the spline from ringing)
+CAP_FACTOR = 1.6   #: the map is capped at CAP_FACTOR × the highest level asked for (and there where unstable):
+                   #: above any constraint, and low enough to keep the spline from ringing at the cap
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -26,8 +27,8 @@ class RsMap:
     log_ki: np.ndarray        #: (m,)
     mu: np.ndarray            #: (n, m) grid peak of μ_RS, +inf where unstable
 
-    def capped_log(self) -> np.ndarray:
-        return np.log(np.minimum(self.mu, CAP))
+    def capped_log(self, cap: float) -> np.ndarray:
+        return np.log(np.minimum(self.mu, cap))
 
 
 def rs_map(problem, points: int) -> RsMap:

@@ -50,9 +50,11 @@ def test_neighbour_edges_of_a_2_by_3_grid():
 
 
 def test_without_per_cell_uncertainty_every_cell_lands_on_the_same_boundary_point():
-    # maximise log Kp + w log Ki on the ellipse μ = 0.9: Kp^2/KP0^2 = 1/(1+w), Ki^2/KI0^2 = w/(1+w)
+    # maximise log Kp + w log Ki on the ellipse μ = 0.9: Kp^2/KP0^2 = 1/(1+w), Ki^2/KI0^2 = w/(1+w); the design
+    # sees the map through a cubic spline on a grid of spacing 0.14 (log Kp) and 0.21 (log Ki): 0.5 % allowed
     r = design(flat_curve(1.0), [0.0, 0.01, 0.02], spec((3, 2), ki_weight=0.5), exact=exact_mu)
-    assert np.allclose(r.kp, KP0 / np.sqrt(1.5), rtol=2e-3) and np.allclose(r.ki, KI0 * np.sqrt(0.5 / 1.5), rtol=2e-3)
+    assert np.allclose(r.kp, KP0 / np.sqrt(1.5), rtol=5e-3) and np.allclose(r.ki, KI0 * np.sqrt(0.5 / 1.5), rtol=5e-3)
+    assert np.ptp(r.kp) < 1e-6 * r.kp.max() and np.ptp(r.ki) < 1e-6 * r.ki.max()
     assert np.max(r.mu_exact) <= 0.9 * (1 + 2e-3)
 
 
@@ -69,6 +71,13 @@ def test_smoothness_pulls_neighbouring_cells_together():
     ratio = lambda r: r.kp[1, 0] / r.kp[0, 0]  # noqa: E731
     assert 1.0 <= ratio(tight) < 1.2 < ratio(loose)
     assert np.all(synthetic_mu(tight.kappa_lo * tight.kp, tight.kappa_lo * tight.ki) <= 0.9 * (1 + 2e-3))
+
+
+def test_a_cell_allowed_a_higher_level_gets_more_gain_by_that_factor():
+    s = JointSpec(smoothness=0.0, kp_weight=np.ones((2, 1)), ki_weight=np.full((2, 1), 0.5), bound=0.9,
+                  level=np.array([[1.0], [1.5]]))
+    r = design(flat_curve(1.0), [0.0, 0.01], s, exact=exact_mu)     # μ is homogeneous of degree 1 in the gains
+    assert r.kp[1, 0] == pytest.approx(1.5 * r.kp[0, 0], rel=5e-3) and np.max(r.mu_exact / r.level) <= 0.9 * (1 + 2e-3)
 
 
 def test_a_map_that_overstates_the_margin_is_corrected_by_the_exact_check():
