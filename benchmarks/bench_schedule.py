@@ -1,13 +1,14 @@
 """The gain schedule against the traditional (SIMC) PI and the best fixed robust PI on the nonlinear plant.
 
-Run: ``python benchmarks/bench_schedule.py [--gains SCHEDULE.json] [--runs 100] [--seeds 2 3] [--json FILE]``.
+Run: ``python benchmarks/bench_schedule.py [--gains SCHEDULE.json | --formulation F.toml] [--runs 100] [--seeds 2 3]
+[--json FILE]``.
 
 For each seed, ``robust_pi.validation.outcome.run_outcome`` on the default scenario (N parameter
 draws at the scenario's yaw latency and one sample more, the heavy / slow-wheel corner at +0 and +1,
 every slip manoeuvre and the heading step; the same draws and gyro noise for every controller) of
 
-* the schedule (``--gains``: a robust-pi/gains@1 file of kind "scheduled"; default: the node table
-  of formulations/scheduled-pi-v1.toml),
+* the schedule (``--gains``: a robust-pi/gains@1 file of kind "scheduled"; default: the node
+  table recorded in ``--formulation``, by default formulations/scheduled-pi-v1.toml),
 * the scenario's traditional SIMC PI (Kp 28.57, Ki 204.1),
 * the best fixed robust PI of the brute-force grid (benchmarks/bench_outcome.py: Kp 35.34, Ki 16.13),
 
@@ -33,14 +34,14 @@ BEST_FIXED = (22.64, 10.0)
 LAUNCH_RATIO, IAE_RATIO = 0.9, 1.05
 
 
-def schedule(path: Path | None, period: float):
+def schedule(path: Path | None, period: float, formulation: Path = FORMULATION):
     from robust_pi.export.schedule import read_schedule
     from robust_pi.formulation.loader import load_formulation
     from robust_pi.schedule_design.run import formulation_table
 
     if path is not None:
         return read_schedule(path, control_period=period), str(path)
-    return formulation_table(load_formulation(FORMULATION), period), str(FORMULATION.relative_to(REPO))
+    return formulation_table(load_formulation(formulation), period), str(formulation)
 
 
 def goals(s, simc, fixed) -> list[tuple[str, float, bool]]:
@@ -57,6 +58,8 @@ def goals(s, simc, fixed) -> list[tuple[str, float, bool]]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--gains", type=Path, default=None)
+    parser.add_argument("--formulation", type=Path, default=FORMULATION,
+                        help="a scheduled formulation whose recorded node table is run (default scheduled-pi-v1)")
     parser.add_argument("--runs", type=int, default=100)
     parser.add_argument("--seeds", type=int, nargs="+", default=[2, 3])
     parser.add_argument("--json", type=Path, default=None)
@@ -67,7 +70,7 @@ def main() -> None:
     from robust_pi.validation.outcome_report import failure_text
 
     scenario = load_scenario(default_scenario_path())
-    table, source = schedule(args.gains, float(scenario.firmware.control_period.value))
+    table, source = schedule(args.gains, float(scenario.firmware.control_period.value), args.formulation)
     simc = (float(scenario.baseline.kp.value), float(scenario.baseline.ki.value))
     print(f"schedule {table.shape[0]} x {table.shape[1]} from {source}; {args.runs} draws per seed")
     rows = []

@@ -10,17 +10,19 @@ traction limits already cut the gain), ℓ_i < 1 less. The levels are chosen on 
 
 (launch: worst split-friction-launch peak; IAE: worst heading-step IAE; robust: no run unstable or
 oscillating; issue 11's goals, J <= 1 means all met) on ``runs`` draws of ``run_outcome`` at one seed,
-by a coordinate search: from ℓ = 1, each row in turn tries ℓ_i × STEP^{±1} and keeps a strict
+by a coordinate search: from ℓ = 1 (or a given start), each row in turn tries ℓ_i × STEP^{±1} and keeps a strict
 improvement, for ``passes`` passes (deterministic). This is a search on finitely many simulated runs, not
 an optimum or a proof; its result is recorded in the formulation (``[schedule.joint] level``), from which
 ``tune`` reproduces the table.
 
-Run: ``python -m robust_pi.schedule_design.outer FORMULATION [--runs 30] [--seed 2] [--passes 2]``
+Run: ``python -m robust_pi.schedule_design.outer FORMULATION [--runs 30] [--seed 2] [--passes 2] [--budget 40]
+[--start L0 L1 ...]``
 (prints the levels and the table; writes nothing).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,6 +30,7 @@ import numpy as np
 STEP = 1.15
 LEVEL_RANGE = (0.8, 2.5)
 LAUNCH_GOAL, IAE_GOAL = 0.9, 1.05
+INFEASIBLE = 1e9         #: score of levels the joint design cannot meet
 NOT_ROBUST = 1000.0      #: score of a table with failing runs: this plus the number of failing runs
 
 
@@ -48,13 +51,14 @@ def score(scheduled, simc) -> tuple[float, float, float]:
     return j, launch, iae
 
 
-def coordinate_search(evaluate, rows: int, *, passes: int, budget: int = 40, log=None) -> tuple[Trial, list[Trial]]:
+def coordinate_search(evaluate, rows: int, *, passes: int, budget: int = 40, start=None,
+                      log=None) -> tuple[Trial, list[Trial]]:
     """Minimise ``evaluate(levels) -> Trial`` over per-row levels (module docstring); (best, every trial).
 
     Per row: step ℓ_i by STEP up, else down, and keep stepping that way while the score strictly improves;
     rows in order, ``passes`` times or until a pass improves nothing; at most ``budget`` evaluations."""
     say = log or (lambda text: None)
-    best = evaluate((1.0,) * rows)
+    best = evaluate(tuple(start) if start is not None else (1.0,) * rows)
     trials = [best]
     say(best)
     for _ in range(passes):
@@ -84,6 +88,7 @@ def main(argv=None) -> None:
     import argparse
     from pathlib import Path
 
+    from robust_pi.errors import NumericalFailure
     from robust_pi.formulation.loader import load_formulation
     from robust_pi.io.digest import sha256_file
     from robust_pi.scenario import default_scenario_path, load_scenario
@@ -100,6 +105,8 @@ def main(argv=None) -> None:
     parser.add_argument("--runs", type=int, default=30)
     parser.add_argument("--seed", type=int, default=2)
     parser.add_argument("--passes", type=int, default=2)
+    parser.add_argument("--budget", type=int, default=40)
+    parser.add_argument("--start", type=float, nargs="+", default=None, help="levels per row to start from (default 1)")
     args = parser.parse_args(argv)
     scenario_path = default_scenario_path()
     scenario, form = load_scenario(scenario_path), load_formulation(args.formulation)
@@ -119,7 +126,10 @@ def main(argv=None) -> None:
                             ki_range=form.controller.ki_range, exact=lambda pairs: exact_rs(problem, pairs))
 
     def evaluate(levels):
-        r = design(levels)
+        try:
+            r = design(levels)
+        except NumericalFailure:            # e.g. a level below the set's floor: no gains meet it
+            return Trial(levels=tuple(levels), score=INFEASIBLE, launch_ratio=math.nan, iae_ratio=math.nan, robust=False)
         table = ScheduleTable(e_breakpoints=np.array(s.e_breakpoints), de_breakpoints=np.array(s.de_breakpoints),
                               kp=r.kp, ki=r.ki, control_period=period, source=str(args.formulation))
         o = run_outcome(scenario, {"scheduled": table}, options).controller("scheduled")
@@ -127,7 +137,8 @@ def main(argv=None) -> None:
         return Trial(levels=tuple(round(x, 6) for x in levels), score=value, launch_ratio=launch, iae_ratio=iae,
                      robust=o.robust)
 
-    best, trials = coordinate_search(evaluate, shape[0], passes=args.passes, log=lambda t: print(t, flush=True))
+    best, trials = coordinate_search(evaluate, shape[0], passes=args.passes, budget=args.budget, start=args.start,
+                                     log=lambda t: print(t, flush=True))
     r = design(best.levels)
     print(f"\nbest levels {list(best.levels)} (score {best.score:.4f}, {len(trials)} trials)")
     print("kp", np.round(r.kp, 4).tolist())

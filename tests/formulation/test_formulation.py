@@ -139,7 +139,7 @@ JOINT = REPO / "formulations" / "scheduled-pi-joint-v1.toml"
 def test_shipped_joint_schedule_formulation_is_byte_identical_and_asks_for_the_joint_design():
     assert (default_formulation_path().parent / JOINT.name).read_bytes() == JOINT.read_bytes()
     s = load_formulation(JOINT).schedule
-    assert s.kp is None and s.joint is not None and s.joint.smoothness > 0
+    assert s.joint is not None and s.joint.smoothness > 0 and len(s.joint.level) == len(s.e_breakpoints)
     assert len(s.joint.kp_weight) == len(s.e_breakpoints) and len(s.joint.ki_weight[0]) == len(s.de_breakpoints)
 
 
@@ -149,6 +149,7 @@ def test_shipped_joint_schedule_formulation_is_byte_identical_and_asks_for_the_j
     ("map_points = 20", "map_points = 2", "schedule.joint.map_points", r"integer in \[4, 64\]"),
     ("kp_weight = [[1.0, 1.0, 1.0], ", "kp_weight = [", "schedule.joint.kp_weight", "expected 5 rows"),
     ("map_points = 20", "points = 20", "schedule.joint.points", "unknown key"),
+    ("level = [[1.0, 1.0, 1.0], ", "level = [[0.0, 1.0, 1.0], ", "schedule.joint.level[0][0]", "must be > 0"),
 ])
 def test_joint_design_errors_name_the_key(tmp_path, old, new, key, message):
     text = JOINT.read_text()
