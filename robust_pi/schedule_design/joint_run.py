@@ -6,8 +6,8 @@ identified set (rs_map.py); bound = the formulation's goal / migo.RS_HEADROOM, a
 ``robust-stability-max-kp`` design. Deterministic for a seed: the identified plant is seeded (and
 cached), the probe runs use a fixed noise seed, IPOPT starts from a grid point. A ``kp`` / ``ki`` table
 written in the same formulation is then the record of an earlier design; ``recorded_matches`` says
-whether the fresh design reproduces it (relative ``RECORD_TOLERANCE``, the precision the table is
-written with). No ``[schedule.joint]``: the formulation's table as written (run.formulation_table).
+whether the fresh design reproduces it (relative ``RECORD_TOLERANCE``). The designed gains are rounded to
+``DIGITS`` significant digits, so that cells the design treats alike get equal gains. No ``[schedule.joint]``: the formulation's table as written (run.formulation_table).
 """
 
 from __future__ import annotations
@@ -19,6 +19,14 @@ import numpy as np
 from robust_pi.export.schedule import ScheduleTable
 
 RECORD_TOLERANCE = 1e-3
+DIGITS = 6      #: significant digits of the designed gains (IPOPT's last digits differ between equal cells)
+
+
+def significant(x: np.ndarray, digits: int = DIGITS) -> np.ndarray:
+    """x rounded to ``digits`` significant digits (x > 0)."""
+    x = np.asarray(x, float)
+    scale = 10.0 ** (digits - 1 - np.floor(np.log10(x)))
+    return np.round(x * scale) / scale
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -60,11 +68,13 @@ def design_table(scenario, problem, formulation, period: float, *, log=None):
     c = formulation.controller
     result = joint_design(rsm, curve, s.e_breakpoints, spec, kp_range=c.kp_range, ki_range=c.ki_range,
                           exact=lambda pairs: exact_rs(problem, pairs))
-    say(f"  exact mu_RS at the cells' effective gains: max {float(np.max(result.mu_exact)):.4f} (bound {bound:.4f})")
+    say(f"  exact mu_RS / level at the cells' effective gains: max {float(np.max(result.mu_exact / result.level)):.4f} "
+        f"(bound {bound:.4f})")
+    kp, ki = significant(result.kp), significant(result.ki)
     matches = None
     if s.kp is not None:
-        matches = bool(np.allclose(result.kp, s.kp, rtol=RECORD_TOLERANCE, atol=0)
-                       and np.allclose(result.ki, s.ki, rtol=RECORD_TOLERANCE, atol=0))
+        matches = bool(np.allclose(kp, s.kp, rtol=RECORD_TOLERANCE, atol=0)
+                       and np.allclose(ki, s.ki, rtol=RECORD_TOLERANCE, atol=0))
     table = ScheduleTable(e_breakpoints=np.array(s.e_breakpoints), de_breakpoints=np.array(s.de_breakpoints),
-                          kp=result.kp, ki=result.ki, control_period=period, source=formulation.source)
+                          kp=kp, ki=ki, control_period=period, source=formulation.source)
     return table, JointDesignRecord(result=result, curve=curve, bound=bound, recorded_matches=matches)
