@@ -10,7 +10,7 @@ every slip manoeuvre and the heading step; the same draws and gyro noise for eve
 * the schedule (``--gains``: a robust-pi/gains@1 file of kind "scheduled"; default: the node
   table recorded in ``--formulation``, by default formulations/scheduled-pi-v1.toml),
 * the scenario's traditional SIMC PI (Kp 28.57, Ki 204.1),
-* the best fixed robust PI of the brute-force grid (benchmarks/bench_outcome.py: Kp 35.34, Ki 16.13),
+* the best fixed robust PI (``BEST_FIXED``: robust-pi-maxkp-v1's design, Kp 22.64, Ki 10.0),
 
 and the goals (issue 11 item 4): the schedule is robust; its worst split-friction-launch peak is
 <= 0.9 x the SIMC PI's and <= the best fixed robust PI's; its worst heading-step IAE is within 5 %

@@ -3,9 +3,10 @@ r"""The schedule's certificate summary ``robust-pi/schedule-certificate@1`` (doc
 It proves nothing by itself: it lists, per distinct node gain pair, the nodes holding it, the grid μ
 upper bound, whether a frozen-point certificate was proven (then the file ``certificates/...`` holds
 the proof, re-checkable with ``robust-pi check``) or why not, and states the scope in words: only
-frozen-point guarantees hold; nothing is claimed for the loop while the gains move (no certificate
-over the convex hull of the table's gains was computed), and the large-signal regime is validated
-by simulation only.
+frozen-point guarantees hold over the identified set; for the loop while the gains move only the
+``hull`` entry (hull.py: quadratic stability for the nominal plant, or with the parameter corners,
+within the hull of the table's gains) is claimed, and the large-signal regime is validated by
+simulation only.
 """
 
 from __future__ import annotations
@@ -13,10 +14,11 @@ from __future__ import annotations
 import math
 
 SCHEMA = "robust-pi/schedule-certificate@1"
-SCOPE = ("frozen-point guarantees only: each proven node's certificate is about the loop with the gains "
+SCOPE = ("over the identified set, frozen-point guarantees only: each proven node's certificate is about the loop with the gains "
          "held at that node (robust performance over the identified small-signal uncertain set, every "
          "frequency, exact re-check). No certificate covers the scheduled loop while the gains move between "
-         "nodes (no Lyapunov certificate over the convex hull of the table's gains was computed), nor the "
+         "nodes over the identified set (the \"hull\" entry says what is proven for the nominal plant, or the "
+         "nominal and corner plants, under arbitrarily fast gain changes within the hull of the table's gains), nor the "
          "large-signal regime of the nodes (output clamp, PWM saturation, traction limit): those are validated "
          "by simulation on the nonlinear slip plant only.")
 

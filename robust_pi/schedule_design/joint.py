@@ -1,4 +1,4 @@
-r"""Joint design of all cells of a gain schedule (``[schedule] design = "joint"``), with CasADi / IPOPT.
+r"""Joint design of all cells of a gain schedule (a formulation's ``[schedule.joint]``), with CasADi / IPOPT.
 
 Unknowns: x_c = (log Kp_c, log Ki_c) for every node c = (i, j) of the grid over (|e_y|, |Δe_y|).
 Each cell's frozen-point robust objective is the ``robust-stability-max-kp`` one (robust_pi.tuning.migo:
@@ -15,9 +15,10 @@ with μ_RS the robust-stability map (rs_map.py; log μ_RS by a B-spline in log g
 errors go above it (then that row's frozen-point robust stability is no longer what the set proves). The joint
 problem is
 
-    maximise  Σ_c [a_c log Kp_c + w_c log Ki_c]  −  λ Σ_{c~c'} ‖x_c − x_c'‖²
+    maximise  Σ_c [a_c log(κ_lo Kp_c) + w_c log(κ_lo Ki_c)]  −  λ Σ_{c~c'} ‖x_c − x_c'‖²
     subject to the constraints above for every cell, x in the formulation's gain box,
 
+(the cell's worst-case effective gains: past the clamp, where κ_lo ∝ 1/U, more nominal gain earns nothing),
 c ~ c' the neighbours along either axis (the smoothness penalty between neighbouring cells), a_c and w_c
 the per-cell weights of the formulation (``[schedule.joint]``: how much a cell values proportional against
 integral gain; e.g. more Kp where |Δe_y| is large (a fast disturbance), more Ki at large |e_y| with small

@@ -7,7 +7,8 @@ identified set (rs_map.py); bound = the formulation's goal / migo.RS_HEADROOM, a
 cached), the probe runs use a fixed noise seed, IPOPT starts from a grid point. A ``kp`` / ``ki`` table
 written in the same formulation is then the record of an earlier design; ``recorded_matches`` says
 whether the fresh design reproduces it (relative ``RECORD_TOLERANCE``). The designed gains are rounded to
-``DIGITS`` significant digits, so that cells the design treats alike get equal gains. No ``[schedule.joint]``: the formulation's table as written (run.formulation_table).
+``DIGITS`` significant digits, so that cells the design treats alike get equal gains. No
+``[schedule.joint]``: the formulation's table as written (run.formulation_table).
 """
 
 from __future__ import annotations
@@ -42,7 +43,8 @@ class JointDesignRecord:
         r = self.result
         return {"method": "joint CasADi/IPOPT design (robust_pi.schedule_design.joint)", "bound": self.bound,
                 "map_level": r.target, "ipopt_status": r.status, "objective": r.objective,
-                "level": r.level.tolist(), "mu_rs_exact": r.mu_exact.tolist(), "kappa_lo": r.kappa_lo.tolist(), "kappa_hi": r.kappa_hi.tolist(),
+                "level": r.level.tolist(), "mu_rs_exact": r.mu_exact.tolist(), "kappa_lo": r.kappa_lo.tolist(),
+                "kappa_hi": r.kappa_hi.tolist(),
                 "amplitude": r.amplitude.tolist(), "recorded_table_matches": self.recorded_matches,
                 "gain_curve": describe(self.curve)}
 

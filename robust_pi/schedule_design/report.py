@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 from robust_pi.schedule_design.certificate_doc import SCOPE
+from robust_pi.schedule_design.hull import hull_words
 from robust_pi.validation.outcome_report import outcome_markdown
 
 
@@ -49,7 +50,7 @@ def goal_lines(validation, scheduled: str, traditional: str, fixed: str) -> list
 
 
 def schedule_report(*, name: str, scenario: str, table, sectors, verdicts, validation, names: tuple[str, str, str],
-                    goal: float, cache_words: str, joint=None) -> str:
+                    goal: float, cache_words: str, joint=None, hull=None) -> str:
     e_bp, de_bp = table.e_breakpoints, table.de_breakpoints
     proven = sum(len(v.nodes) for v in verdicts if v.proven)
     total = sum(len(v.nodes) for v in verdicts)
@@ -73,6 +74,10 @@ def schedule_report(*, name: str, scenario: str, table, sectors, verdicts, valid
         what = f"β = {v.beta:.4g}" if v.proven else v.reason
         lines.append(f"| {v.kp:g} | {v.ki:g} | {', '.join(f'({i}, {j})' for i, j in v.nodes)} | {mu} | "
                      f"{'yes' if v.proven else '**no**'} | {what} |")
+    if hull is not None:
+        lines += ["", "## While the gains move", "", f"{hull_words(hull)[0].upper()}{hull_words(hull)[1:]} "
+                  "(robust_pi/schedule_design/hull.py; `hull` in schedule-certificate.json).", ""]
+        lines += [f"- {a['plants']}: {'proven' if a['proven'] else 'not proven: ' + a['reason']}" for a in hull["attempts"]]
     lines += ["", outcome_markdown(validation).rstrip(), "", "### The schedule against the fixed PIs", "",
               *goal_lines(validation, *names), ""]
     return "\n".join(lines)

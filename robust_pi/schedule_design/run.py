@@ -1,11 +1,11 @@
 """One ``robust-pi tune`` run of a formulation of kind ``"scheduled"`` (no I/O here).
 
 Steps: the identified uncertain plant (as for fixed gains, cached), the node table (the formulation's
-``[schedule]`` kp, ki as written, or with ``[schedule.joint]`` the joint design of joint_run.py), each node's effective-gain sector on the slip plant
-(sector.py), frozen-point certificates of the distinct node pairs (cells.py), and the short nonlinear
-outcome (robust_pi.validation.outcome) of the schedule, the scenario's traditional PI and the
-small-error node's fixed PI. Outputs: gains.json (gains@1, kind "scheduled"), gains.csv,
-schedule-certificate.json, certificates/node-I-J.json for each proven pair, report.md.
+``[schedule]`` kp, ki as written, or with ``[schedule.joint]`` the joint design of joint_run.py), each
+node's effective-gain sector on the slip plant (sector.py), frozen-point certificates of the distinct
+node pairs (cells.py), and the short nonlinear outcome (robust_pi.validation.outcome) of the schedule,
+the scenario's traditional PI and the small-error node's fixed PI. Outputs: gains.json (gains@1, kind
+"scheduled"), gains.csv, schedule-certificate.json, certificates/node-I-J.json for each proven pair, report.md.
 
 ``goal_met`` (exit 0) only when every node is proven and the schedule is robust in the simulation;
 otherwise everything is still written and tune exits 1.
@@ -25,6 +25,7 @@ from robust_pi.io.atomic import dumps_json
 from robust_pi.io.digest import sha256_file
 from robust_pi.schedule_design.cells import certify_nodes
 from robust_pi.schedule_design.certificate_doc import certificate_name, schedule_certificate
+from robust_pi.schedule_design.hull import hull_certificate, hull_words
 from robust_pi.schedule_design.joint_run import design_table
 from robust_pi.schedule_design.report import schedule_report
 from robust_pi.schedule_design.sector import node_sectors
@@ -92,6 +93,8 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
                               provenance={**provenance, "seed": int(seed)}, certificate=SUMMARY_NAME)
     summary_doc = schedule_certificate(verdicts, sectors, goal=goal, provenance=provenance)
     summary_doc["design"] = joint.describe() if joint is not None else {"method": "table as written in the formulation"}
+    say("quadratic stability over the hull of the table's gains (nominal plant, then with the corners) ...")
+    summary_doc["hull"] = hull_certificate(problem.loop, table.kp, table.ki)
     files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
              SUMMARY_NAME: dumps_json(summary_doc).encode()}
     for v in verdicts:
@@ -100,10 +103,12 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
             files[certificate_name(v)] = dumps_json(certificate_to_json(named)).encode()
     files["report.md"] = schedule_report(name=formulation.name, scenario=scenario.name, table=table, sectors=sectors,
                                          verdicts=verdicts, validation=validation, names=NAMES, goal=goal,
-                                         cache_words=CACHE_WORDS[problem.plant_cache], joint=joint).encode()
+                                         cache_words=CACHE_WORDS[problem.plant_cache], joint=joint,
+                                         hull=summary_doc["hull"]).encode()
     robust = validation.controller(NAMES[0]).robust
     all_proven = all(v.proven for v in verdicts)
-    verdict = (f"{summary_doc['summary']}; only frozen-point guarantees hold; the schedule is "
+    verdict = (f"{summary_doc['summary']}; over the identified set only frozen-point guarantees hold; "
+               f"{hull_words(summary_doc['hull'])}; the schedule is "
                f"{'robust' if robust else 'NOT robust'} on the nonlinear plant ({VALIDATION_RUNS} draws and the heavy corner)")
     summary = {"kind": "scheduled", "formulation": formulation.name, "scenario": scenario.name,
                "nodes_proven": sum(len(v.nodes) for v in verdicts if v.proven),
