@@ -15,6 +15,7 @@ from robust_pi.errors import BadInputError
 from robust_pi.model.engine import layout as L
 from robust_pi.model.engine.kernel import run_batch, run_one
 from robust_pi.model.engine.pack import Packed, pack
+from robust_pi.model.engine import precompile
 from robust_pi.model.metrics import heading_metrics
 from robust_pi.model.params import (FirmwareParams, FloorMap, IntegratorOptions, ManoeuvreSpec,
                                     PlantParams, Profile, SensorParams)
@@ -64,6 +65,7 @@ def _run(packed: Packed, noise: np.ndarray, u_ext: np.ndarray, heading_on: bool,
     flags = np.zeros((nb, steps, L.NFLAG), dtype=np.bool_)
     status = np.zeros(nb, dtype=np.int64)
     args = (packed.geo, packed.mask)
+    precompile.wait()   # a background compile of the kernels, if one runs, fills the cache first
     if nb == 1:  # no thread pool for a single run
         status[0] = run_one(packed.par[0], packed.lat[0], *args, packed.mup[0], packed.cmd,
                             u_ext[0], packed.weak, packed.unload, noise[0], bool(heading_on),

@@ -79,7 +79,7 @@ def control_update(k, y, par, lat, fw, yaw_hist, noise_k, cmd_k, u_ext, weak, un
         hold[L.HN0 + i] = unload[i]
     normal_loads(par, hold, normal)
     floor_mu(y, par, geo, mask, mup, vec[5])
-    ax, ay = rhs(y, par, hold, normal, vec[5], vec[0], mat[0], False)
+    ax, ay = rhs(y, par, hold, normal, vec[5], vec[0], mat[0], np.bool_(False))   # physics.rhs
     hold[L.HAX], hold[L.HAY] = ax, ay
     normal_loads(par, hold, normal)
     _record(y, yaw_meas, u, cnt, par, out_row)

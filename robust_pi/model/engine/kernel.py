@@ -1,16 +1,26 @@
 r"""The batch kernel: every run of a batch, control period by control period, in parallel.
 
-For each run (numba ``prange`` over the batch): start at rest at the origin; for k = 0..steps-1
+For each run: start at rest at the origin; for k = 0..steps-1
 run the firmware at t_k (control.py), record, then integrate the plant over [t_k, t_k + T_c] with
 ``substeps`` ROS2 steps of h = T_c / substeps (ros2.py), so every ZOH discontinuity falls on a
 step boundary; after each step the gyro's low-pass state follows (sensors.dlpf_step). A run whose state becomes non-finite is stopped, its remaining outputs are NaN
 and its status is 1 (0 = completed).
+
+The runs of a batch are independent, so ``run_batch`` hands them to ``numba.get_num_threads()``
+Python threads, each calling the compiled ``run_one``, which releases the GIL (``nogil=True``).
+Every run is the same compiled code on the same inputs as a single run, so a batch gives the bits
+its runs give one at a time. (A ``parallel=True`` ``prange`` kernel would do the same work, but
+compiling its parallel wrapper adds about a quarter to the engine's one-time compile:
+benchmarks/README.md "First run".)
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from concurrent.futures import ThreadPoolExecutor
+
+import numba
+from numba import njit
 
 from robust_pi.model.engine import layout as L
 from robust_pi.model.engine.control import control_update, init_firmware
@@ -18,7 +28,7 @@ from robust_pi.model.engine.ros2 import ros2_step
 from robust_pi.model.sensors import dlpf_step
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run_one(par, lat, geo, mask, mup, cmd, u_ext, weak, unload, noise, heading_on, substeps,
             out, flags, stages, stages_on, axes, tables, sched_on):
     """Simulate one run into out (steps, NOUT) and flags (steps, NFLAG); returns its status.
@@ -52,11 +62,20 @@ def run_one(par, lat, geo, mask, mup, cmd, u_ext, weak, unload, noise, heading_o
     return 0
 
 
-@njit(parallel=True, cache=True)
 def run_batch(par, lat, geo, mask, mup, cmd, u_ext, weak, unload, noise, heading_on, substeps,
               out, flags, status, stages, stages_on, axes, tables, sched_on):
-    """All runs: par (B, NPAR), lat (B,) float samples, mup (B, P), u_ext (B, steps), noise (B, steps, NNOISE)."""
-    for j in prange(par.shape[0]):
+    """All runs: par (B, NPAR), lat (B,) float samples, mup (B, P), u_ext (B, steps), noise (B, steps, NNOISE);
+    run j writes out[j], flags[j] and status[j] (module docstring: one thread per numba thread)."""
+    def one(j):
         status[j] = run_one(par[j], lat[j], geo, mask, mup[j], cmd, u_ext[j], weak, unload,
                             noise[j], heading_on, substeps, out[j], flags[j], stages, stages_on,
                             axes, tables, sched_on)
+
+    workers = max(1, min(numba.get_num_threads(), par.shape[0]))
+    if workers == 1:
+        for j in range(par.shape[0]):
+            one(j)
+        return
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        for _ in pool.map(one, range(par.shape[0])):
+            pass

@@ -67,7 +67,10 @@ def floor_mu(y, par, geo, mask, mu_patch, out):
 
 @njit(cache=True)
 def rhs(y, par, hold, normal, mu, dy, damp, want_damp):
-    """dy = f(y); with ``want_damp`` also the contact + motor damping matrix D (7, 7)."""
+    """dy = f(y); with ``want_damp`` also the contact + motor damping matrix D (7, 7).
+
+    Compiled callers pass ``want_damp`` as ``np.bool_(...)``, a run-time boolean: a bare True or
+    False is typed as a literal and numba would compile one specialisation per value."""
     vx, vy, wz = y[L.VX], y[L.VY], y[L.WZ]
     c, s = np.cos(y[L.PSI]), np.sin(y[L.PSI])
     r, vs, jw = par[L.R], par[L.VS], par[L.JW]

@@ -113,7 +113,7 @@ def ros2_step(y, h, par, hold, normal, geo, mask, mup, vec, mat, small):
     damp, wmat = mat[0], mat[1]
     md, b = small[0], small[1]
     floor_mu(y, par, geo, mask, mup, mu)
-    rhs(y, par, hold, normal, mu, f0, damp, True)
+    rhs(y, par, hold, normal, mu, f0, damp, np.bool_(True))   # not a literal: physics.rhs
     mass_diag(par, md)
     gh = GAMMA * h
     for p in range(3):
@@ -134,7 +134,7 @@ def ros2_step(y, h, par, hold, normal, geo, mask, mup, vec, mat, small):
     for i in range(L.NSTATE):
         yt[i] = y[i] + h * k1[i]
     floor_mu(yt, par, geo, mask, mup, mu)
-    rhs(yt, par, hold, normal, mu, f1, damp, False)
+    rhs(yt, par, hold, normal, mu, f1, damp, np.bool_(False))
     for i in range(L.VX):
         k2[i] = f1[i] - 2.0 * k1[i]
     for i in range(L.NVEL):
