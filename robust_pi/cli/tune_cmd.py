@@ -73,10 +73,6 @@ def tune(
     check_grid_below_nyquist(form, float(sc.firmware.control_period.value))   # before any work
     say = None if quiet else (lambda text: typer.echo(text, err=True))
     chosen_seed = form.solver.seed if seed is None else seed
-    from robust_pi.model.engine import precompile
-
-    if precompile.start(say) and say is not None:   # first run: overlap the engine's compile with the design
-        say("compiling the simulation kernels (numba, once) in a background process while the design runs ...")
     if form.kind == "scheduled":
         from robust_pi.schedule_design.run import run_schedule_tune
 

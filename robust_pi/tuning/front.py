@@ -16,7 +16,12 @@ worst ``heading-step`` IAE over the same ``runs`` parameter draws at the scenari
 outcome manoeuvre at the heavy / slow-wheel corner at +0 and +x samples of latency (a failure there is
 an unstable or oscillating run). The draws at +x, part of the full validation's verdict, are not run
 here. Each run gets the gyro-noise row its case has in the full validation's batch, so the figures of
-the tuned and the traditional PI equal the validation's.
+the tuned and the traditional PI equal the validation's; given the validation (``validation``),
+``margin_front`` reads the points whose gains it ran from it instead of simulating them again.
+
+``front_pool`` (the pool's μ_RS and the family, no simulation) and the simulations are separate
+steps, so a caller can compute the first before the validation (robust_pi.tuning.run: on a first
+run it overlaps the engine's background compile, robust_pi.model.engine.precompile).
 """
 
 from __future__ import annotations
@@ -30,7 +35,8 @@ from robust_pi.model.experiments import simulate
 from robust_pi.model.metrics import heading_metrics
 from robust_pi.scenario import ParameterDraw, sample
 from robust_pi.scenario.mapping import engine_inputs, manoeuvre_spec
-from robust_pi.validation.outcome import DRAWS, LAUNCH, TURN, OutcomeOptions, cases, outcome_manoeuvres
+from robust_pi.validation.outcome import (DRAWS, LAUNCH, TURN, ControllerOutcome, Outcome, OutcomeOptions,
+                                         cases, outcome_manoeuvres)
 
 #: required margins x of the family (μ_RS <= goal/x); 1.06 is the max-Kp design's RS_HEADROOM
 REQUIRED_MARGINS = (1.20, 1.15, 1.10, 1.06, 1.03, 1.00)
@@ -63,6 +69,16 @@ class MarginFront:
     goal: float
     kp_slack: float
     options: OutcomeOptions
+
+
+@dataclass(frozen=True, kw_only=True)
+class FrontPool:
+    """The front before its simulations: the family, the chosen design and the traditional PI with their μ_RS."""
+    family: tuple[FrontPoint, ...]
+    chosen: FrontPoint
+    baseline: FrontPoint
+    pool_size: int
+    pool_source: str
 
 
 def pool_grid(problem, tuned: tuple[float, float]) -> list[tuple[float, float]]:
@@ -154,15 +170,48 @@ def _worst(per_run: list[dict], key: str) -> float:
     return float("inf") if not all(np.isfinite(v) for v in values) else float(max(values))
 
 
-def margin_front(problem, tuned: tuple[float, float], *, options: OutcomeOptions, design_pool=()) -> MarginFront:
-    """The family, the chosen design and the traditional PI with their margins and nonlinear figures."""
+def front_pool(problem, tuned: tuple[float, float], *, design_pool=()) -> FrontPool:
+    """The pool's μ_RS (one batched D/G step), the family it gives, the chosen design and the traditional PI."""
     o = problem.formulation.objective
-    kp_slack = float(o.kp_slack)
     pool, source, mu_tuned, mu_base = _pool(problem, tuned, design_pool)
-    points = family(pool, o.goal, kp_slack)
     chosen = FrontPoint(label="chosen (tuned)", kp=float(tuned[0]), ki=float(tuned[1]), mu_rs=mu_tuned)
     base = FrontPoint(label="traditional (scenario baseline)", kp=float(problem.baseline[0]),
                       ki=float(problem.baseline[1]), mu_rs=mu_base)
-    done = simulate_points(problem.scenario, points + [chosen, base], options)
-    return MarginFront(family=tuple(done[:-2]), chosen=done[-2], baseline=done[-1], pool_size=len(pool),
-                       pool_source=source, goal=float(o.goal), kp_slack=kp_slack, options=options)
+    return FrontPool(family=tuple(family(pool, o.goal, float(o.kp_slack))), chosen=chosen, baseline=base,
+                     pool_size=len(pool), pool_source=source)
+
+
+def from_validation(point: FrontPoint, outcome: ControllerOutcome, options: OutcomeOptions) -> FrontPoint:
+    """``point`` with the figures and corner failures of the validation's outcome of the same gains, run
+    with ``options``: the front's cases are the validation's corner cases and its draws at +0, with the
+    same noise rows (module docstring), in the same order."""
+    failures = tuple(f"{f.manoeuvre} ({f.case.label}): {f.verdict}" for f in outcome.failures
+                     if f.case.parameters == options.corner.name)
+    return replace(point, launch_peak_deg=float(outcome.launch_peak_deg),
+                   heading_step_iae_deg_s=float(outcome.heading_step_iae_deg_s), corner_failures=failures)
+
+
+def _validated(point: FrontPoint, validation: Outcome | None, options: OutcomeOptions) -> FrontPoint | None:
+    """``point`` read from ``validation`` if it ran these gains (as a fixed PI) with these options, else None."""
+    if validation is None or validation.options != options:
+        return None
+    same = [c for c in validation.controllers if c.schedule is None and (c.kp, c.ki) == (point.kp, point.ki)]
+    return from_validation(point, same[0], options) if same else None
+
+
+def margin_front(problem, tuned: tuple[float, float], *, options: OutcomeOptions, design_pool=(),
+                 pool: FrontPool | None = None, validation: Outcome | None = None) -> MarginFront:
+    """The family, the chosen design and the traditional PI with their margins and nonlinear figures.
+
+    ``pool``: ``front_pool``'s result, if already computed; ``validation``: the tune's validation
+    (robust_pi.validation.outcome.run_outcome): a point whose gains it ran with ``options`` is read
+    from it instead of simulated again."""
+    o = problem.formulation.objective
+    pool = pool or front_pool(problem, tuned, design_pool=design_pool)
+    points = [*pool.family, pool.chosen, pool.baseline]
+    read = [_validated(p, validation, options) for p in points]
+    todo = [p for p, r in zip(points, read) if r is None]
+    simulated = iter(simulate_points(problem.scenario, todo, options) if todo else [])
+    done = [r if r is not None else next(simulated) for r in read]
+    return MarginFront(family=tuple(done[:-2]), chosen=done[-2], baseline=done[-1], pool_size=pool.pool_size,
+                       pool_source=pool.pool_source, goal=float(o.goal), kp_slack=float(o.kp_slack), options=options)

@@ -13,8 +13,9 @@ from robust_pi.export.gains import gains_csv, gains_document
 from robust_pi.io.digest import sha256_file
 from robust_pi.io.atomic import dumps_json
 from robust_pi.io.kernel_cache import first_run_note
+from robust_pi.model.engine import precompile
 from robust_pi.tuning.certify_gains import certify_gains, refuse_solver_failures
-from robust_pi.tuning.front import margin_front
+from robust_pi.tuning.front import front_pool, margin_front
 from robust_pi.tuning.front_report import front_plot
 from robust_pi.validation.outcome import OutcomeOptions, run_outcome
 from robust_pi.tuning.margins import corner_margins
@@ -54,6 +55,8 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     note = first_run_note()
     if note:
         say(note)
+    if precompile.start(say):   # first run: the engine compiles beside the design (it is first needed by the validation)
+        say("compiling the simulation kernels (numba, once) in a background process while the design runs ...")
     say("identifying the uncertain heading plant on the slip plant ..." if plant is None else
         f"uncertain heading plant from the heading model {plant.path} (log {plant.log}) ...")
     scenario_sha256 = sha256_file(scenario_path)
@@ -74,12 +77,17 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     outcome = certify_gains(problem, d.kp, d.ki, mu_grid=mu_grid, source=source)
     if outcome.certificate is None:
         refuse_solver_failures(outcome.tried, "tune certification")
+    # the steps without the slip plant come before its validation, so a first run's background compile of
+    # the engine (robust_pi.model.engine.precompile) has them to overlap
+    say("grid μ_RS of the launch-vs-margin front's max-Kp family; plots ...")
+    pool = front_pool(problem, (d.kp, d.ki), design_pool=d.rs_pool)
+    plot_files = plots(problem, d.kp, d.ki, problem.omega, mu_tuned, mu_base)
     say(f"validating on the nonlinear slip plant ({VALIDATION_RUNS} draws and the heavy corner; latency in its range and one sample beyond) ...")
     validation = run_outcome(scenario, {"robust (tuned)": (d.kp, d.ki), "traditional (scenario baseline)":
                                         tuple(problem.baseline)}, OutcomeOptions(runs=VALIDATION_RUNS, seed=seed))
-    say(f"launch-vs-margin front (max-Kp family; {VALIDATION_RUNS} draws and the heavy corner) ...")
-    front = margin_front(problem, (d.kp, d.ki), options=OutcomeOptions(runs=VALIDATION_RUNS, seed=seed),
-                         design_pool=d.rs_pool)
+    say(f"launch-vs-margin front on the slip plant (max-Kp family; {VALIDATION_RUNS} draws and the heavy corner) ...")
+    front = margin_front(problem, (d.kp, d.ki), options=OutcomeOptions(runs=VALIDATION_RUNS, seed=seed), pool=pool,
+                         validation=validation)
     gains = gains_document(kp=d.kp, ki=d.ki, period=problem.loop.period, mu_peak=mu_grid, certified_beta=outcome.beta,
                            scenario_name=scenario.name, scenario_path=str(scenario_path),
                            formulation_name=formulation.name, formulation_path=str(formulation_path), seed=seed,
@@ -101,6 +109,6 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
         named = describe(outcome.certificate, goal_beta=formulation.objective.goal,
                          controller=FixedGains(kp=d.kp, ki=d.ki, control_period=problem.loop.period))
         files[CERTIFICATE_NAME] = dumps_json(certificate_to_json(named)).encode()
-    files.update(plots(problem, d.kp, d.ki, problem.omega, mu_tuned, mu_base))
+    files.update(plot_files)
     files.update(front_plot(front))
     return TuneRun(files=files, outcome=result)

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from robust_pi.scenario import default_scenario_path, load_scenario
-from robust_pi.tuning.front import REQUIRED_MARGINS, FrontPoint, MarginFront, family, simulate_points
+from robust_pi.tuning.front import (REQUIRED_MARGINS, FrontPoint, MarginFront, _validated, family, from_validation,
+                                   simulate_points)
 from robust_pi.tuning.front_report import front_markdown, front_plot
 from robust_pi.validation.outcome import OutcomeOptions, run_outcome
 
@@ -42,6 +43,13 @@ def test_front_figures_of_the_tuned_and_traditional_pi_equal_the_validation():
                         if f.case.parameters == options.corner.name)
         assert sorted(p.corner_failures) == corner
     assert points[1].corner_failures and not points[0].corner_failures   # SIMC oscillates at the heavy corner
+    for p in points:   # what margin_front reads from the validation instead of simulating: the same point
+        unsimulated = FrontPoint(label=p.label, kp=p.kp, ki=p.ki, mu_rs=1.0)
+        assert from_validation(unsimulated, validation.controller(p.label), options) == p
+        assert _validated(unsimulated, validation, options) == p
+    other = FrontPoint(label="other", kp=20.0, ki=30.0, mu_rs=1.0)
+    assert _validated(other, validation, options) is None                              # gains it did not run
+    assert _validated(points[0], validation, OutcomeOptions(runs=4, seed=1)) is None   # other options
 
 
 def test_front_section_and_plot():
