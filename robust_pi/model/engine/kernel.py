@@ -10,16 +10,16 @@ The runs of a batch are independent, so ``run_batch`` hands them to ``numba.get_
 Python threads, each calling the compiled ``run_one``, which releases the GIL (``nogil=True``).
 Every run is the same compiled code on the same inputs as a single run, so a batch gives the bits
 its runs give one at a time. (A ``parallel=True`` ``prange`` kernel would do the same work, but
-compiling its parallel wrapper adds about a quarter to the engine's one-time compile:
-benchmarks/README.md "First run".)
+compiling its parallel wrapper adds about a quarter to the engine's one-time compile,
+benchmarks/README.md "First run of the main job".)
 """
 
 from __future__ import annotations
 
-import numpy as np
 from concurrent.futures import ThreadPoolExecutor
 
 import numba
+import numpy as np
 from numba import njit
 
 from robust_pi.model.engine import layout as L

@@ -10,9 +10,9 @@ process has finished, after which numba loads the kernel from the cache instead 
 The compiled code is the same either way, so the results are too; if the process fails or numba
 cannot cache, the parent compiles on its first call, as it would without this module.
 
-numba allows this: each process compiles on its own, and its cache files are written to a
-temporary name and renamed, so a reader never sees a partial file (numba documentation, "Notes on
-caching"). Threads would not help: numba compiles under one process-wide lock, mostly in Python.
+numba allows this: each process compiles on its own, and numba writes a cache file under a
+temporary name and renames it, so a reader never sees a partial file. Threads would not help:
+numba compiles under one process-wide lock, mostly in Python, holding the GIL.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-_running: dict = {}   # "process": the Popen of the compile, "say": the progress callback
+_running: dict = {}   # "process": the Popen of the compile, "say": the progress callback, "stop_registered"
 
 
 def engine_cached() -> bool:
@@ -44,16 +44,20 @@ def start(say=None) -> bool:
     ``say`` (text -> None) is told when ``wait`` has to wait."""
     if _running.get("process") is not None or engine_cached():
         return False
-    package_root = str(Path(__file__).resolve().parents[3])   # this robust_pi, not another on sys.path
+    package_root = str(Path(__file__).resolve().parents[3])   # this robust_pi, not another on sys.path or in the cwd
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
+    if env.get("NUMBA_CACHE_DIR"):   # the child runs elsewhere: the same cache folder, not one relative to its cwd
+        env["NUMBA_CACHE_DIR"] = os.path.abspath(env["NUMBA_CACHE_DIR"])
     try:
         process = subprocess.Popen([sys.executable, "-m", "robust_pi.model.engine.precompile"], env=env,
-                                   stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                                   cwd=package_root, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                   stderr=subprocess.DEVNULL)
     except OSError:
         return False
-    _running.update(process=process, say=say)
-    atexit.register(_stop)
+    if "stop_registered" not in _running:    # first launch in this process
+        atexit.register(_stop)
+    _running.update(process=process, say=say, stop_registered=True)
     return True
 
 
