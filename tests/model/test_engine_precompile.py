@@ -1,4 +1,4 @@
-"""The engine's background compile (robust_pi.model.engine.precompile) and the threaded batch."""
+"""The engine's background compile (robust_pi.model.engine.precompile, warmup) and the threaded batch."""
 
 from __future__ import annotations
 
@@ -49,13 +49,13 @@ def _python(code: str, cache: Path) -> subprocess.CompletedProcess:
 def test_an_empty_cache_is_filled_by_the_background_process(tmp_path):
     """Cold numba cache: start() launches the compile, wait() returns when it is done, and then the
     engine loads from the cache (no compile in the parent)."""
-    code = ("from robust_pi.model.engine import precompile as p, kernel\n"
+    code = ("from robust_pi.model.engine import precompile as p, kernel, warmup\n"
             "assert not p.engine_cached()\n"
             "said = []\n"
             "assert p.start(said.append)\n"
             "p.wait()\n"
             "assert p.engine_cached() and not kernel.run_one.overloads\n"
-            "p.compile_engine()\n"
+            "warmup.compile_engine()\n"
             "assert sum(kernel.run_one._cache_hits.values()) == 1 and not kernel.run_one._cache_misses\n"
             "print('ok', said)")
     done = _python(code, tmp_path)

@@ -2,7 +2,7 @@
 
 The engine's one-time compile (numba, ``cache=True``: kernel.run_one and everything it calls)
 is independent of the design and certification that precede the first simulation of a tune run,
-so on a first run ``start()`` launches ``python -m robust_pi.model.engine.precompile``, which
+so on a first run ``start()`` launches ``python -m robust_pi.model.engine.warmup``, which
 compiles the kernel by simulating one control period of the nominal robot and lets numba write
 it to its on-disk cache. The parent never compiles the engine itself while that process runs:
 ``wait()``, called by robust_pi.model.experiments before every kernel call, blocks until the
@@ -50,7 +50,7 @@ def start(say=None) -> bool:
     if env.get("NUMBA_CACHE_DIR"):   # the child runs elsewhere: the same cache folder, not one relative to its cwd
         env["NUMBA_CACHE_DIR"] = os.path.abspath(env["NUMBA_CACHE_DIR"])
     try:
-        process = subprocess.Popen([sys.executable, "-m", "robust_pi.model.engine.precompile"], env=env,
+        process = subprocess.Popen([sys.executable, "-m", "robust_pi.model.engine.warmup"], env=env,
                                    cwd=package_root, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                    stderr=subprocess.DEVNULL)
     except OSError:
@@ -78,17 +78,3 @@ def _stop() -> None:
     if process is not None and process.poll() is None:
         process.terminate()
         process.wait()
-
-
-def compile_engine() -> None:
-    """Compile (or load) kernel.run_one by simulating one control period of the nominal robot."""
-    from robust_pi.model.experiments import simulate
-    from robust_pi.model.params import FirmwareParams, FloorMap, ManoeuvreSpec, PlantParams, SensorParams
-
-    firmware = FirmwareParams.nominal()
-    simulate(PlantParams.nominal(), firmware, SensorParams.nominal(), FloorMap(),
-             ManoeuvreSpec(name="compile", duration=firmware.t_c), seed=0)
-
-
-if __name__ == "__main__":
-    compile_engine()
