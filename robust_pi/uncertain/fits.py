@@ -35,6 +35,10 @@ STARTS = ((0.01, 0.005), (0.03, 0.0), (0.06, 0.01))
 LOWER, UPPER = (1e-4, 0.0), (0.5, 0.05)
 
 
+class NoYawResponse(NumericalFailure):
+    """The step response has no finite, non-zero yaw rate: the robot did not turn (traction.py)."""
+
+
 @dataclass(frozen=True, kw_only=True)
 class RunFit:
     k: float
@@ -54,9 +58,12 @@ def fit_run(y: np.ndarray, Tc: float, window: float) -> RunFit:
     m = int(round(window / Tc))
     t = np.arange(m + 1) * Tc
     rate = np.diff(y[: m + 1]) / Tc
-    if not (np.all(np.isfinite(rate)) and np.any(rate != 0.0)):
-        raise NumericalFailure("heading identification", "the step response has no finite, non-zero yaw rate "
-                               "(the robot did not turn)", "check the scenario's traction and speed-loop settings")
+    if not np.all(np.isfinite(rate)):
+        raise NumericalFailure("heading identification", "the step response's yaw rate is not finite "
+                               "(the simulation diverged)", "check the scenario's wheel-loop settings")
+    if not np.any(rate != 0.0):
+        raise NoYawResponse("heading identification", "the step response has no non-zero yaw rate "
+                            "(the robot did not turn)", "check the scenario's traction and speed-loop settings")
 
     def shape(x):
         return np.diff(step_shape(t, *x)) / Tc

@@ -57,11 +57,12 @@ from robust_pi.uncertain.experiments import (ExperimentSet, FrequencyData, SineO
                                              experiment_set, plain_set, run_sine_experiments, run_step_experiments,
                                              step_frequency_response)
 from robust_pi.uncertain.fits import (FREQUENCY_RESIDUAL_LIMIT, RESIDUAL_LIMIT, RunFit, fit_frequency,  # noqa: F401
-                                      fit_run, step_shape)  # (RunFit, limits re-exported)
+                                      NoYawResponse, fit_run, step_shape)  # (RunFit, limits re-exported)
 from robust_pi.uncertain.heading import UncertainHeadingPlant
 from robust_pi.uncertain.membership import membership_ratios
 from robust_pi.uncertain.parameters import UncertainParameter
 from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.traction import require_turned
 
 #: rad/s, taken from the step responses (experiments.step_frequency_response): below the sine
 #: experiments' lowest harmonic (2 pi / 1 s = 6.3 rad/s), where the step has its energy
@@ -124,13 +125,28 @@ def identify_heading_ranges(scenario, *, runs: int, seed: int, corners: bool,
     return _identify(scenario, runs, seed, corners, options)
 
 
+def step_fits(scenario, data: StepData) -> tuple[RunFit, ...]:
+    """fit_run of every run of ``data``; a run in which the robot did not turn is bad input (traction.py).
+
+    Checked before any further experiment, so such a scenario is refused without the sine runs.
+    """
+    fits = []
+    for y in data.y:
+        try:
+            fits.append(fit_run(y, data.Tc, WINDOW))
+        except NoYawResponse:
+            fits.append(None)
+    require_turned(scenario, data.labels, data.conditions, fits)
+    return tuple(fits)
+
+
 def screen_corners(scenario, *, seed: int, options: StepOptions = StepOptions()):
     """(sensitivities, corners) of corners.py: one step experiment over the one-at-a-time screening set."""
     draw, labels, paths = screening_draw(scenario)
     if not paths:
         return (), ()
     data = run_step_experiments(scenario, plain_set(draw, labels), seed=seed, options=options)
-    table = sensitivities(scenario, paths, [fit_run(y, data.Tc, WINDOW) for y in data.y])
+    table = sensitivities(scenario, paths, step_fits(scenario, data))
     return table, directional_corners(table)
 
 
@@ -150,8 +166,8 @@ def fit_plants(scenario, experiments: ExperimentSet, *, seed: int, options: Step
     data = run_step_experiments(scenario, experiments, seed=seed, options=options)
     for array in (data.y, data.low_mu):
         array.setflags(write=False)
+    steps = step_fits(scenario, data)
     frequency = measure_frequency_response(scenario, data, experiments, seed=seed)
-    steps = tuple(fit_run(y, data.Tc, WINDOW) for y in data.y)
     fits = tuple(fit_frequency(frequency.G[i], frequency.omega, data.Tc, f) for i, f in enumerate(steps))
     outliers = tuple(i for i, (f, st) in enumerate(zip(fits, steps))
                      if st.residual > RESIDUAL_LIMIT or f.residual > FREQUENCY_RESIDUAL_LIMIT)
