@@ -16,7 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from robust_pi.errors import BadInputError
-from robust_pi.io.belonging import ScenarioFile, named_certificate, refuse_unless
+from robust_pi.io.belonging import ScenarioFile, describe_scenario, named_certificate, other_scenario, refuse_unless
 from robust_pi.io.jsonio import check_schema, load_json
 
 
@@ -36,21 +36,12 @@ def schedule_ties(gains_path: str | Path, table, scenario: ScenarioFile, allow_m
 
 
 def _scenario_words(summary: dict, summary_path: Path, gains_path, scenario: ScenarioFile) -> str | None:
-    provenance = summary.get("provenance")
-    if not isinstance(provenance, dict):
-        return None
-    name, digest = provenance.get("scenario"), provenance.get("scenario_sha256")
-    if isinstance(digest, str):
-        differs = digest != scenario.sha256
-    elif isinstance(name, str):
-        differs = name != scenario.name
-    else:
-        return None
-    if not differs:
+    """Words when the summary's provenance names another scenario (robust_pi.io.belonging.other_scenario)."""
+    other = other_scenario(summary.get("provenance"), scenario)
+    if other is None:
         return None
     return (f"the schedule's cells in {summary_path} (named by gains {gains_path}) were certified for scenario "
-            f"{name if isinstance(name, str) else '(unnamed)'} (sha256 {digest if isinstance(digest, str) else 'not recorded'}), "
-            f"not {scenario.path} ({scenario.name}, sha256 {scenario.sha256})")
+            f"{other}, not {describe_scenario(scenario)}")
 
 
 def _gains_words(summary: dict, summary_path: Path, gains_path, table) -> str | None:

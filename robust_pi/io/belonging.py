@@ -40,7 +40,16 @@ def scenario_mismatch(gains_path: str | Path, scenario: ScenarioFile) -> str | N
     The sha256 is compared when the provenance records one, otherwise the name; no provenance
     (or neither field) is no tie."""
     document = load_json(gains_path)
-    provenance = document.get("provenance") if isinstance(document, dict) else None
+    other = other_scenario(document.get("provenance") if isinstance(document, dict) else None, scenario)
+    if other is None:
+        return None
+    return f"gains {gains_path} were tuned for scenario {other}, not {describe_scenario(scenario)}"
+
+
+def other_scenario(provenance, scenario: ScenarioFile) -> str | None:
+    """``"NAME (sha256 DIGEST)"`` when a provenance object names another scenario than ``scenario``,
+    else None: the sha256 is compared when it is recorded, otherwise the name; a provenance that is
+    not an object, or records neither, is no tie."""
     if not isinstance(provenance, dict):
         return None
     name, digest = provenance.get("scenario"), provenance.get("scenario_sha256")
@@ -52,9 +61,13 @@ def scenario_mismatch(gains_path: str | Path, scenario: ScenarioFile) -> str | N
         return None
     if not differs:
         return None
-    return (f"gains {gains_path} were tuned for scenario {name if isinstance(name, str) else '(unnamed)'} "
-            f"(sha256 {digest if isinstance(digest, str) else 'not recorded'}), not {scenario.path} "
-            f"({scenario.name}, sha256 {scenario.sha256})")
+    return (f"{name if isinstance(name, str) else '(unnamed)'} "
+            f"(sha256 {digest if isinstance(digest, str) else 'not recorded'})")
+
+
+def describe_scenario(scenario: ScenarioFile) -> str:
+    """``"PATH (NAME, sha256 DIGEST)"``: the scenario a tie is checked against, in words."""
+    return f"{scenario.path} ({scenario.name}, sha256 {scenario.sha256})"
 
 
 def controller_mismatch(controller, kp: float, ki: float, control_period: float | None, *,

@@ -32,20 +32,19 @@ import io
 import json
 import math
 import pickle
-import shutil
 import threading
 from concurrent.futures import Executor, as_completed
 from pathlib import Path
 from typing import Callable, Iterator
 
 from robust_pi.errors import BadInputError
-from robust_pi.io.atomic import atomic_write_bytes, dumps_json, remove_stale_temporaries
+from robust_pi.io.atomic import dumps_json
+from robust_pi.io.checkpoint_folder import KeyedFolder
 from robust_pi.io.digest import package_digest, sha256_bytes
 from robust_pi.schedule_design.cells import NodeVerdict, certify_pair, distinct_pairs
 
 FOLDER = ".tune-checkpoint"
 SCHEMA = "robust-pi/schedule-checkpoint@1"
-JOB_FILE = "job.json"
 
 Pair = tuple[float, float]
 Nodes = tuple[tuple[int, int], ...]
@@ -124,33 +123,21 @@ def record_name(nodes: Nodes) -> str:
     return f"pair-{i}-{j}.json"
 
 
-class CellCheckpoint:
-    """The checkpoint folder of one schedule tune in ``out`` (module docstring); ``notes`` says what
-    ``load`` found."""
+class CellCheckpoint(KeyedFolder):
+    """The checkpoint folder of one schedule tune in ``out`` (module docstring,
+    robust_pi.io.checkpoint_folder); ``notes`` says what ``load`` found."""
 
     def __init__(self, out: Path, *, scenario_sha256: str, formulation_sha256: str, seed: int):
-        self.folder = Path(out) / FOLDER
-        self.key = {"schema": SCHEMA, "scenario_sha256": scenario_sha256, "formulation_sha256": formulation_sha256,
-                    "seed": int(seed), "code_sha256": package_digest()}
-        self.notes: list[str] = []
-        self._started = False
+        super().__init__(Path(out) / FOLDER,
+                         {"schema": SCHEMA, "scenario_sha256": scenario_sha256,
+                          "formulation_sha256": formulation_sha256, "seed": int(seed), "code_sha256": package_digest()})
 
     def load(self, pairs: dict[Pair, Nodes]) -> Iterator[tuple[Pair, dict]]:
         """(pair, record) of every finished pair of ``pairs`` found in the folder (the checkpoint of
         another job is removed, a record that does not read back as this pair's is computed again)."""
-        if not self.folder.is_dir():
-            return
         names = {record_name(nodes): (pair, nodes) for pair, nodes in pairs.items()}
-        remove_stale_temporaries(self.folder, [JOB_FILE, *names])
-        try:
-            key = json.loads((self.folder / JOB_FILE).read_text())
-        except (OSError, ValueError):
-            key = None
-        if key != self.key:
-            self.discard()
-            self.notes.append(f"discarded the checkpoint in {self.folder}: {_differences(key, self.key)}")
+        if not self.open(names):
             return
-        self._started = True
         found = 0
         for name, (pair, nodes) in names.items():
             path = self.folder / name
@@ -168,26 +155,7 @@ class CellCheckpoint:
 
     def save(self, nodes: Nodes, record: dict) -> None:
         """Write one finished pair's record (and, first, the job's identity)."""
-        try:
-            if not self._started:
-                atomic_write_bytes(self.folder / JOB_FILE, dumps_json(self.key).encode())
-                self._started = True
-            atomic_write_bytes(self.folder / record_name(nodes), dumps_json(record).encode())
-        except OSError as exc:
-            raise BadInputError(f"cannot write the checkpoint ({exc.strerror}: {exc.filename})",
-                                source=str(self.folder), key="--out") from None
-
-    def discard(self) -> None:
-        shutil.rmtree(self.folder, ignore_errors=True)
-        self._started = False
-
-
-def _differences(old, new: dict) -> str:
-    if not isinstance(old, dict):
-        return f"its {JOB_FILE} is missing or unreadable"
-    keys = ", ".join(k for k in new if old.get(k) != new[k]) or "its keys"
-    return f"it is of an interrupted run of another job (different {keys})"
-
+        self.write(record_name(nodes), dumps_json(record).encode())
 
 def _read_record(path: Path, pair: Pair, nodes: Nodes) -> dict | None:
     """The record at ``path`` when it is a whole record of ``pair`` held by ``nodes``, else None."""

@@ -12,8 +12,6 @@ complete chunk of this job is recomputed. The folder is removed once the outputs
 from __future__ import annotations
 
 import io
-import json
-import shutil
 import zipfile
 from dataclasses import fields
 from functools import lru_cache
@@ -23,8 +21,7 @@ from typing import Iterator
 import numpy as np
 
 import robust_pi
-from robust_pi.errors import BadInputError
-from robust_pi.io.atomic import atomic_write_bytes, dumps_json, remove_stale_temporaries
+from robust_pi.io.checkpoint_folder import KeyedFolder
 from robust_pi.io.digest import sha256_bytes, sources_sha256
 from robust_pi.model.experiments import Trajectory
 from robust_pi.validation.chunks import METRIC_TYPES, SHARED_FIELDS, ChunkResult, Job
@@ -32,7 +29,6 @@ from robust_pi.validation.metrics_doc import worst_run
 
 FOLDER = ".simulate-checkpoint"
 SCHEMA = "robust-pi/simulate-checkpoint@1"
-JOB_FILE = "job.json"
 #: Packages whose code determines a chunk's numbers (the engine, the scenario mapping, the metrics).
 _SOURCES = ("model", "scenario", "validation")
 _READ_ERRORS = (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile)
@@ -63,32 +59,18 @@ def chunk_name(job: Job, name: str, start: int) -> str:
     return f"m{job.manoeuvres.index(name)}-r{start}.npz"
 
 
-class Checkpoint:
-    """The checkpoint folder of one job in ``out``; ``notes`` says what ``load`` found."""
+class Checkpoint(KeyedFolder):
+    """The checkpoint folder of one job in ``out`` (robust_pi.io.checkpoint_folder); ``notes`` says what ``load`` found."""
 
     def __init__(self, out: Path, job: Job, scenario_sha256: str):
-        self.folder = Path(out) / FOLDER
+        super().__init__(Path(out) / FOLDER, job_key(job, scenario_sha256))
         self.job = job
-        self.key = job_key(job, scenario_sha256)
-        self.notes: list[str] = []
-        self._started = False
 
     def load(self) -> Iterator[ChunkResult]:
         """The finished chunks of this job found in the folder, one by one (a checkpoint of another
         job is removed); ``notes`` is complete once the iteration ends."""
-        if not self.folder.is_dir():
+        if not self.open([chunk_name(self.job, n, s) for n, s, _ in self.job.chunks()]):
             return
-        names = [JOB_FILE, *(chunk_name(self.job, n, s) for n, s, _ in self.job.chunks())]
-        remove_stale_temporaries(self.folder, names)
-        try:
-            key = json.loads((self.folder / JOB_FILE).read_text())
-        except (OSError, ValueError):
-            key = None
-        if key != self.key:
-            self.discard()
-            self.notes.append(f"discarded the checkpoint in {self.folder}: {_differences(key, self.key)}")
-            return
-        self._started = True
         found = 0
         for name, start, stop in self.job.chunks():
             path = self.folder / chunk_name(self.job, name, start)
@@ -105,27 +87,7 @@ class Checkpoint:
 
     def save(self, chunk: ChunkResult) -> None:
         """Write one finished chunk (and, first, the job's identity)."""
-        try:
-            if not self._started:
-                atomic_write_bytes(self.folder / JOB_FILE, dumps_json(self.key).encode())
-                self._started = True
-            atomic_write_bytes(self.folder / chunk_name(self.job, chunk.name, chunk.start), _chunk_bytes(chunk))
-        except OSError as exc:
-            raise BadInputError(f"cannot write the checkpoint ({exc.strerror}: {exc.filename})",
-                                source=str(self.folder), key="--out") from None
-
-    def discard(self) -> None:
-        """Remove the folder (after the outputs are written, or when it belongs to another job)."""
-        shutil.rmtree(self.folder, ignore_errors=True)
-        self._started = False
-
-
-def _differences(old, new: dict) -> str:
-    """Why a checkpoint's job.json is not this job's, in words."""
-    if not isinstance(old, dict):
-        return f"its {JOB_FILE} is missing or unreadable"
-    keys = ", ".join(k for k in new if old.get(k) != new[k]) or "its keys"
-    return f"it is of an interrupted run of another job (different {keys})"
+        self.write(chunk_name(self.job, chunk.name, chunk.start), _chunk_bytes(chunk))
 
 
 def _chunk_bytes(chunk: ChunkResult) -> bytes:
