@@ -28,6 +28,17 @@ then the pair u1 + c u2, v1 + c v2 with the largest rho(N Delta_0) is searched i
 when its lower bound exceeds up or its upper bound is below lo, beyond the reference's own
 rounding (REF_ERR). Both realisations define the same M(s) up to the rounding of the similarity
 (entry-wise relative 1e-16), so their reference mu agree to ~1e-12.
+
+A fourth file, tests/data/mu_dkpy_distillation.json, is another open-source tool's own published
+closed loop (dkpy 0.1.9's distillation D-K example, three iterations; its generator
+tests/data/make_dkpy_distillation.py needs dkpy and is not run by the suite), A, B, C, D exactly
+as that tool returns them: 28 states, ||A|| ~ 4.7e10, cond(A) ~ 6.6e16, and one plain float64
+solve at w = 0 is 11.7 % off the 300-bit response (1.6e-4 at 1e-3 rad/s). Recorded on it: the
+exact mu peak 1.0360011474 at 0.0053119 rad/s (dkpy reports 1.0360 on its 61-point grid);
+`robust-pi mu` gives upper 1.0370371 valid at every frequency (coverage proven, exit 0: the
+1e-3 coverage margin above the peak), verified lower 1.0360011469 at 0.0053159 rad/s (4.6e-10
+below the exact peak), and at w = 0 lower 1.035641 <= exact 1.0357353 <= upper 1.0357353
+(292 frequencies; the `mu` run takes ~7 s of CPU once its numba kernels are compiled).
 """
 
 import json
@@ -40,7 +51,11 @@ from scipy.optimize import minimize, minimize_scalar
 from robust_pi.cli.main import run
 
 DATA = Path(__file__).parent.parent / "data"
-FILES = ["mu_distillation_dk.json", "mu_distillation_dk_badly_scaled.json", "mu_distillation_dk_ill_conditioned.json"]
+#: three realisations of one closed loop (the project's own D-K controller)
+SAME_LOOP = ["mu_distillation_dk.json", "mu_distillation_dk_badly_scaled.json", "mu_distillation_dk_ill_conditioned.json"]
+#: the closed loop of another tool's own D-K example, exactly as that tool returns it
+DKPY = "mu_dkpy_distillation.json"
+FILES = SAME_LOOP + [DKPY]
 ROWS = (slice(0, 1), slice(1, 2), slice(2, 4))  # the three blocks' rows (= columns: N is 4 x 4)
 BITS = 300
 #: relative width of the reference bracket [lo, up] accepted as "mu to this precision"
@@ -184,6 +199,17 @@ def test_the_badly_scaled_realisations_are_badly_scaled():
     assert np.linalg.norm(plain - exact, 2) > 1e-3 * np.linalg.norm(exact, 2)
 
 
+def test_the_dkpy_closed_loop_is_badly_scaled_as_returned():
+    """dkpy's realisation (provenance file): ||A|| > 1e10, cond(A) > 1e16, and one plain float64
+    LU solve at w = 0 is more than 5 % off the 300-bit response (11.7 % when recorded)."""
+    system = _load(DKPY)
+    a, b, c, d = system
+    assert np.linalg.norm(a, 2) > 1e10 and np.linalg.cond(a) > 1e16
+    plain = c @ np.linalg.solve(-a, b) + d
+    exact = exact_response(system, 0.0)
+    assert np.linalg.norm(plain - exact, 2) > 0.05 * np.linalg.norm(exact, 2)
+
+
 @pytest.mark.parametrize("name", FILES)
 def test_every_bound_brackets_the_high_precision_mu(results, name):
     """At every grid point (0 included): lower <= mu <= upper, mu from the 300-bit response."""
@@ -221,7 +247,7 @@ def test_peak_matches_the_high_precision_peak_and_coverage_is_proven(results, na
 def test_every_realisation_gives_the_same_peak(results):
     """The peak (at 0.03 rad/s) is the same closed loop's in all three files (the float data of
     the ill-conditioned one differ from the others' only near w = 0)."""
-    peaks = [results[name][1]["peak"] for name in FILES]
+    peaks = [results[name][1]["peak"] for name in SAME_LOOP]
     for other in peaks[1:]:
         assert other["upper"] == pytest.approx(peaks[0]["upper"], rel=2e-3)
         assert other["lower"] == pytest.approx(peaks[0]["lower"], rel=2e-3)
