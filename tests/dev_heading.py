@@ -72,3 +72,19 @@ def _direct(T, k, p, d) -> control.StateSpace:
     """The same model at given k, p with Δ_c = 0, built without the LFT (test oracle)."""
     z = control.tf([1, 0], [1], T)
     return control.ss(k * (1 - p) * T / ((z - 1) * (z - p) * z ** d))
+
+
+def dev_problem(formulation):
+    """A ``TuneProblem`` on the development loop with ``formulation``'s weights: design grid of 16
+    points on 0.01..600 rad/s, stability over the corners and the nominal, baseline (5, 2); no scenario."""
+    from robust_pi.tuning.freqdata import design_grid
+    from robust_pi.tuning.genplant import build_generalised_plant
+    from robust_pi.tuning.pipeline import TuneProblem
+    from robust_pi.tuning.stability import StabilityTest
+
+    loop = dev_loop()
+    w = formulation.weights
+    gp = build_generalised_plant(loop, w.performance, w.effort, w.uncertainty_scale)
+    return TuneProblem(scenario=None, formulation=formulation, loop=loop, gp=gp,
+                       stable=StabilityTest.of(loop.corners + (loop.nominal,), loop.period),
+                       omega=design_grid(0.01, 600.0, 16, loop.period), baseline=(5.0, 2.0))

@@ -14,23 +14,11 @@ from robust_pi.formulation.loader import load_formulation
 from robust_pi.schedule_design.cells import certify_nodes, distinct_pairs
 from robust_pi.schedule_design.certificate_doc import SCHEMA, schedule_certificate
 from robust_pi.schedule_design.sector import NodeSectors
-from dev_heading import dev_loop
-from robust_pi.tuning.freqdata import design_grid
-from robust_pi.tuning.genplant import build_generalised_plant
-from robust_pi.tuning.pipeline import TuneProblem, grid_mu
-from robust_pi.tuning.stability import StabilityTest
+from dev_heading import dev_problem
+from robust_pi.tuning.pipeline import grid_mu
 
 REPO = Path(__file__).resolve().parents[2]
 FORMULATION = load_formulation(REPO / "formulations" / "scheduled-pi-v1.toml")
-
-
-def _problem():
-    loop = dev_loop()
-    w = FORMULATION.weights
-    gp = build_generalised_plant(loop, w.performance, w.effort, w.uncertainty_scale)
-    return TuneProblem(scenario=None, formulation=FORMULATION, loop=loop, gp=gp,
-                       stable=StabilityTest.of(loop.corners + (loop.nominal,), loop.period),
-                       omega=design_grid(0.01, 600.0, 16, loop.period), baseline=(5.0, 2.0))
 
 
 def test_distinct_pairs_group_nodes_in_row_major_order():
@@ -40,7 +28,7 @@ def test_distinct_pairs_group_nodes_in_row_major_order():
 
 
 def test_a_provable_node_is_certified_and_an_aggressive_one_is_not():
-    problem = _problem()
+    problem = dev_problem(FORMULATION)
     timid, wild = (2.0, 1.0), (200.0, 3000.0)
     assert float(np.max(grid_mu(problem, *timid))) < 1.0          # the premise: the set can prove it
     kp = np.array([[timid[0]], [wild[0]], [wild[0]]])

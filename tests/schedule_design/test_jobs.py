@@ -21,12 +21,9 @@ from robust_pi.io.atomic import dumps_json
 from robust_pi.schedule_design.cells import NodeVerdict
 from robust_pi.schedule_design.jobs import (FOLDER, CellCheckpoint, record_name, run_cells, ship, verdict_from_record,
                                             verdict_record, _problem)
-from robust_pi.tuning.freqdata import design_grid
-from robust_pi.tuning.genplant import build_generalised_plant
-from robust_pi.tuning.pipeline import TuneProblem, grid_mu
-from robust_pi.tuning.stability import StabilityTest
+from robust_pi.tuning.pipeline import grid_mu
 from robust_pi.validation.executors import job_executor
-from dev_heading import dev_loop
+from dev_heading import dev_problem
 
 REPO = Path(__file__).resolve().parents[2]
 FORMULATION = load_formulation(REPO / "formulations" / "scheduled-pi-v1.toml")
@@ -37,15 +34,6 @@ KI = np.array([[3000.0, 500.0], [1.0, 3000.0]])
 FAST = (KP[:1], KI[:1])                 # the two pairs decided without a solve
 SOURCE = {"scenario": "dev"}
 NAMES = ["job.json", "pair-0-0.json", "pair-0-1.json", "pair-1-0.json"]
-
-
-def dev_problem():
-    loop = dev_loop()
-    w = FORMULATION.weights
-    gp = build_generalised_plant(loop, w.performance, w.effort, w.uncertainty_scale)
-    return TuneProblem(scenario=None, formulation=FORMULATION, loop=loop, gp=gp,
-                       stable=StabilityTest.of(loop.corners + (loop.nominal,), loop.period),
-                       omega=design_grid(0.01, 600.0, 16, loop.period), baseline=(5.0, 2.0))
 
 
 def _texts(verdicts) -> list[str]:
@@ -81,7 +69,7 @@ class Recorded(Executor):
 
 @pytest.fixture(scope="module")
 def problem():
-    return dev_problem()
+    return dev_problem(FORMULATION)
 
 
 @pytest.fixture(scope="module")
