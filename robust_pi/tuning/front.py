@@ -60,25 +60,22 @@ class FrontPoint:
 
 
 @dataclass(frozen=True, kw_only=True)
-class MarginFront:
-    family: tuple[FrontPoint, ...]
-    chosen: FrontPoint
-    baseline: FrontPoint
-    pool_size: int
-    pool_source: str                    # "design" (the max-Kp design's values) or "grid"
-    goal: float
-    kp_slack: float
-    options: OutcomeOptions
-
-
-@dataclass(frozen=True, kw_only=True)
 class FrontPool:
     """The front before its simulations: the family, the chosen design and the traditional PI with their μ_RS."""
     family: tuple[FrontPoint, ...]
     chosen: FrontPoint
     baseline: FrontPoint
     pool_size: int
-    pool_source: str
+    pool_source: str                    # "design" (the max-Kp design's values) or "grid"
+
+
+@dataclass(frozen=True, kw_only=True)
+class MarginFront(FrontPool):
+    """The pool's points with their nonlinear figures (``simulate_points`` or the validation), the
+    objective's goal and Kp slack, and the options the figures were simulated with."""
+    goal: float
+    kp_slack: float
+    options: OutcomeOptions
 
 
 def pool_grid(problem, tuned: tuple[float, float]) -> list[tuple[float, float]]:
