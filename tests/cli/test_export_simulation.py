@@ -39,6 +39,15 @@ def _export(gains: Path, metrics: Path, out: Path, *extra: str) -> int:
     return run(["export-c", str(gains), "--simulation", str(metrics), "--out", str(out), "--quiet", *extra])
 
 
+def _edited(metrics: Path, edit, folder: Path) -> Path:
+    """A copy of the metrics document in ``folder``/metrics.json with ``edit`` applied to it."""
+    document = json.loads(metrics.read_text())
+    edit(document)
+    path = folder / "metrics.json"
+    path.write_text(json.dumps(document))
+    return path
+
+
 def test_gains_the_simulation_does_not_flag_are_exported(simulations, tmp_path):
     gains, metrics = simulations["smooth"]
     assert _export(gains, metrics, tmp_path / "fw") == 0
@@ -76,10 +85,7 @@ def test_a_simulation_of_other_gains_is_refused(simulations, tmp_path, capsys):
 
 def test_a_simulation_of_another_scenario_is_refused(simulations, tmp_path, capsys):
     gains, metrics = simulations["smooth"]
-    document = json.loads(metrics.read_text())
-    document["simulated"]["scenario_sha256"] = "ab" * 32
-    moved = tmp_path / "metrics.json"
-    moved.write_text(json.dumps(document))
+    moved = _edited(metrics, lambda d: d["simulated"].update(scenario_sha256="ab" * 32), tmp_path)
     assert _export(gains, moved, tmp_path / "fw") == 2
     err = capsys.readouterr().err
     assert "ran scenario" in err and str(moved) in err and str(gains) in err
@@ -91,10 +97,7 @@ def test_a_simulation_of_another_scenario_is_refused(simulations, tmp_path, caps
 ])
 def test_a_simulation_about_no_gains_is_refused(simulations, tmp_path, capsys, edit, words):
     gains, metrics = simulations["smooth"]
-    document = json.loads(metrics.read_text())
-    edit(document)
-    path = tmp_path / "metrics.json"
-    path.write_text(json.dumps(document))
+    path = _edited(metrics, edit, tmp_path)
     assert _export(gains, path, tmp_path / "fw") == 2
     assert words in capsys.readouterr().err
 
@@ -105,10 +108,7 @@ def test_a_simulation_about_no_gains_is_refused(simulations, tmp_path, capsys, e
 ])
 def test_a_malformed_simulation_is_bad_input_whatever_the_override(simulations, tmp_path, capsys, edit, key):
     gains, metrics = simulations["smooth"]
-    document = json.loads(metrics.read_text())
-    edit(document)
-    path = tmp_path / "metrics.json"
-    path.write_text(json.dumps(document))
+    path = _edited(metrics, edit, tmp_path)
     assert _export(gains, path, tmp_path / "fw", "--allow-mismatch") == 2
     err = capsys.readouterr().err
     assert f"{path}: {key}" in err and not (tmp_path / "fw").exists()
