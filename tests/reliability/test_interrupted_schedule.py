@@ -28,9 +28,10 @@ SCRIPT = """
 import sys
 from pathlib import Path
 sys.path[:0] = [{tests!r}, {here!r}]
-from test_jobs import KP, KI, SOURCE, _checkpoint, dev_problem
+from test_jobs import FORMULATION, KP, KI, SOURCE, _checkpoint
+from dev_heading import dev_problem
 from robust_pi.schedule_design.jobs import run_cells
-run_cells(dev_problem(), KP, KI, source=SOURCE, checkpoint=_checkpoint(Path({out!r})), log=print)
+run_cells(dev_problem(FORMULATION), KP, KI, source=SOURCE, checkpoint=_checkpoint(Path({out!r})), log=print)
 """
 FAST_RECORDS = ("pair-0-0.json", "pair-0-1.json")
 
@@ -53,7 +54,8 @@ def _wait_for(path: Path, process: subprocess.Popen, timeout: float = 300.0) -> 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
 def test_killed_node_jobs_keep_the_finished_pairs_and_resume(tmp_path, sig):
     sys.path[:0] = [str(TESTS), str(TESTS / "schedule_design")]
-    from test_jobs import KP, KI, SOURCE, _checkpoint, dev_problem
+    from test_jobs import FORMULATION, KP, KI, SOURCE, _checkpoint
+    from dev_heading import dev_problem
 
     folder = tmp_path / FOLDER
     killed = _start(tmp_path)
@@ -63,7 +65,7 @@ def test_killed_node_jobs_keep_the_finished_pairs_and_resume(tmp_path, sig):
     assert killed.returncode == -sig
     names = sorted(p.name for p in folder.iterdir())
     assert names == ["job.json", *FAST_RECORDS], names           # finished pairs whole, nothing torn
-    problem = dev_problem()
+    problem = dev_problem(FORMULATION)
     fast = run_cells(problem, KP[:1], KI[:1], source=SOURCE)
     for name, verdict in zip(FAST_RECORDS, fast):
         record = json.loads((folder / name).read_text())
