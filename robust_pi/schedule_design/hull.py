@@ -12,10 +12,19 @@ fast gain changes (Boyd et al., *LMIs in System and Control Theory*, 1994, §5.1
 used as vertices, a superset of the hull's). Found by robust_pi.certificate.solve.quadratic.common_lyapunov and
 re-proven exactly (robust_pi.certificate.check.quadratic).
 
-Scope, stated in the result: it is about the plants given (the nominal identified plant, and where it can be
-found the parameter-box corners too, each closed with Δ_c = 0), not about the identified uncertain set (its
-real parameters enter by an LFT, not affinely, and the unmodelled-dynamics block is not covered), and not
-about the clamp, saturation or traction limit.
+Two attempts, each a claim of its own: (1) the nominal identified plant (δ = 0, Δ_c = 0); (2) every plant
+of the identified **real-parameter box** (|δ_i| ≤ 1, Δ_c = 0): A_cl is polynomial in δ (quadratic in a
+repeated block) and multi-affine after lifting, so the vertex matrices of parameter_box.py (lifted
+parameter polygons × node pairs) contain every A_cl(δ, Kp_k, Ki_k) in their hull, and one common P over
+them proves stability for every constant plant of the box under arbitrarily fast gain changes. The
+LMI is solved with coordinate conditioning (robust_pi.certificate.solve.quadratic_discrete). Neither
+covers the unmodelled-dynamics (complex) block Δ_c, the clamp, the saturation or the traction limit.
+
+When (2) fails, the entry says why: which lifted plant vertices have no quadratic Lyapunov function
+even alone (then no parameter-dependent P can help at those plants either: a P(δ) must be one at
+each plant), and, at the box's physical corners, a gain sequence dwelling a steps at one node pair and
+b at another whose period matrix has spectral radius > 1 (floating point), which shows the switched
+loop is unstable there and nothing can be proven.
 """
 
 from __future__ import annotations
@@ -23,6 +32,11 @@ from __future__ import annotations
 import numpy as np
 
 from robust_pi.errors import NegativeVerdict, NumericalFailure
+from robust_pi.schedule_design.parameter_box import NotCovered, box_vertices, plant_at, real_blocks
+
+NOMINAL = "nominal identified plant (δ = 0, Δ_c = 0)"
+BOX = "every plant of the identified real-parameter box (|δ| ≤ 1, Δ_c = 0)"
+DWELLS = (1, 2, 3, 4, 6, 8, 12, 16, 20, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512)
 
 
 def incremental_loop_matrix(plant, kp: float, ki: float, period: float) -> np.ndarray:
@@ -35,35 +49,112 @@ def incremental_loop_matrix(plant, kp: float, ki: float, period: float) -> np.nd
     return np.vstack([np.hstack([A, np.zeros((n, 2))]) + B @ u, u, np.hstack([C, np.zeros((1, 2))])])
 
 
-def hull_attempt(plants, pairs, period: float) -> dict:
-    """Try one common Lyapunov matrix for every plant at every gain pair; plain data of the outcome."""
+def hull_attempt(vertices, *, start=None) -> dict:
+    """Try one common Lyapunov matrix for the vertex matrices; plain data of the outcome (with the
+    vertex matrices, so that robust_pi.certificate.check.quadratic re-checks the entry on its own)."""
     from robust_pi.certificate.solve.quadratic import common_lyapunov
 
-    vertices = [incremental_loop_matrix(p, kp, ki, period) for p in plants for kp, ki in pairs]
     try:
-        P = common_lyapunov(vertices, discrete=True)
+        P = common_lyapunov(vertices, discrete=True, start=start)
     except (NegativeVerdict, NumericalFailure) as exc:
         return {"proven": False, "reason": str(exc), "lyapunov_matrix": None}
-    return {"proven": True, "reason": "common P found and re-proven exactly", "lyapunov_matrix": P.tolist()}
+    return {"proven": True, "reason": "common P found and re-proven exactly", "lyapunov_matrix": P.tolist(),
+            "vertex_matrices": [np.asarray(v).tolist() for v in vertices]}
+
+
+def recheck(attempt: dict) -> bool:
+    """The exact, solver-free re-check of a proven attempt from its own data."""
+    from robust_pi.certificate.check.quadratic import prove_quadratic_stability
+
+    if not attempt.get("proven"):
+        return False
+    return prove_quadratic_stability([np.array(v, dtype=float) for v in attempt["vertex_matrices"]],
+                                     np.array(attempt["lyapunov_matrix"], dtype=float), discrete=True).valid
+
+
+def unstable_switching(plant, pairs, period: float) -> dict | None:
+    """A dwell sequence (a steps at one pair, b at another) whose period matrix has spectral radius > 1, or None."""
+    mats = [incremental_loop_matrix(plant, kp, ki, period) for kp, ki in pairs]
+    powers = {(i, k): np.linalg.matrix_power(m, k) for i, m in enumerate(mats) for k in DWELLS}
+    best = None
+    for i, j in ((i, j) for i in range(len(mats)) for j in range(len(mats)) if i < j):
+        for a in DWELLS:
+            for b in DWELLS:
+                rho = float(np.max(np.abs(np.linalg.eigvals(powers[i, a] @ powers[j, b]))))
+                if rho > 1.0 and (best is None or rho ** (1 / (a + b)) > best["rate_per_step"]):
+                    best = {"pairs": [list(pairs[i]), list(pairs[j])], "dwell": [a, b], "spectral_radius": rho,
+                            "rate_per_step": rho ** (1 / (a + b))}
+    return best
+
+
+def box_diagnosis(loop, cover, vertices, pairs, start=None) -> dict:
+    """Why the box attempt failed: plant vertices for which no Lyapunov matrix was found alone (with the
+    solver's reason: "infeasible" is Clarabel's verdict, other statuses are numerical); unstable switching at corners."""
+    import itertools
+
+    lifted = list(itertools.product(*cover.lifted))
+    alone = [{"lifted_vertex": [list(p) for p in phis], "reason": a["reason"]}
+             for phis, row in zip(lifted, vertices) if not (a := hull_attempt(row, start=start))["proven"]]
+    corners = []
+    for signs in itertools.product((-1.0, 1.0), repeat=len(cover.names)):
+        found = unstable_switching(plant_at(loop, signs), pairs, loop.period)
+        if found is not None:
+            corners.append({"delta": list(signs), **found})
+    return {"vertices_without_lyapunov_alone": alone, "unstable_switching_at_corners": corners}
+
+
+def box_attempt(loop, pairs, start) -> dict:
+    """Attempt (2) of the module docstring, with its cover and, if it fails, the diagnosis."""
+    law = lambda p, kp, ki: incremental_loop_matrix(p, kp, ki, loop.period)  # noqa: E731
+    if not real_blocks(loop):
+        return {"plants": BOX, "proven": False, "reason": "the identified set has no real parameters",
+                "lyapunov_matrix": None}
+    try:
+        cover, vertices = box_vertices(loop, law, pairs)
+    except NotCovered as exc:
+        return {"plants": BOX, "proven": False, "reason": str(exc), "lyapunov_matrix": None}
+    out = {"plants": BOX, "cover": cover.describe(), **hull_attempt([v for row in vertices for v in row], start=start)}
+    if not out["proven"]:
+        out["diagnosis"] = box_diagnosis(loop, cover, vertices, pairs, start)
+    return out
 
 
 def hull_certificate(loop, kp: np.ndarray, ki: np.ndarray) -> dict:
-    """Quadratic stability over the hull of the distinct node pairs: the nominal plant alone, then with the corners."""
+    """Quadratic stability over the hull of the distinct node pairs: the nominal plant, then the real-parameter box."""
     pairs = sorted({(float(a), float(b)) for a, b in zip(np.ravel(kp), np.ravel(ki))})
     out = {"law": "incremental PI with time-varying gains, state [x; u_prev; e_prev]", "gain_pairs": [list(p) for p in pairs],
            "attempts": []}
-    for name, plants in (("nominal identified plant (δ = 0, Δ_c = 0)", [loop.nominal]),
-                         ("nominal and every parameter-box corner (Δ_c = 0)", [loop.nominal, *loop.corners])):
-        out["attempts"].append({"plants": name, **hull_attempt(plants, pairs, loop.period)})
+    nominal = {"plants": NOMINAL,
+               **hull_attempt([incremental_loop_matrix(loop.nominal, a, b, loop.period) for a, b in pairs])}
+    start = None if not nominal["proven"] else np.array(nominal["lyapunov_matrix"])
+    out["attempts"] = [nominal, box_attempt(loop, pairs, start)]
     return out
 
 
 def hull_words(hull: dict) -> str:
-    """One sentence on what the hull attempt proved."""
+    """One sentence on what the hull attempts proved."""
     proven = [a["plants"] for a in hull["attempts"] if a["proven"]]
+    box = hull["attempts"][-1]
     if not proven:
         return ("no common quadratic Lyapunov function was found over the hull of the table's gains, not even for "
-                "the nominal plant: nothing is proven while the gains move")
+                f"the nominal plant: nothing is proven while the gains move (parameter box: {_box_reason(box)})")
+    tail = ("not for the unmodelled-dynamics block Δ_c, nor with the clamp, saturation or traction limit"
+            if box["proven"] else
+            f"NOT for the identified real-parameter box ({_box_reason(box)}), nor for the unmodelled-dynamics block "
+            f"Δ_c, nor with the clamp, saturation or traction limit")
     return (f"quadratic stability under arbitrarily fast gain changes within the hull of the table's gains is proven "
-            f"(exact re-check) for: {proven[-1]}; not for the identified uncertain set, nor with the clamp, "
-            f"saturation or traction limit")
+            f"(exact re-check) for: {proven[-1]}; {tail}")
+
+
+def _box_reason(box: dict) -> str:
+    diag = box.get("diagnosis") or {}
+    if diag.get("unstable_switching_at_corners"):
+        c = diag["unstable_switching_at_corners"][0]
+        return (f"at the corner δ = {c['delta']} switching between {c['pairs'][0]} and {c['pairs'][1]} "
+                f"every {c['dwell'][0]} and {c['dwell'][1]} steps is unstable (spectral radius {c['spectral_radius']:.4g})")
+    if diag.get("vertices_without_lyapunov_alone"):
+        alone = diag["vertices_without_lyapunov_alone"]
+        infeasible = sum("infeasible (" in a["reason"] for a in alone)
+        return (f"for {len(alone)} of {box['cover']['plant_vertices']} lifted plant vertices no Lyapunov matrix over "
+                f"the gain hull was found even alone, {infeasible} of them declared infeasible by the solver")
+    return box["reason"]

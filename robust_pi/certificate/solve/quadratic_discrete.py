@@ -1,0 +1,109 @@
+r"""A common discrete-time Lyapunov matrix for slow, badly scaled vertex matrices (cvxpy + Clarabel).
+
+Why the plain LMI A_vᵀ P A_v − P ≺ t I ends "optimal_inaccurate" on sampled loops: with a fast sample
+rate the slowest closed-loop pole is close to 1 (ρ = 0.9988 for a PI zero at 0.2 rad/s and T = 5 ms), so
+the decrease P − A_vᵀ P A_v is about (1 − ρ²) P ≈ 0.0025 P, the coefficients of A ⊗ A − I lose three
+digits to cancellation, and the states' units differ by orders (yaw in rad, correction in rad/s at
+Kp ≈ 50), so any P has a condition number of 10⁶–10¹⁰ and the solver's margin drowns in round-off.
+Three remedies, none of which changes what is proven:
+
+1. **Balance** (diagonal similarity S): S⁻¹ A_v S with S from ``scipy.linalg.matrix_balance`` of
+   Σ_v |A_v − I| equalises row and column norms (Parlett & Reinsch 1969).
+2. **Delta form**: with Ā_v = A_v − I the LMI is Ā_vᵀP + PĀ_v + Ā_vᵀPĀ_v ≺ −c I, algebraically the same
+   inequality with coefficients formed without cancellation (Middleton & Goodwin, *Digital Control and
+   Estimation: a Unified Approach*, 1990, ch. 2). The LMI is homogeneous in P, so the margin is only a
+   normalisation: c = 1 − ρ_max² (ρ_max the largest vertex spectral radius) with P ⪰ I, minimising
+   γ with P ⪯ γ I (the condition number of P).
+3. **Whitening**: the first stage's P = L Lᵀ gives the congruence z = Lᵀ w; the second stage solves
+   in those coordinates, where the answer is close to I.
+
+The returned P is in the original coordinates (P = Tᵀ⁻¹ P_z T⁻¹ with T = S L⁻ᵀ, rounded to ``bits``
+significant bits) and is re-proven exactly by robust_pi.certificate.check.quadratic on the given
+vertex matrices, so the transformation needs no trust. A final solver status other than "optimal"
+(also "optimal_inaccurate" and "infeasible_inaccurate") is a NumericalFailure; "infeasible" is a
+NegativeVerdict (Clarabel's infeasibility certificate, not re-checked exactly: it is reported, never
+claimed as a proof).
+"""
+
+from __future__ import annotations
+
+import warnings
+from typing import Sequence
+
+import cvxpy as cp
+import numpy as np
+import scipy.linalg
+
+from robust_pi.errors import NegativeVerdict, NumericalFailure
+
+STEP = "common discrete Lyapunov LMI"
+
+
+def balancing_similarity(mats: Sequence[np.ndarray]) -> np.ndarray:
+    """Diagonal S (powers of 2, so S⁻¹ A S is exact) balancing Σ_v |A_v − I|."""
+    n = mats[0].shape[0]
+    total = sum(np.abs(A - np.eye(n)) for A in mats)
+    _, (scale, _) = scipy.linalg.matrix_balance(total, permute=False, separate=True)
+    return np.diag(scale)
+
+
+def decay_margin(mats: Sequence[np.ndarray]) -> float:
+    """c = 1 − ρ_max² (NegativeVerdict if a vertex is not Schur stable: then no P exists)."""
+    rho = max(float(np.max(np.abs(np.linalg.eigvals(A)))) for A in mats)
+    if rho >= 1.0:
+        raise NegativeVerdict(f"no common quadratic Lyapunov function: a vertex matrix has spectral radius {rho:.6g} >= 1")
+    return 1.0 - rho * rho
+
+
+def solve_delta_form(mats: Sequence[np.ndarray], margin: float) -> tuple[str, np.ndarray | None]:
+    """min γ s.t. I ⪯ P ⪯ γ I, Ā_vᵀP + PĀ_v + Ā_vᵀPĀ_v ⪯ −margin I (Ā_v = A_v − I); (status, P)."""
+    n = mats[0].shape[0]
+    P, gamma = cp.Variable((n, n), symmetric=True), cp.Variable()
+    cons = [P >> np.eye(n), P << gamma * np.eye(n)]
+    for A in mats:
+        D = A - np.eye(n)
+        L = D.T @ P + P @ D + D.T @ P @ D
+        cons.append(cp.symmetric_wrap((L + L.T) / 2) << -margin * np.eye(n))
+    problem = cp.Problem(cp.Minimize(gamma), cons)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        try:
+            problem.solve(solver=cp.CLARABEL)
+        except cp.error.SolverError as exc:
+            return f"solver error ({exc})", None
+    value = None if P.value is None else 0.5 * (P.value + P.value.T)
+    return problem.status, value
+
+
+def whitening(P: np.ndarray) -> np.ndarray:
+    """T = L⁻ᵀ for P = L Lᵀ: in z = T⁻¹ξ the quadratic form ξᵀPξ is zᵀz."""
+    return np.linalg.inv(np.linalg.cholesky(0.5 * (P + P.T)).T)
+
+
+def conditioned_lyapunov(vertices: Sequence[np.ndarray], *, start: np.ndarray | None = None) -> np.ndarray:
+    """A float P (original coordinates) with A_vᵀ P A_v − P ≺ 0 by the solver; not yet proven (module docstring).
+
+    ``start``: a Lyapunov matrix of nearby vertices (e.g. the nominal plant's) whose whitening replaces the
+    balancing of the first stage."""
+    mats = [np.asarray(v, dtype=float) for v in vertices]
+    margin = decay_margin(mats)
+    T = balancing_similarity(mats) if start is None else whitening(np.asarray(start, dtype=float))
+    status = "not run"
+    for stage in ("first", "whitened"):
+        Tinv = np.linalg.inv(T)
+        status, Pz = solve_delta_form([Tinv @ A @ T for A in mats], margin)
+        if status == cp.INFEASIBLE:
+            raise NegativeVerdict(f"no common quadratic Lyapunov function: Clarabel reports the LMI infeasible "
+                                  f"({stage} coordinates, margin c = {margin:.3g})")
+        if Pz is None:
+            break
+        if stage == "first":
+            try:
+                T = T @ whitening(Pz)
+            except np.linalg.LinAlgError:
+                break
+    if status != cp.OPTIMAL or Pz is None:
+        raise NumericalFailure(STEP, f"solver status {status!r} after conditioning, delta form and whitening",
+                               "the vertex set may be too large (the hull is close to losing quadratic stability)")
+    Tinv = np.linalg.inv(T)
+    return Tinv.T @ Pz @ Tinv
