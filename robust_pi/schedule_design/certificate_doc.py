@@ -4,8 +4,9 @@ It proves nothing by itself: it lists, per distinct node gain pair, the nodes ho
 upper bound, whether a frozen-point certificate was proven (then the file ``certificates/...`` holds
 the proof, re-checkable with ``robust-pi check``) or why not, and states the scope in words: only
 frozen-point guarantees hold over the identified set; for the loop while the gains move only the
-``hull`` entry (hull.py: quadratic stability for the nominal plant, or with the parameter corners,
-within the hull of the table's gains) is claimed, and the large-signal regime is validated by
+``hull`` entry (hull.py: quadratic stability for the nominal plant, and for every plant of the
+identified real-parameter box with the unmodelled-dynamics block at 0, within the hull of the table's
+gains) is claimed, and the large-signal regime is validated by
 simulation only.
 """
 
@@ -17,9 +18,10 @@ SCHEMA = "robust-pi/schedule-certificate@1"
 SCOPE = ("over the identified set, frozen-point guarantees only: each proven node's certificate is about the loop with the gains "
          "held at that node (robust performance over the identified small-signal uncertain set, every "
          "frequency, exact re-check). No certificate covers the scheduled loop while the gains move between "
-         "nodes over the identified set (the \"hull\" entry says what is proven for the nominal plant, or the "
-         "nominal and corner plants, under arbitrarily fast gain changes within the hull of the table's gains), nor the "
-         "large-signal regime of the nodes (output clamp, PWM saturation, traction limit): those are validated "
+         "nodes over the whole identified set: the \"hull\" entry says what is proven under arbitrarily fast gain "
+         "changes within the hull of the table's gains for the nominal plant and for every plant of the identified "
+         "real-parameter box, both with the unmodelled-dynamics block at zero (that block is never covered while "
+         "the gains move). Nothing covers the large-signal regime of the nodes (output clamp, PWM saturation, traction limit): those are validated "
          "by simulation on the nonlinear slip plant only.")
 
 

@@ -119,11 +119,25 @@ def box_attempt(loop, pairs, start) -> dict:
     return out
 
 
+def extreme_pairs(pairs: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """The node pairs that are vertices of their convex hull (the others are redundant LMIs): A_cl is affine
+    in (Kp, Ki), so the hull's vertices carry the whole hull."""
+    import scipy.spatial
+
+    if len(pairs) <= 2:
+        return list(pairs)
+    try:
+        return sorted(pairs[i] for i in scipy.spatial.ConvexHull(np.array(pairs)).vertices)
+    except scipy.spatial.QhullError:        # all on one line: its two ends
+        return sorted({min(pairs), max(pairs)})
+
+
 def hull_certificate(loop, kp: np.ndarray, ki: np.ndarray) -> dict:
     """Quadratic stability over the hull of the distinct node pairs: the nominal plant, then the real-parameter box."""
-    pairs = sorted({(float(a), float(b)) for a, b in zip(np.ravel(kp), np.ravel(ki))})
-    out = {"law": "incremental PI with time-varying gains, state [x; u_prev; e_prev]", "gain_pairs": [list(p) for p in pairs],
-           "attempts": []}
+    distinct = sorted({(float(a), float(b)) for a, b in zip(np.ravel(kp), np.ravel(ki))})
+    pairs = extreme_pairs(distinct)
+    out = {"law": "incremental PI with time-varying gains, state [x; u_prev; e_prev]",
+           "gain_pairs": [list(p) for p in distinct], "hull_vertices": [list(p) for p in pairs], "attempts": []}
     nominal = {"plants": NOMINAL,
                **hull_attempt([incremental_loop_matrix(loop.nominal, a, b, loop.period) for a, b in pairs])}
     start = None if not nominal["proven"] else np.array(nominal["lyapunov_matrix"])
@@ -149,7 +163,7 @@ def hull_words(hull: dict) -> str:
 def _box_reason(box: dict) -> str:
     diag = box.get("diagnosis") or {}
     if diag.get("unstable_switching_at_corners"):
-        c = diag["unstable_switching_at_corners"][0]
+        c = max(diag["unstable_switching_at_corners"], key=lambda c: c["rate_per_step"])
         return (f"at the corner δ = {c['delta']} switching between {c['pairs'][0]} and {c['pairs'][1]} "
                 f"every {c['dwell'][0]} and {c['dwell'][1]} steps is unstable (spectral radius {c['spectral_radius']:.4g})")
     if diag.get("vertices_without_lyapunov_alone"):

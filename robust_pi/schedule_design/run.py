@@ -95,7 +95,7 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
                               provenance={**provenance, "seed": int(seed)}, certificate=SUMMARY_NAME)
     summary_doc = schedule_certificate(verdicts, sectors, goal=goal, provenance=provenance)
     summary_doc["design"] = joint.describe() if joint is not None else {"method": "table as written in the formulation"}
-    say("quadratic stability over the hull of the table's gains (nominal plant, then with the corners) ...")
+    say("quadratic stability over the hull of the table's gains (nominal plant, then the real-parameter box) ...")
     summary_doc["hull"] = hull_certificate(problem.loop, table.kp, table.ki)
     files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
              SUMMARY_NAME: dumps_json(summary_doc).encode()}
@@ -109,7 +109,7 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
                                          hull=summary_doc["hull"]).encode()
     robust = validation.controller(NAMES[0]).robust
     all_proven = all(v.proven for v in verdicts)
-    verdict = (f"{summary_doc['summary']}; over the identified set only frozen-point guarantees hold; "
+    verdict = (f"{summary_doc['summary']}; over the identified set with its unmodelled dynamics only frozen-point guarantees hold; "
                f"{hull_words(summary_doc['hull'])}; the schedule is "
                f"{'robust' if robust else 'NOT robust'} on the nonlinear plant ({VALIDATION_RUNS} draws and the heavy corner)")
     summary = {"kind": "scheduled", "formulation": formulation.name, "scenario": scenario.name,

@@ -17,7 +17,8 @@ from robust_pi.certificate.check.quadratic import prove_quadratic_stability
 from robust_pi.formulation.loader import load_formulation
 from robust_pi.io.digest import sha256_file
 from robust_pi.scenario import default_scenario_path, load_scenario
-from robust_pi.schedule_design.hull import hull_certificate, hull_words, incremental_loop_matrix, recheck
+from robust_pi.schedule_design.hull import (extreme_pairs, hull_attempt, hull_certificate, hull_words,
+                                           incremental_loop_matrix, recheck)
 from robust_pi.schedule_design.parameter_box import box_vertices, plant_at
 from robust_pi.tuning.genplant import lower_lft, pi_controller
 from robust_pi.tuning.pipeline import build_problem
@@ -41,7 +42,8 @@ def test_a_small_table_is_proven_over_the_parameter_box_and_a_doctored_p_is_not(
     box = hull["attempts"][-1]
     assert box["proven"], box["reason"]
     assert box["cover"]["degrees"] == [1, 1] and box["cover"]["plant_vertices"] == 4
-    assert len(box["vertex_matrices"]) == 4 * 4           # plant vertices x distinct node pairs
+    assert len(box["vertex_matrices"]) == 4 * len(hull["hull_vertices"])   # plant vertices x the hull's gain vertices
+    assert [6.0, 3.0] in hull["gain_pairs"] and [6.0, 3.0] not in hull["hull_vertices"]   # inside the triangle
     assert recheck(box)
     assert "every plant of the identified real-parameter box" in hull_words(hull)
     assert "not for the unmodelled-dynamics block" in hull_words(hull)
@@ -91,7 +93,7 @@ def test_an_unstable_switched_table_is_refused_with_its_counterexample_and_the_j
          @ np.linalg.matrix_power(incremental_loop_matrix(plant, *c["pairs"][1], loop.period), c["dwell"][1]))
     assert max(abs(np.linalg.eigvals(M))) > 1.0
     assert "is unstable" in hull_words(bad)
-    hull = hull_certificate(loop, np.array(schedule.kp), np.array(schedule.ki))
-    nominal = hull["attempts"][0]
+    pairs = extreme_pairs(sorted(set(zip(np.ravel(schedule.kp), np.ravel(schedule.ki)))))
+    nominal = hull_attempt([incremental_loop_matrix(loop.nominal, a, b, loop.period) for a, b in pairs])
     assert nominal["proven"], nominal["reason"]
     assert recheck(nominal)

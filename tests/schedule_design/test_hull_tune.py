@@ -28,4 +28,4 @@ def test_tune_writes_the_set_wide_hull_attempt(tmp_path):
         assert attempt["proven"] or (attempt["reason"] and attempt["lyapunov_matrix"] is None)
     if not box["proven"]:
         assert "diagnosis" in box
-    assert hull_words(hull) in (out / "report.md").read_text().replace(hull_words(hull)[0].upper(), hull_words(hull)[0], 1)
+    assert hull_words(hull)[1:] in (out / "report.md").read_text()      # the report's sentence starts capitalised

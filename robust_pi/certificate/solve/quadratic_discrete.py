@@ -14,8 +14,10 @@ Three remedies, none of which changes what is proven:
    Estimation: a Unified Approach*, 1990, ch. 2). The LMI is homogeneous in P, so the margin is only a
    normalisation: c = 1 − ρ_max² (ρ_max the largest vertex spectral radius) with P ⪰ I, minimising
    γ with P ⪯ γ I (the condition number of P).
-3. **Whitening**: the first stage's P = L Lᵀ gives the congruence z = Lᵀ w; the second stage solves
-   in those coordinates, where the answer is close to I.
+3. **Whitening**: coordinates in which a guess of P is I: first the sum of the vertices' own
+   Lyapunov solutions X_v − A_vᵀX_vA_v = I (or a P given by the caller, e.g. the nominal plant's),
+   then the first answer P = L Lᵀ itself (z = Lᵀ w); the answer accepted is the re-solve's, with status
+   "optimal". Balanced coordinates alone are the last resort.
 
 The returned P is in the original coordinates (P = Tᵀ⁻¹ P_z T⁻¹ with T = S L⁻ᵀ, rounded to ``bits``
 significant bits) and is re-proven exactly by robust_pi.certificate.check.quadratic on the given
@@ -80,30 +82,57 @@ def whitening(P: np.ndarray) -> np.ndarray:
     return np.linalg.inv(np.linalg.cholesky(0.5 * (P + P.T)).T)
 
 
-def conditioned_lyapunov(vertices: Sequence[np.ndarray], *, start: np.ndarray | None = None) -> np.ndarray:
-    """A float P (original coordinates) with A_vᵀ P A_v − P ≺ 0 by the solver; not yet proven (module docstring).
+def lyapunov_sum(mats: Sequence[np.ndarray]) -> np.ndarray:
+    """Σ_v X_v with X_v − A_vᵀ X_v A_v = I solved per vertex (in balanced coordinates, mapped back): a P
+    that fits every vertex's own slow directions, used only to choose coordinates."""
+    n = mats[0].shape[0]
+    S = balancing_similarity(mats)
+    Sinv = np.linalg.inv(S)
+    X = sum(scipy.linalg.solve_discrete_lyapunov((Sinv @ A @ S).T, np.eye(n)) for A in mats)
+    X = X / np.max(np.linalg.eigvalsh(0.5 * (X + X.T)))
+    return Sinv.T @ X @ Sinv
 
-    ``start``: a Lyapunov matrix of nearby vertices (e.g. the nominal plant's) whose whitening replaces the
-    balancing of the first stage."""
-    mats = [np.asarray(v, dtype=float) for v in vertices]
-    margin = decay_margin(mats)
-    T = balancing_similarity(mats) if start is None else whitening(np.asarray(start, dtype=float))
-    status = "not run"
-    for stage in ("first", "whitened"):
+
+def starting_coordinates(mats, start) -> list[tuple[str, np.ndarray]]:
+    """Similarities T (ξ = T z) to try in turn: the given P's whitening, the vertex Lyapunov sum's, the balancing."""
+    out = [] if start is None else [("whitened by the given P", whitening(np.asarray(start, dtype=float)))]
+    try:
+        out.append(("whitened by the vertices' Lyapunov sum", whitening(lyapunov_sum(mats))))
+    except (np.linalg.LinAlgError, ValueError):
+        pass
+    return out + [("balanced", balancing_similarity(mats))]
+
+
+def solve_in(mats, T: np.ndarray, margin: float, name: str) -> tuple[str, np.ndarray | None]:
+    """Solve in z = T⁻¹ξ, re-solve once whitened by the answer; (status, P in the original coordinates)."""
+    for stage in (name, f"{name}, then by the first answer"):
         Tinv = np.linalg.inv(T)
         status, Pz = solve_delta_form([Tinv @ A @ T for A in mats], margin)
         if status == cp.INFEASIBLE:
             raise NegativeVerdict(f"no common quadratic Lyapunov function: Clarabel reports the LMI infeasible "
-                                  f"({stage} coordinates, margin c = {margin:.3g})")
+                                  f"(coordinates {stage}, margin c = {margin:.3g})")
         if Pz is None:
-            break
-        if stage == "first":
-            try:
-                T = T @ whitening(Pz)
-            except np.linalg.LinAlgError:
-                break
-    if status != cp.OPTIMAL or Pz is None:
-        raise NumericalFailure(STEP, f"solver status {status!r} after conditioning, delta form and whitening",
-                               "the vertex set may be too large (the hull is close to losing quadratic stability)")
-    Tinv = np.linalg.inv(T)
-    return Tinv.T @ Pz @ Tinv
+            return status, None
+        if status == cp.OPTIMAL and stage != name:
+            return status, Tinv.T @ Pz @ Tinv
+        try:
+            T = T @ whitening(Pz)
+        except np.linalg.LinAlgError:
+            return status, None
+    return status, None
+
+
+def conditioned_lyapunov(vertices: Sequence[np.ndarray], *, start: np.ndarray | None = None) -> np.ndarray:
+    """A float P (original coordinates) with A_vᵀ P A_v − P ≺ 0 by the solver; not yet proven (module docstring).
+
+    ``start``: a Lyapunov matrix of nearby vertices (e.g. the nominal plant's), whose whitening is tried first."""
+    mats = [np.asarray(v, dtype=float) for v in vertices]
+    margin = decay_margin(mats)
+    statuses = []
+    for name, T in starting_coordinates(mats, start):
+        status, P = solve_in(mats, T, margin, name)
+        if P is not None:
+            return P
+        statuses.append(f"{name}: {status}")
+    raise NumericalFailure(STEP, "no optimal solver status in any coordinates (" + "; ".join(statuses) + ")",
+                           "the vertex set may be too large (the hull is close to losing quadratic stability)")
