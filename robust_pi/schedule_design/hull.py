@@ -8,8 +8,8 @@ so with state ξ_k = [x_k; u_{k−1}; e_{k−1}] and a strictly proper plant x_{
 the loop is ξ_{k+1} = A_cl(Kp_k, Ki_k) ξ_k with A_cl affine in (Kp_k, Ki_k). Whatever rule picks the gains
 (here |e_y| and |Δe_y| through the bilinear table), they stay in the convex hull of the node pairs, so a
 common P > 0 with A_cl(v)ᵀ P A_cl(v) − P < 0 at every node pair v proves the loop stable under arbitrarily
-fast gain changes (Boyd et al., *LMIs in System and Control Theory*, 1994, §5.1; the distinct node pairs are
-used as vertices, a superset of the hull's). Found by robust_pi.certificate.solve.quadratic.common_lyapunov and
+fast gain changes (Boyd et al., *LMIs in System and Control Theory*, 1994, §5.1; the node pairs that are
+vertices of their convex hull are the gain vertices). Found by robust_pi.certificate.solve.quadratic.common_lyapunov and
 re-proven exactly (robust_pi.certificate.check.quadratic).
 
 Two attempts, each a claim of its own: (1) the nominal identified plant (δ = 0, Δ_c = 0); (2) every plant
@@ -20,11 +20,13 @@ them proves stability for every constant plant of the box under arbitrarily fast
 LMI is solved with coordinate conditioning (robust_pi.certificate.solve.quadratic_discrete). Neither
 covers the unmodelled-dynamics (complex) block Δ_c, the clamp, the saturation or the traction limit.
 
-When (2) fails, the entry says why: which lifted plant vertices have no quadratic Lyapunov function
-even alone (then no parameter-dependent P can help at those plants either: a P(δ) must be one at
-each plant), and, at the box's physical corners, a gain sequence dwelling a steps at one node pair and
-b at another whose period matrix has spectral radius > 1 (floating point), which shows the switched
-loop is unstable there and nothing can be proven.
+When the common P of (2) is not found, the entry says why: which lifted plant vertices have no quadratic
+Lyapunov function over the gain hull even alone (then no parameter-dependent P can help at those plants
+either: a P(δ) must be one at each plant), and, at the box's physical corners, a gain sequence dwelling a
+steps at one node pair and b at another whose period matrix has spectral radius > 1 (floating point),
+which shows the switched loop is unstable there and nothing can be proven. When neither is found, a
+parameter-dependent P(δ) = Σ w_v P_v is tried (the plant is constant, only the gains move; extended LMI
+of de Oliveira, Bernussou & Geromel 1999, robust_pi.certificate.check.extended states what it proves).
 """
 
 from __future__ import annotations
@@ -36,6 +38,8 @@ from robust_pi.schedule_design.parameter_box import NotCovered, box_vertices, pl
 
 NOMINAL = "nominal identified plant (δ = 0, Δ_c = 0)"
 BOX = "every plant of the identified real-parameter box (|δ| ≤ 1, Δ_c = 0)"
+COMMON = "common P"
+PARAMETER_DEPENDENT = "parameter-dependent P(δ) = Σ w_v P_v (extended LMI, one slack G)"
 DWELLS = (1, 2, 3, 4, 6, 8, 12, 16, 20, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512)
 
 
@@ -62,12 +66,31 @@ def hull_attempt(vertices, *, start=None) -> dict:
             "vertex_matrices": [np.asarray(v).tolist() for v in vertices]}
 
 
+def extended_attempt(rows, *, start=None) -> dict:
+    """Try a parameter-dependent P(δ) (one P_v per plant vertex, one G; robust_pi.certificate.check.extended)."""
+    from robust_pi.certificate.solve.extended import extended_lyapunov
+
+    try:
+        Ps, G = extended_lyapunov(rows, start=start)
+    except (NegativeVerdict, NumericalFailure) as exc:
+        return {"tried": True, "proven": False, "reason": str(exc)}
+    return {"tried": True, "proven": True, "reason": "P_v and G found and re-proven exactly",
+            "lyapunov_matrices": [P.tolist() for P in Ps], "slack_matrix": G.tolist(),
+            "vertex_matrices": [[np.asarray(A).tolist() for A in row] for row in rows]}
+
+
 def recheck(attempt: dict) -> bool:
-    """The exact, solver-free re-check of a proven attempt from its own data."""
+    """The exact, solver-free re-check of a proven attempt from its own data (common P, or P_v and G)."""
+    from robust_pi.certificate.check.extended import prove_extended_stability
     from robust_pi.certificate.check.quadratic import prove_quadratic_stability
 
     if not attempt.get("proven"):
         return False
+    if attempt.get("method") == PARAMETER_DEPENDENT:
+        ext = attempt["parameter_dependent"]
+        return prove_extended_stability([[np.array(A, dtype=float) for A in row] for row in ext["vertex_matrices"]],
+                                        [np.array(P, dtype=float) for P in ext["lyapunov_matrices"]],
+                                        np.array(ext["slack_matrix"], dtype=float)).valid
     return prove_quadratic_stability([np.array(v, dtype=float) for v in attempt["vertex_matrices"]],
                                      np.array(attempt["lyapunov_matrix"], dtype=float), discrete=True).valid
 
@@ -113,9 +136,20 @@ def box_attempt(loop, pairs, start) -> dict:
         cover, vertices = box_vertices(loop, law, pairs)
     except NotCovered as exc:
         return {"plants": BOX, "proven": False, "reason": str(exc), "lyapunov_matrix": None}
-    out = {"plants": BOX, "cover": cover.describe(), **hull_attempt([v for row in vertices for v in row], start=start)}
-    if not out["proven"]:
-        out["diagnosis"] = box_diagnosis(loop, cover, vertices, pairs, start)
+    out = {"plants": BOX, "cover": cover.describe(), "method": COMMON,
+           **hull_attempt([v for row in vertices for v in row], start=start)}
+    if out["proven"]:
+        return out
+    out["diagnosis"] = diag = box_diagnosis(loop, cover, vertices, pairs, start)
+    if diag["vertices_without_lyapunov_alone"] or diag["unstable_switching_at_corners"]:
+        out["parameter_dependent"] = {"tried": False, "proven": False, "reason": (
+            "not tried: a parameter-dependent P(δ) must be a quadratic Lyapunov function over the gain hull at "
+            "each single plant, and the diagnosis shows plants where none was found or the switched loop is unstable")}
+        return out
+    out["parameter_dependent"] = ext = extended_attempt(vertices, start=start)
+    if ext["proven"]:
+        out.update(proven=True, method=PARAMETER_DEPENDENT,
+                   reason=f"no common P ({out['reason']}); a parameter-dependent P(δ) found and re-proven exactly")
     return out
 
 
@@ -152,12 +186,14 @@ def hull_words(hull: dict) -> str:
     if not proven:
         return ("no common quadratic Lyapunov function was found over the hull of the table's gains, not even for "
                 f"the nominal plant: nothing is proven while the gains move (parameter box: {_box_reason(box)})")
-    tail = ("not for the unmodelled-dynamics block Δ_c, nor with the clamp, saturation or traction limit"
+    how = " with a parameter-dependent Lyapunov matrix" if box.get("method") == PARAMETER_DEPENDENT else ""
+    tail = (f"{how}; not for the unmodelled-dynamics block Δ_c, nor with the clamp, saturation or traction limit"
             if box["proven"] else
             f"NOT for the identified real-parameter box ({_box_reason(box)}), nor for the unmodelled-dynamics block "
             f"Δ_c, nor with the clamp, saturation or traction limit")
-    return (f"quadratic stability under arbitrarily fast gain changes within the hull of the table's gains is proven "
-            f"(exact re-check) for: {proven[-1]}; {tail}")
+    tail = tail if box["proven"] else f"; {tail}"
+    return (f"stability under arbitrarily fast gain changes within the hull of the table's gains is proven "
+            f"(Lyapunov function, exact re-check) for: {proven[-1]}{tail}")
 
 
 def _box_reason(box: dict) -> str:
