@@ -94,7 +94,8 @@ def confirm(poly: dict, matrix_at, n_params: int, seed: int = 0) -> None:
     for _ in range(6):
         delta = rng.uniform(-1.0, 1.0, n_params)
         direct = matrix_at(delta)
-        model = evaluate(poly, [tuple(d ** k for k in range(1, MAX_DEGREE * 4)) for d in delta])
+        top = max((max(e) for e in poly), default=0)
+        model = evaluate(poly, [tuple(d ** k for k in range(1, top + 1)) for d in delta])
         if np.max(np.abs(model - direct)) > 1e-9 * max(1.0, float(np.max(np.abs(direct)))):
             raise NotCovered("the loop matrix is not a polynomial of the assumed degree in the real parameters "
                              "(rational dependence): the parameter box is not covered by vertices")
