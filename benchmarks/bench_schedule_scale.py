@@ -12,7 +12,10 @@ with ``--workers N``: the wall-clock time of the whole verb (start-up, sectors, 
 processes, the short nonlinear validation, the writes). The outputs of the runs are compared byte for byte
 (they must be identical) and the number of proven nodes is printed, with each run's CPU seconds (the
 process and its workers) and the 1-minute load average: on a machine shared with other work the wall
-times, and so their ratio, depend on what else runs.
+times, and so their ratio, depend on what else runs. So each process's own CPU seconds are printed too
+(read from /proc/PID/stat, sampled every ``SAMPLE`` s, so each may miss up to that much at the process's
+end; Linux only): the main process's and each worker's. The busiest process's CPU time bounds from below
+what the run can take on free cores; what each needs does not depend on the load.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ import resource
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import tomllib
 from pathlib import Path
@@ -59,20 +63,60 @@ def formulation_text() -> str:
     return text.replace('name = "scheduled-pi-v1"', 'name = "scheduled-pi-5x5-bench"')
 
 
-def tune(formulation: Path, out: Path, workers: int) -> tuple[float, float, int, str]:
+SAMPLE = 0.1       #: s between two readings of the processes' CPU times
+
+
+def _stat(pid: int) -> tuple[int, float] | None:
+    """(parent pid, own user + system CPU seconds) of a process from /proc/PID/stat (proc(5)), None if gone."""
+    try:
+        text = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    fields = text[text.rindex(")") + 2:].split()          # after "pid (comm) ": state, ppid, ...
+    return int(fields[1]), (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+class TreeCpu(threading.Thread):
+    """Samples the own CPU seconds of a process and of its descendants until ``stop`` is set."""
+
+    def __init__(self, root: int):
+        super().__init__(daemon=True)
+        self.root, self.cpu, self.stop = root, {}, threading.Event()
+
+    def run(self) -> None:
+        while not self.stop.is_set():
+            stats = {pid: _stat(pid) for pid in (int(n) for n in os.listdir("/proc") if n.isdigit())}
+            tree = {self.root}
+            for pid, st in sorted(stats.items()):
+                if st is not None and st[0] in tree:
+                    tree.add(pid)
+            for pid in tree:
+                if stats.get(pid) is not None:
+                    self.cpu[pid] = max(self.cpu.get(pid, 0.0), stats[pid][1])
+            self.stop.wait(SAMPLE)
+
+
+def tune(formulation: Path, out: Path, workers: int) -> tuple[float, float, int, str, float, list[float]]:
     """(wall-clock seconds, CPU seconds of the process and its workers, exit code, last line on standard
-    error) of one ``robust-pi tune``."""
+    error, the main process's own CPU seconds, each other process's, largest first) of one ``robust-pi tune``."""
     env = dict(os.environ, PYTHONPATH=str(REPO))
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    done = subprocess.run([sys.executable, "-m", "robust_pi.cli.main", "tune", "--formulation", str(formulation),
-                           "--out", str(out), "--workers", str(workers)], env=env, capture_output=True, text=True)
+    process = subprocess.Popen([sys.executable, "-m", "robust_pi.cli.main", "tune", "--formulation", str(formulation),
+                                "--out", str(out), "--workers", str(workers)], env=env, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    sampler = TreeCpu(process.pid)
+    sampler.start()
+    _, stderr = process.communicate()
     seconds = time.perf_counter() - t0
+    sampler.stop.set()
+    sampler.join()
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    if done.returncode not in (0, 1):
-        raise SystemExit(f"tune --workers {workers} failed ({done.returncode}):\n{done.stderr}")
-    return seconds, cpu, done.returncode, done.stderr.strip().splitlines()[-1]
+    if process.returncode not in (0, 1):
+        raise SystemExit(f"tune --workers {workers} failed ({process.returncode}):\n{stderr}")
+    others = sorted((c for pid, c in sampler.cpu.items() if pid != process.pid), reverse=True)
+    return seconds, cpu, process.returncode, stderr.strip().splitlines()[-1], sampler.cpu.get(process.pid, 0.0), others
 
 
 def files(folder: Path) -> dict[str, bytes]:
@@ -94,10 +138,12 @@ def main() -> None:
         times, outputs = {}, {}
         for n in args.workers:
             load = os.getloadavg()[0]
-            seconds, cpu, code, verdict = tune(formulation, root / f"workers-{n}", n)
+            seconds, cpu, code, verdict, main_cpu, others = tune(formulation, root / f"workers-{n}", n)
             times[n], outputs[n] = seconds, files(root / f"workers-{n}")
             print(f"  --workers {n}: {seconds:6.1f} s wall, {cpu:6.1f} s CPU (1-min load average {load:.1f} at the "
                   f"start, {os.getloadavg()[0]:.1f} at the end; exit {code}): {verdict}", flush=True)
+            print(f"    own CPU seconds: main process {main_cpu:.1f}"
+                  + (f", worker processes {', '.join(f'{c:.1f}' for c in others)}" if others else ""), flush=True)
         first = args.workers[0]
         same = all(outputs[n] == outputs[first] for n in args.workers)
         print(f"outputs identical across worker counts: {'yes' if same else 'NO'}")

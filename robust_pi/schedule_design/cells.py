@@ -8,7 +8,9 @@ the identified uncertain set, every frequency, exact re-check), against the form
 * nominal loop unstable at the frozen gains → not proven (the poles are given);
 * grid upper bound of μ (robust performance, the formulation's weights) ≥ goal → not attempted:
   the set cannot prove the node (not a verdict that the node is unstable);
-* otherwise the cover is tried; proven only when a level ≤ goal certifies.
+* otherwise the cover is tried; proven only when a level ≤ goal certifies. The certificate states what it
+  is about (the goal and the frozen gains) before its exact check, so the node's certificate file is
+  finished inside the job, with one exact check, where it runs in parallel with the others.
 
 What this proves is a property of each frozen node only. A node certificate says nothing about the
 loop while the gains move between nodes (a time-varying loop can be unstable though every frozen
@@ -38,7 +40,7 @@ class NodeVerdict:
     mu_grid: float | None          #: grid upper bound of μ (None when nominally unstable)
     beta: float | None             #: certified level (None: not proven)
     reason: str                    #: "certified" or why not
-    certificate: object | None     #: robust_pi.certificate.Certificate when proven
+    certificate: object | None     #: robust_pi.certificate.Certificate when proven (with goal and gains stated)
 
     @property
     def proven(self) -> bool:
@@ -75,8 +77,9 @@ def certify_pair(problem, p: float, i: float, nodes: tuple[tuple[int, int], ...]
         return NodeVerdict(kp=p, ki=i, nodes=nodes, mu_grid=mu, beta=None, certificate=None,
                            reason=f"grid upper bound of mu {mu:.4g} >= goal {goal:g}: not provable on this set")
     say(f"certifying node Kp = {p:g}, Ki = {i:g} (grid mu {mu:.4g}) ...")
-    result = certify_gains(problem, p, i, mu_grid=mu, source=source)
+    result = certify_gains(problem, p, i, mu_grid=mu, source=source, stated=True)
     ok = result.certificate is not None and result.beta <= goal
     return NodeVerdict(kp=p, ki=i, nodes=nodes, mu_grid=mu, beta=result.beta if ok else None,
                        certificate=result.certificate if ok else None,
                        reason="certified" if ok else "; ".join(f"{b:.4g}: {t}" for b, t in result.tried))
+

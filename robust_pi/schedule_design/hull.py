@@ -47,13 +47,24 @@ def hull_attempt(plants, pairs, period: float) -> dict:
     return {"proven": True, "reason": "common P found and re-proven exactly", "lyapunov_matrix": P.tolist()}
 
 
+#: Why the corners are not tried after the nominal plant alone failed: their inequalities include the nominal's.
+IMPLIED = ("not attempted: these vertices include the nominal plant's, for which no common P was found, and a P for "
+           "all of them would be one for the nominal plant alone")
+
+
 def hull_certificate(loop, kp: np.ndarray, ki: np.ndarray) -> dict:
-    """Quadratic stability over the hull of the distinct node pairs: the nominal plant alone, then with the corners."""
+    """Quadratic stability over the hull of the distinct node pairs: the nominal plant alone, then with the corners.
+
+    The second LMI holds the first's inequalities and more, so it is solved only when the first is: a common P
+    for the nominal and the corner plants is also one for the nominal plant alone (``IMPLIED``)."""
     pairs = sorted({(float(a), float(b)) for a, b in zip(np.ravel(kp), np.ravel(ki))})
     out = {"law": "incremental PI with time-varying gains, state [x; u_prev; e_prev]", "gain_pairs": [list(p) for p in pairs],
            "attempts": []}
     for name, plants in (("nominal identified plant (δ = 0, Δ_c = 0)", [loop.nominal]),
                          ("nominal and every parameter-box corner (Δ_c = 0)", [loop.nominal, *loop.corners])):
+        if out["attempts"] and not out["attempts"][-1]["proven"]:
+            out["attempts"].append({"plants": name, "proven": False, "reason": IMPLIED, "lyapunov_matrix": None})
+            continue
         out["attempts"].append({"plants": name, **hull_attempt(plants, pairs, loop.period)})
     return out
 

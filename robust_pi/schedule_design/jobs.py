@@ -35,6 +35,7 @@ import pickle
 import threading
 from concurrent.futures import Executor, as_completed
 from pathlib import Path
+from types import MappingProxyType
 from typing import Callable, Iterator
 
 from robust_pi.errors import BadInputError
@@ -82,6 +83,10 @@ def _state_space(A, B, C, D, dt, inputs, outputs, states, name):
     return control.ss(A, B, C, D, dt, inputs=inputs, outputs=outputs, states=states, name=name)
 
 
+def _read_only(items: dict) -> MappingProxyType:
+    return MappingProxyType(items)
+
+
 class _Pickler(pickle.Pickler):
     def reducer_override(self, obj):
         import control
@@ -89,11 +94,14 @@ class _Pickler(pickle.Pickler):
         if isinstance(obj, control.StateSpace):
             return _state_space, (obj.A, obj.B, obj.C, obj.D, obj.dt, list(obj.input_labels),
                                   list(obj.output_labels), list(obj.state_labels), obj.name)
+        if isinstance(obj, MappingProxyType):      # read-only views (parameter draws, corners): the same view of a copy
+            return _read_only, (dict(obj),)
         return NotImplemented
 
 
 def ship(problem) -> bytes:
-    """The tune problem as bytes a worker process can load (module docstring)."""
+    """The tune problem (or any result of a job, side_jobs.py) as bytes another process can load with
+    ``pickle.loads`` (module docstring; a ``MappingProxyType`` view is stored as its dict)."""
     buffer = io.BytesIO()
     _Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(problem)
     return buffer.getvalue()
@@ -170,9 +178,11 @@ def _read_record(path: Path, pair: Pair, nodes: Nodes) -> dict | None:
 
 
 def run_cells(problem, kp, ki, *, source: dict, executor: Executor | None = None,
-              checkpoint: CellCheckpoint | None = None, log: Callable[[str], None] | None = None) -> tuple[NodeVerdict, ...]:
+              checkpoint: CellCheckpoint | None = None, log: Callable[[str], None] | None = None,
+              shipped: bytes | None = None) -> tuple[NodeVerdict, ...]:
     """The verdict of every distinct node pair of the table (kp, ki), in row-major order of first
-    appearance (module docstring): loaded from ``checkpoint``, else computed here or on ``executor``."""
+    appearance (module docstring): loaded from ``checkpoint``, else computed here or on ``executor``
+    (``shipped``: ``ship(problem)`` when the caller has it already)."""
     say = log or (lambda text: None)
     pairs = {pair: tuple(nodes) for pair, nodes in distinct_pairs(kp, ki).items()}
     records: dict[Pair, dict] = {}
@@ -193,7 +203,7 @@ def run_cells(problem, kp, ki, *, source: dict, executor: Executor | None = None
             keep(pair, verdict_record(certify_pair(problem, pair[0], pair[1], pairs[pair], source=source)))
     elif todo:
         say(f"certifying {len(todo)} gain pairs on the executor ...")
-        shipped = ship(problem)
+        shipped = shipped or ship(problem)
         futures = {executor.submit(cell_job, shipped, pair, pairs[pair], source): pair for pair in todo}
         for future in as_completed(futures):
             keep(futures[future], future.result())

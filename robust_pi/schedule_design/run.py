@@ -4,7 +4,9 @@ Steps: the identified uncertain plant (as for fixed gains, cached), the node tab
 ``[schedule]`` kp, ki as written, or with ``[schedule.joint]`` the joint design of joint_run.py), each
 node's effective-gain sector on the slip plant (sector.py), frozen-point certificates of the distinct
 node pairs (cells.py), and the short nonlinear outcome (robust_pi.validation.outcome) of the schedule,
-the scenario's traditional PI and the small-error node's fixed PI. Outputs: gains.json (gains@1, kind
+the scenario's traditional PI and the small-error node's fixed PI, and the hull LMI (hull.py). On an
+executor the node pairs, the nonlinear measurements and the hull LMI are all jobs (jobs.py, side_jobs.py),
+so they run beside each other; the outputs are those of the serial run. Outputs: gains.json (gains@1, kind
 "scheduled"), gains.csv, schedule-certificate.json, certificates/node-I-J.json for each proven pair, report.md.
 
 ``goal_met`` (exit 0) only when every node is proven and the schedule is robust in the simulation;
@@ -24,16 +26,13 @@ from robust_pi.export.schedule import ScheduleTable
 from robust_pi.io.atomic import dumps_json
 from robust_pi.io.digest import sha256_file
 from robust_pi.schedule_design.certificate_doc import certificate_name, schedule_certificate
-from robust_pi.schedule_design.jobs import run_cells
-from robust_pi.schedule_design.hull import hull_certificate, hull_words
+from robust_pi.schedule_design.jobs import run_cells, ship
+from robust_pi.schedule_design.hull import hull_words
 from robust_pi.schedule_design.joint_run import design_table
 from robust_pi.schedule_design.report import schedule_report
-from robust_pi.schedule_design.sector import node_sectors
-from robust_pi.validation.outcome import OutcomeOptions, run_outcome
+from robust_pi.schedule_design.side_jobs import NAMES, VALIDATION_RUNS, SideJobs
 
 SUMMARY_NAME = "schedule-certificate.json"
-VALIDATION_RUNS = 16
-NAMES = ("scheduled", "traditional (scenario baseline)", "fixed (small-error node)")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -60,8 +59,6 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
     """The run of the module docstring; the node pairs' certificates are jobs on ``executor`` (None: this
     process), resumed from and kept in ``checkpoint`` (a jobs.CellCheckpoint, or None)."""
     from robust_pi.certificate import certificate_to_json
-    from robust_pi.certificate.model import FixedGains
-    from robust_pi.certificate.solve.certificate import describe
     from robust_pi.tuning.pipeline import build_problem
     from robust_pi.report.tune import CACHE_WORDS
 
@@ -75,17 +72,22 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
     joint = None
     if formulation.schedule.joint is not None:
         table, joint = design_table(scenario, problem, formulation, period, log=say)
-    say("measuring each node's effective-gain sector on the slip plant ...")
-    sectors = node_sectors(scenario, table.e_breakpoints, table.kp, formulation.schedule.sector_frequency)
     provenance = {"scenario": scenario.name, "scenario_sha256": sha256_file(scenario_path),
                   "formulation": formulation.name, "formulation_sha256": sha256_file(formulation_path)}
     source = {**provenance, "uncertain_plant": problem.loop.description,
               "identification_evidence": problem.loop.evidence}
-    verdicts = run_cells(problem, table.kp, table.ki, source=source, executor=executor, checkpoint=checkpoint, log=say)
-    say(f"validating on the nonlinear slip plant ({VALIDATION_RUNS} draws and the heavy corner; latency in its range and one sample beyond) ...")
-    small = (float(table.kp[0, 0]), float(table.ki[0, 0]))
-    validation = run_outcome(scenario, {NAMES[0]: table, NAMES[1]: problem.baseline, NAMES[2]: small},
-                             OutcomeOptions(runs=VALIDATION_RUNS, seed=seed))
+    shipped = None if executor is None else ship(problem)
+    side = SideJobs(executor, scenario=scenario, table=table, baseline=problem.baseline,
+                    omega=formulation.schedule.sector_frequency, seed=seed, shipped=shipped, loop=problem.loop)
+    if executor is not None:
+        say("on the executor beside the node pairs: the nodes' sectors and the validation on the nonlinear slip "
+            f"plant ({VALIDATION_RUNS} draws and the heavy corner), and the hull LMI ...")
+    verdicts = run_cells(problem, table.kp, table.ki, source=source, executor=executor, checkpoint=checkpoint, log=say,
+                         shipped=shipped)
+    if executor is None:
+        say("measuring each node's effective-gain sector and validating on the nonlinear slip plant "
+            f"({VALIDATION_RUNS} draws and the heavy corner; latency in its range and one sample beyond) ...")
+    sectors, validation = side.nonlinear()
     goal = formulation.objective.goal
     mu = [[next(v.mu_grid for v in verdicts if (i, j) in v.nodes) for j in range(table.shape[1])]
           for i in range(table.shape[0])]
@@ -95,14 +97,14 @@ def run_schedule_tune(scenario, formulation, *, scenario_path: Path, formulation
                               provenance={**provenance, "seed": int(seed)}, certificate=SUMMARY_NAME)
     summary_doc = schedule_certificate(verdicts, sectors, goal=goal, provenance=provenance)
     summary_doc["design"] = joint.describe() if joint is not None else {"method": "table as written in the formulation"}
-    say("quadratic stability over the hull of the table's gains (nominal plant, then with the corners) ...")
-    summary_doc["hull"] = hull_certificate(problem.loop, table.kp, table.ki)
+    if executor is None:
+        say("quadratic stability over the hull of the table's gains (nominal plant, then with the corners) ...")
+    summary_doc["hull"] = side.hull()
     files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
              SUMMARY_NAME: dumps_json(summary_doc).encode()}
     for v in verdicts:
-        if v.proven:
-            named = describe(v.certificate, goal_beta=goal, controller=FixedGains(kp=v.kp, ki=v.ki, control_period=period))
-            files[certificate_name(v)] = dumps_json(certificate_to_json(named)).encode()
+        if v.proven:      # the certificate states its goal and gains (cells.certify_pair)
+            files[certificate_name(v)] = dumps_json(certificate_to_json(v.certificate)).encode()
     files["report.md"] = schedule_report(name=formulation.name, scenario=scenario.name, table=table, sectors=sectors,
                                          verdicts=verdicts, validation=validation, names=NAMES, goal=goal,
                                          cache_words=CACHE_WORDS[problem.plant_cache], joint=joint,

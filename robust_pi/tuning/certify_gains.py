@@ -34,16 +34,23 @@ LOW_BAND_SPLITS = 3
 
 
 def certify_gains(problem: TuneProblem, kp: float, ki: float, *, mu_grid: float, source: dict,
-                  headroom: float = 0.03) -> CertifyOutcome:
-    """The PI (kp, ki)'s closed loop, certified as in the module docstring (``certify_loop``)."""
+                  headroom: float = 0.03, stated: bool = False) -> CertifyOutcome:
+    """The PI (kp, ki)'s closed loop, certified as in the module docstring (``certify_loop``). ``stated``:
+    the certificate names the formulation's goal and these gains (as certificate.describe would, but
+    within its one exact check)."""
+    from robust_pi.certificate.model import FixedGains
+
+    subject = {} if not stated else {"goal_beta": problem.formulation.objective.goal,
+                                     "controller": FixedGains(kp=kp, ki=ki, control_period=problem.gp.period)}
     return certify_loop(problem, *closed_loop_matrices(problem, kp, ki), mu_grid=mu_grid, source=source,
-                        headroom=headroom)
+                        headroom=headroom, **subject)
 
 
 def certify_loop(problem: TuneProblem, A, B, C, D, *, mu_grid: float, source: dict,
-                 headroom: float = 0.03) -> CertifyOutcome:
+                 headroom: float = 0.03, goal_beta: float | None = None, controller=None) -> CertifyOutcome:
     """Any discrete closed loop M = (A, B, C, D) of ``problem``'s generalised plant (inputs [w_Δ; d],
-    outputs [z_Δ; z_p; z_u]; e.g. closed by a full-order controller), at the levels of the module docstring."""
+    outputs [z_Δ; z_p; z_u]; e.g. closed by a full-order controller), at the levels of the module docstring
+    (``goal_beta``, ``controller``: stated in the certificate, robust_pi.certificate.certify_cover)."""
     from robust_pi.certificate import CoverOptions, certify_cover
 
     blocks = [list(b) for b in problem.gp.blk_robust_performance]
@@ -57,7 +64,8 @@ def certify_loop(problem: TuneProblem, A, B, C, D, *, mu_grid: float, source: di
             cert = certify_cover(A, B, C, D, blocks, beta, dt=problem.gp.period, kind="robust-performance",
                                  names=names, ranges=block_ranges(problem.loop, len(blocks)), source=source,
                                  eps=problem.formulation.solver.certificate_eps,
-                                 cover=CoverOptions(low_band_splits=LOW_BAND_SPLITS))
+                                 cover=CoverOptions(low_band_splits=LOW_BAND_SPLITS), goal_beta=goal_beta,
+                                 controller=controller)
             tried.append((float(beta), "certified"))
             return CertifyOutcome(certificate=cert, beta=float(beta), tried=tuple(tried))
         except (NegativeVerdict, NumericalFailure) as exc:

@@ -38,6 +38,10 @@ def test_a_provable_node_is_certified_and_an_aggressive_one_is_not():
     proven, refused = verdicts
     assert proven.proven and proven.beta <= FORMULATION.objective.goal
     assert check_certificate(certificate_to_json(proven.certificate)).valid
+    doc = certificate_to_json(proven.certificate)                 # finished in the job: goal and frozen gains stated
+    assert 0.0 < doc["claim"]["goal"] <= 1.0 / FORMULATION.objective.goal
+    controller = doc["system"]["controller"]
+    assert (controller["kp"], controller["ki"], controller["control_period"]) == (*timid, problem.gp.period)
     assert not refused.proven and refused.certificate is None
     assert "unstable" in refused.reason or "not provable" in refused.reason
     sectors = NodeSectors(amplitude=np.zeros((3, 1)), lo=np.ones((3, 1)), hi=np.ones((3, 1)), frequency=15.0,

@@ -14,7 +14,7 @@ from robust_pi.io.digest import sha256_file
 from robust_pi.scenario import default_scenario_path, load_scenario
 from robust_pi.tuning.pipeline import build_problem
 from robust_pi.certificate.check.quadratic import prove_quadratic_stability
-from robust_pi.schedule_design.hull import hull_certificate, hull_words, incremental_loop_matrix
+from robust_pi.schedule_design.hull import IMPLIED, hull_certificate, hull_words, incremental_loop_matrix
 from robust_pi.tuning.genplant import lower_lft, pi_controller
 
 REPO = Path(__file__).resolve().parents[2]
@@ -48,4 +48,5 @@ def test_the_joint_table_is_proven_for_the_nominal_plant_and_a_table_with_an_uns
     rho = max(abs(np.linalg.eigvals(incremental_loop_matrix(loop.nominal, 400.0, 3000.0, loop.period))))
     assert rho > 1.0                                        # the premise: that node is unstable when frozen
     assert not any(a["proven"] for a in wild["attempts"]) and wild["attempts"][0]["lyapunov_matrix"] is None
+    assert wild["attempts"][1]["reason"] == IMPLIED          # the larger LMI holds the failed one: not solved
     assert hull_words(wild).startswith("no common quadratic Lyapunov function")

@@ -57,17 +57,21 @@ def piece_solver(system: System, structure: BlockStructure, *, dt: float | None,
 
 def assemble_certificate(system: System, structure: BlockStructure, beta: float, pieces: Sequence[Piece], *,
                          dt: float | None, eps: float, bits: int, kind: str = "robust-stability",
-                         names=None, ranges=None, method: str = "gkyp-piecewise-constant-dg") -> Certificate:
-    """Claim + system + proof, then the exact re-check; NumericalFailure if rounding broke it."""
+                         names=None, ranges=None, method: str = "gkyp-piecewise-constant-dg",
+                         goal_beta: float | None = None, controller: FixedGains | None = None) -> Certificate:
+    """Claim + system + proof, then the exact re-check; NumericalFailure if rounding broke it. ``goal_beta`` and
+    ``controller`` state, as ``describe`` does, what the proof is about, here before its one exact check."""
     discrete = dt is not None
     intervals = None if [p.interval for p in pieces] == [ALL] else [p.interval for p in pieces]
     claim = Claim(kind=ClaimKind(kind), beta=float(beta), margin=_margin(beta), covers=_covers(intervals, discrete, dt),
                   blocks=tuple(tuple(b) for b in structure.to_blk()),
                   names=None if names is None else tuple(names),
                   ranges=None if ranges is None else tuple(None if r is None else tuple(r) for r in ranges),
-                  domain=TimeDomain.DISCRETE if discrete else TimeDomain.CONTINUOUS, dt=dt)
+                  domain=TimeDomain.DISCRETE if discrete else TimeDomain.CONTINUOUS, dt=dt,
+                  goal=None if goal_beta is None else _margin(goal_beta))
     proof = Proof(method=method, lyapunov=_lyapunov(system.A, discrete, bits), pieces=tuple(pieces),
                   eps=eps, rounding_bits=bits)
+    system = system if controller is None else replace(system, controller=controller)
     cert = Certificate(claim=claim, system=system, proof=proof)
     report = check_certificate(certificate_to_json(cert))
     if not report.valid:

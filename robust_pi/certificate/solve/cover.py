@@ -52,8 +52,10 @@ class CoverOptions:
 def certify_cover(A, B, C, D, blocks, beta: float, *, dt: float | None = None, eps: float = 1e-6,
                   bits: int = 48, kind: str = "robust-stability", names=None, ranges=None,
                   source: dict | None = None, cover: CoverOptions = CoverOptions(),
-                  options: KypOptions = KypOptions()) -> Certificate:
-    """Certify mu(M) < beta at every frequency with a refined cover of GKYP pieces."""
+                  options: KypOptions = KypOptions(), goal_beta: float | None = None,
+                  controller=None) -> Certificate:
+    """Certify mu(M) < beta at every frequency with a refined cover of GKYP pieces (``goal_beta``,
+    ``controller``: what the certificate is about, stated before its exact check, as assemble_certificate)."""
     system, structure = validated_system(A, B, C, D, blocks, source)
     check_kind(kind, structure)
     solver = piece_solver(system, structure, dt=dt, eps=eps, bits=bits, options=options)
@@ -72,7 +74,8 @@ def certify_cover(A, B, C, D, blocks, beta: float, *, dt: float | None = None, e
             todo[:0] = halves
     pieces.sort(key=lambda p: p.interval[0])
     return assemble_certificate(system, structure, beta, pieces, dt=dt, eps=eps, bits=bits, kind=kind,
-                                names=names, ranges=ranges, method="gkyp-piecewise-constant-dg")
+                                names=names, ranges=ranges, method="gkyp-piecewise-constant-dg",
+                                goal_beta=goal_beta, controller=controller)
 
 
 def _stop_if_pointwise_infeasible(system, structure, beta: float, omega: float, dt: float | None) -> None:
