@@ -17,9 +17,10 @@ code is the same rule (1: the full-order loop's goal is not certified).
 
 A formulation of kind ``"scheduled"`` certifies its distinct node gain pairs as independent jobs
 (robust_pi.schedule_design.jobs): in this process, on ``--workers N`` local processes or on the Dask
-scheduler at ``--scheduler ADDRESS`` (the executors of ``simulate``), each finished pair kept in
-DIR/.tune-checkpoint/ until the outputs are written, so a rerun of an interrupted schedule tune
-resumes without redoing finished pairs. ``--workers`` and ``--scheduler`` apply to schedules only.
+scheduler at ``--scheduler ADDRESS`` (the executors of ``simulate``), beside two more jobs on the same
+executor (the nodes' sectors with the nonlinear validation, the hull LMI: schedule_design.side_jobs),
+each finished pair kept in DIR/.tune-checkpoint/ until the outputs are written, so a rerun of an
+interrupted schedule tune resumes without redoing finished pairs. ``--workers`` and ``--scheduler`` apply to schedules only.
 """
 
 from __future__ import annotations

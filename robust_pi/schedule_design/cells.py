@@ -8,7 +8,9 @@ the identified uncertain set, every frequency, exact re-check), against the form
 * nominal loop unstable at the frozen gains → not proven (the poles are given);
 * grid upper bound of μ (robust performance, the formulation's weights) ≥ goal → not attempted:
   the set cannot prove the node (not a verdict that the node is unstable);
-* otherwise the cover is tried; proven only when a level ≤ goal certifies. The certificate states what it
+* otherwise the cover is tried at levels ≤ goal only (certify_gains with ``up_to_goal``: a certificate at
+  a higher level would not prove the node; when (1 + headroom)·(grid μ) is above the goal, the goal
+  itself is tried); proven when one certifies. The certificate states what it
   is about (the goal and the frozen gains) before its exact check, so the node's certificate file is
   finished inside the job, with one exact check, where it runs in parallel with the others.
 
@@ -77,7 +79,7 @@ def certify_pair(problem, p: float, i: float, nodes: tuple[tuple[int, int], ...]
         return NodeVerdict(kp=p, ki=i, nodes=nodes, mu_grid=mu, beta=None, certificate=None,
                            reason=f"grid upper bound of mu {mu:.4g} >= goal {goal:g}: not provable on this set")
     say(f"certifying node Kp = {p:g}, Ki = {i:g} (grid mu {mu:.4g}) ...")
-    result = certify_gains(problem, p, i, mu_grid=mu, source=source, stated=True)
+    result = certify_gains(problem, p, i, mu_grid=mu, source=source, stated=True, up_to_goal=True)
     ok = result.certificate is not None and result.beta <= goal
     return NodeVerdict(kp=p, ki=i, nodes=nodes, mu_grid=mu, beta=result.beta if ok else None,
                        certificate=result.certificate if ok else None,

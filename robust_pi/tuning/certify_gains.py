@@ -6,7 +6,8 @@ integer-sample delay, incremental PI, Tustin weights) with the robust-performanc
 pieces (robust_pi.certificate.certify_cover, Iwasaki & Hara 2005; exact rational re-check). The
 level tried first is (1 + headroom)·(grid μ upper bound), then the goal if it is higher, then
 2× the first level (a weaker but still proven statement); the first level that certifies is
-kept. A solver breakdown (not a negative verdict) at or above the goal stops the attempts. If none does, or the nominal loop is unstable, there is no
+kept. With ``up_to_goal`` (a schedule node, which only a level <= goal proves) the levels are the
+first and the goal, or the goal alone when the first is above it. A solver breakdown (not a negative verdict) at or above the goal stops the attempts. If none does, or the nominal loop is unstable, there is no
 certificate and the verdict is negative: the certificate then proves nothing and is not written
 as if it did (``CertifyOutcome.certificate`` is None, the reason is kept).
 """
@@ -34,7 +35,7 @@ LOW_BAND_SPLITS = 3
 
 
 def certify_gains(problem: TuneProblem, kp: float, ki: float, *, mu_grid: float, source: dict,
-                  headroom: float = 0.03, stated: bool = False) -> CertifyOutcome:
+                  headroom: float = 0.03, stated: bool = False, up_to_goal: bool = False) -> CertifyOutcome:
     """The PI (kp, ki)'s closed loop, certified as in the module docstring (``certify_loop``). ``stated``:
     the certificate names the formulation's goal and these gains (as certificate.describe would, but
     within its one exact check)."""
@@ -43,11 +44,21 @@ def certify_gains(problem: TuneProblem, kp: float, ki: float, *, mu_grid: float,
     subject = {} if not stated else {"goal_beta": problem.formulation.objective.goal,
                                      "controller": FixedGains(kp=kp, ki=ki, control_period=problem.gp.period)}
     return certify_loop(problem, *closed_loop_matrices(problem, kp, ki), mu_grid=mu_grid, source=source,
-                        headroom=headroom, **subject)
+                        headroom=headroom, up_to_goal=up_to_goal, **subject)
+
+
+def levels_to_try(mu_grid: float, goal: float, headroom: float, up_to_goal: bool = False) -> list[float]:
+    """The levels of the module docstring, in the order they are tried."""
+    first = (1.0 + headroom) * mu_grid
+    levels = [first] + ([goal] if goal > first else []) + [2.0 * first]
+    if up_to_goal:      # the LMI is easier at a higher level, so after the goal failed a lower one would too
+        return [first, goal] if first < goal else [goal]
+    return levels
 
 
 def certify_loop(problem: TuneProblem, A, B, C, D, *, mu_grid: float, source: dict,
-                 headroom: float = 0.03, goal_beta: float | None = None, controller=None) -> CertifyOutcome:
+                 headroom: float = 0.03, goal_beta: float | None = None, controller=None,
+                 up_to_goal: bool = False) -> CertifyOutcome:
     """Any discrete closed loop M = (A, B, C, D) of ``problem``'s generalised plant (inputs [w_Δ; d],
     outputs [z_Δ; z_p; z_u]; e.g. closed by a full-order controller), at the levels of the module docstring
     (``goal_beta``, ``controller``: stated in the certificate, robust_pi.certificate.certify_cover)."""
@@ -56,10 +67,8 @@ def certify_loop(problem: TuneProblem, A, B, C, D, *, mu_grid: float, source: di
     blocks = [list(b) for b in problem.gp.blk_robust_performance]
     names = list(problem.loop.names) + ["performance"]
     goal = problem.formulation.objective.goal
-    first = (1.0 + headroom) * mu_grid
-    levels = [first] + ([goal] if goal > first else []) + [2.0 * first]
     tried = []
-    for beta in levels:
+    for beta in levels_to_try(mu_grid, goal, headroom, up_to_goal):
         try:
             cert = certify_cover(A, B, C, D, blocks, beta, dt=problem.gp.period, kind="robust-performance",
                                  names=names, ranges=block_ranges(problem.loop, len(blocks)), source=source,

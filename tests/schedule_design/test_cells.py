@@ -7,6 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from robust_pi.certificate import certificate_to_json
 from robust_pi.certificate.check import check_certificate
@@ -50,3 +51,13 @@ def test_a_provable_node_is_certified_and_an_aggressive_one_is_not():
     assert doc["schema"] == SCHEMA and doc["summary"].startswith("1 of 3 nodes (1 of 2 distinct gain pairs)")
     assert "frozen-point guarantees only" in doc["scope"] and "simulation" in doc["scope"]
     assert [n["certificate"] for n in doc["nodes"]] == ["certificates/node-0-0.json", None]
+
+
+def test_a_node_is_tried_at_levels_up_to_the_goal_only():
+    from robust_pi.tuning.certify_gains import levels_to_try
+
+    assert levels_to_try(0.5, 1.0, 0.03) == pytest.approx([0.515, 1.0, 1.03])          # fixed gains: as before
+    assert levels_to_try(0.5, 1.0, 0.03, up_to_goal=True) == pytest.approx([0.515, 1.0])
+    assert levels_to_try(0.972, 1.0, 0.03) == pytest.approx([1.00116, 2.00232])
+    assert levels_to_try(0.972, 1.0, 0.03, up_to_goal=True) == [1.0]   # 1.03 x grid mu is above: the goal itself
+    assert levels_to_try(0.2, 1.0, 0.03, up_to_goal=True) == pytest.approx([0.206, 1.0])
