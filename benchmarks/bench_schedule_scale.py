@@ -8,8 +8,8 @@ distinct gain pairs, so every node is its own job: the shipped table's regimes (
 more proportional gain in the launch band, integral action at large errors), each node's Kp lowered by 2.5 %
 per |Δe_y| column and Ki raised by 5 % per column. Each run is ``robust-pi tune`` in a fresh process on a
 fresh output folder (identification loaded from the package's shipped plant, as for the default scenario),
-with ``--workers N``: the wall-clock time of the whole verb (start-up, sectors, the node certificates on N
-processes, the short nonlinear validation, the writes). The outputs of the runs are compared byte for byte
+with ``--workers N``: the wall-clock time of the whole verb (start-up, then on N processes the sectors with
+the short nonlinear validation, the hull LMI and the node certificates, then the writes). The outputs of the runs are compared byte for byte
 (they must be identical) and the number of proven nodes is printed, with each run's CPU seconds (the
 process and its workers) and the 1-minute load average: on a machine shared with other work the wall
 times, and so their ratio, depend on what else runs. So each process's own CPU seconds are printed too
