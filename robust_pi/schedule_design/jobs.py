@@ -111,7 +111,7 @@ _LOADED: dict[str, object] = {}
 _LOADING = threading.Lock()      # a Dask worker may run several jobs in threads of one process
 
 
-def _problem(shipped: bytes):
+def shipped_problem(shipped: bytes):
     """The problem of ``ship``'s bytes, loaded once per worker process (the last one kept)."""
     key = sha256_bytes(shipped)
     with _LOADING:
@@ -123,7 +123,7 @@ def _problem(shipped: bytes):
 
 def cell_job(shipped: bytes, pair: Pair, nodes: Nodes, source: dict) -> dict:
     """One cell job (module docstring): the record of the pair's verdict (what a worker returns)."""
-    return verdict_record(certify_pair(_problem(shipped), pair[0], pair[1], nodes, source=source))
+    return verdict_record(certify_pair(shipped_problem(shipped), pair[0], pair[1], nodes, source=source))
 
 
 def record_name(nodes: Nodes) -> str:

@@ -23,7 +23,7 @@ from concurrent.futures import Executor
 from typing import Callable
 
 from robust_pi.schedule_design.hull import hull_certificate
-from robust_pi.schedule_design.jobs import _problem, ship
+from robust_pi.schedule_design.jobs import shipped_problem, ship
 
 #: Nonlinear validation of a schedule tune: draws of the scenario (and its heavy corner), as for every tune.
 VALIDATION_RUNS = 16
@@ -52,7 +52,7 @@ def nonlinear(scenario, table, baseline: tuple[float, float], omega: float, seed
 
 def hull_job(shipped: bytes, kp, ki) -> dict:
     """The hull entry (hull.hull_certificate) of the table (kp, ki) for the shipped problem's loop."""
-    return hull_certificate(_problem(shipped).loop, kp, ki)
+    return hull_certificate(shipped_problem(shipped).loop, kp, ki)
 
 
 class SideJobs:

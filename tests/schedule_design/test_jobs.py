@@ -20,7 +20,7 @@ from robust_pi.formulation.loader import load_formulation
 from robust_pi.io.atomic import dumps_json
 from robust_pi.schedule_design.cells import NodeVerdict
 from robust_pi.schedule_design.jobs import (FOLDER, CellCheckpoint, record_name, run_cells, ship, verdict_from_record,
-                                            verdict_record, _problem)
+                                            verdict_record, shipped_problem)
 from robust_pi.tuning.pipeline import grid_mu
 from robust_pi.validation.executors import job_executor
 from dev_heading import dev_problem
@@ -100,7 +100,7 @@ def test_serial_verdicts_are_in_table_order_and_the_proven_one_rechecks(serial, 
 
 
 def test_shipped_problem_rebuilds_the_same_matrices(problem):
-    loaded = _problem(ship(problem))
+    loaded = shipped_problem(ship(problem))
     for a, b in ((problem.loop.lft, loaded.loop.lft), (problem.loop.nominal, loaded.loop.nominal)):
         for m in "ABCD":
             assert np.array_equal(getattr(a, m), getattr(b, m))
