@@ -136,6 +136,8 @@ def box_attempt(loop, pairs, start) -> dict:
         cover, vertices = box_vertices(loop, law, pairs)
     except NotCovered as exc:
         return {"plants": BOX, "proven": False, "reason": str(exc), "lyapunov_matrix": None}
+    if start is not None and np.shape(start) != np.shape(vertices[0][0]):
+        start = None        # the nominal realisation has other states than the uncertain loop (an LFT whose δ = 0 is another model)
     out = {"plants": BOX, "cover": cover.describe(), "method": COMMON,
            **hull_attempt([v for row in vertices for v in row], start=start)}
     if out["proven"]:
