@@ -50,6 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
+from robust_pi.io.fork_map import ordered_map
 from robust_pi.uncertain.cover import Envelope
 from robust_pi.uncertain.design import best_continuous_fit, crossover, design_continuous_weight
 from robust_pi.uncertain.corners import Corner, Sensitivity, directional_corners, screening_draw, sensitivities
@@ -129,15 +130,25 @@ def step_fits(scenario, data: StepData) -> tuple[RunFit, ...]:
     """fit_run of every run of ``data``; a run in which the robot did not turn is bad input (traction.py).
 
     Checked before any further experiment, so such a scenario is refused without the sine runs.
+    The runs' fits are independent, so they are made on the machine's cores (robust_pi.io.fork_map).
     """
-    fits = []
-    for y in data.y:
-        try:
-            fits.append(fit_run(y, data.Tc, WINDOW))
-        except NoYawResponse:
-            fits.append(None)
+    fits = list(ordered_map(_step_fit, [(y, data.Tc) for y in data.y]))
     require_turned(scenario, data.labels, data.conditions, fits)
     return tuple(fits)
+
+
+def _step_fit(job) -> RunFit | None:
+    """fit_run of one (response, Tc) over WINDOW; None when the robot did not turn."""
+    y, Tc = job
+    try:
+        return fit_run(y, Tc, WINDOW)
+    except NoYawResponse:
+        return None
+
+
+def _frequency_fit(job) -> RunFit:
+    """fit_frequency of one (response, omega, Tc, step fit)."""
+    return fit_frequency(*job)
 
 
 def screen_corners(scenario, *, seed: int, options: StepOptions = StepOptions()):
@@ -168,7 +179,8 @@ def fit_plants(scenario, experiments: ExperimentSet, *, seed: int, options: Step
         array.setflags(write=False)
     steps = step_fits(scenario, data)
     frequency = measure_frequency_response(scenario, data, experiments, seed=seed)
-    fits = tuple(fit_frequency(frequency.G[i], frequency.omega, data.Tc, f) for i, f in enumerate(steps))
+    jobs = [(frequency.G[i], frequency.omega, data.Tc, f) for i, f in enumerate(steps)]
+    fits = tuple(ordered_map(_frequency_fit, jobs))
     outliers = tuple(i for i, (f, st) in enumerate(zip(fits, steps))
                      if st.residual > RESIDUAL_LIMIT or f.residual > FREQUENCY_RESIDUAL_LIMIT)
     return PlantFits(data=data, frequency=frequency, step_fits=steps, fits=fits, outliers=outliers)

@@ -22,6 +22,8 @@ from fractions import Fraction
 
 from flint import acb, arb
 
+from robust_pi.io.fork_map import ordered_map
+
 from robust_pi.uncertain.dual import Dual, modulus_bounds
 from robust_pi.uncertain.sampled_terms import (ModelConstants, lag_part_bound, model_numerator, reference_numerator,
                                                shifted, true_numerator, unit_q)
@@ -129,34 +131,75 @@ def prove_sampled_cover(weight, constants: ModelConstants, *, tau: tuple[float, 
 
     [0, pi] is cut into ``bands`` equal theta-bands, each decided by depth-first bisection with at
     most ``band_boxes`` boxes; a band that runs out is reported open as a whole, and so is every
-    band not started once ``max_boxes`` have been used in total.
+    band not started once ``max_boxes`` have been used in total (bands taken in order of theta).
+    A band's outcome depends on that band alone, so the bands are decided on the machine's cores
+    (robust_pi.io.fork_map, in order) and their box counts summed in order afterwards: the result,
+    box count included, is the one the bands decided one after the other give.
     """
-    Tc, count, open_bands = constants.Tc, 0, []
-    pieces = delay_pieces(delay[0], delay[1], Tc)
+    pieces = delay_pieces(delay[0], delay[1], constants.Tc)
     edges = [THETA_MAX * i / bands for i in range(bands)] + [THETA_MAX]
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        if count >= max_boxes:
-            open_bands.append((lo, hi))
-            continue
-        stack = [(m, tuple([(lo, hi), tau, (g_lo, g_hi)] + ([(0.0, tau_x_max)] if tau_x_max > 0.0 else [])))
-                 for m, g_lo, g_hi in pieces]
-        used = 0
-        while stack:
-            m, box = stack.pop()
-            used += 1
-            verdict = check_box(box, m, constants, weight, creep)
-            if verdict == "proven":
-                continue
-            if verdict == "refuted":
-                return SampledProofResult(proven=False, boxes=count + used, open_theta=(), witness=_witness(box, m, Tc))
-            a, b = box[verdict]
-            mid = 0.5 * (a + b)
-            if used + len(stack) >= band_boxes or not a < mid < b:
-                open_bands.append((lo, hi))
+    jobs = [_Band(lo=lo, hi=hi, pieces=tuple(pieces), tau=tuple(tau), tau_x_max=tau_x_max, constants=constants,
+                  weight=weight, creep=creep, band_boxes=band_boxes) for lo, hi in zip(edges[:-1], edges[1:])]
+    count, open_bands = 0, []
+    outcomes = ordered_map(_decide_band, jobs)
+    try:
+        for i, job in enumerate(jobs):
+            if count >= max_boxes:   # the budget is spent: this band (and every later one) is open
+                open_bands += [(j.lo, j.hi) for j in jobs[i:]]
                 break
-            stack += [(m, box[:verdict] + (half,) + box[verdict + 1:]) for half in ((mid, b), (a, mid))]
-        count += used
+            outcome = next(outcomes)
+            if outcome.witness is not None:
+                return SampledProofResult(proven=False, boxes=count + outcome.used, open_theta=(),
+                                          witness=outcome.witness)
+            if not outcome.proven:
+                open_bands.append((job.lo, job.hi))
+            count += outcome.used
+    finally:
+        outcomes.close()
     return SampledProofResult(proven=not open_bands, boxes=count, open_theta=_merge(open_bands), witness=None)
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Band:
+    """One theta-band of prove_sampled_cover with everything its bisection needs."""
+
+    lo: float
+    hi: float
+    pieces: tuple[tuple[int, float, float], ...]
+    tau: tuple[float, float]
+    tau_x_max: float
+    constants: ModelConstants
+    weight: object
+    creep: float
+    band_boxes: int
+
+
+@dataclass(frozen=True, kw_only=True)
+class _BandOutcome:
+    used: int                                   # boxes checked, the refuted one included
+    proven: bool                                # every box of the band proven
+    witness: tuple[float, float, float, float] | None
+
+
+def _decide_band(band: _Band) -> _BandOutcome:
+    """Depth-first bisection of one band: proven, open (``band_boxes`` reached) or refuted (a witness)."""
+    lag = [(0.0, band.tau_x_max)] if band.tau_x_max > 0.0 else []
+    stack = [(m, tuple([(band.lo, band.hi), band.tau, (g_lo, g_hi)] + lag)) for m, g_lo, g_hi in band.pieces]
+    used = 0
+    while stack:
+        m, box = stack.pop()
+        used += 1
+        verdict = check_box(box, m, band.constants, band.weight, band.creep)
+        if verdict == "proven":
+            continue
+        if verdict == "refuted":
+            return _BandOutcome(used=used, proven=False, witness=_witness(box, m, band.constants.Tc))
+        a, b = box[verdict]
+        mid = 0.5 * (a + b)
+        if used + len(stack) >= band.band_boxes or not a < mid < b:
+            return _BandOutcome(used=used, proven=False, witness=None)
+        stack += [(m, box[:verdict] + (half,) + box[verdict + 1:]) for half in ((mid, b), (a, mid))]
+    return _BandOutcome(used=used, proven=True, witness=None)
 
 
 def _witness(box, m: int, Tc: float) -> tuple[float, float, float, float]:

@@ -3,12 +3,15 @@
 import math
 
 import numpy as np
+import pytest
 from flint import arb
+
+from robust_pi.io.fork_map import limit_workers
 
 from robust_pi.uncertain.cover import CoverStatus
 from robust_pi.uncertain.sampled import sampled_response
 from robust_pi.uncertain.sampled_claim import constants_of, with_sampled_claim
-from robust_pi.uncertain.sampled_proof import check_box, delay_pieces
+from robust_pi.uncertain.sampled_proof import check_box, delay_pieces, prove_sampled_cover
 from robust_pi.uncertain.sampled_terms import shifted, true_numerator, unit_q
 from robust_pi.uncertain.discrete import discretise
 
@@ -95,3 +98,20 @@ def test_budget_exhaustion_is_reported_as_undecided_pieces(plant):
     assert proof.sampled_data_pieces and not any(p.proven for p in proof.sampled_data_pieces)
     assert proof.sampled_data_pieces[0].lo == 0.0 and proof.sampled_data_pieces[-1].hi >= math.pi / TC
     assert "tau_x in [0, 0.008]" in proof.sampled_data_region
+
+
+@pytest.mark.parametrize("scale, budget", [(1.0, dict(bands=8, band_boxes=400, max_boxes=1500)),
+                                           (0.02, dict(bands=8, band_boxes=400, max_boxes=20_000))])
+def test_bands_on_two_workers_give_the_serial_result(plant, scale, budget):
+    """The bands decided in worker processes give the result, box count, open bands and witness
+    included, of the bands decided one after the other (a budget-limited and a refuted case)."""
+    d = discretise(plant, TC, prove_sampled=False)
+    weight = d.weight.scaled(scale)
+    args = dict(tau=(plant.tau.lo, plant.tau.hi), delay=(plant.delay_lo, plant.delay_hi),
+                tau_x_max=plant.neglected_lag, creep=plant.creep, **budget)
+    with limit_workers(1):
+        serial = prove_sampled_cover(weight, constants_of(d), **args)
+    parallel = prove_sampled_cover(weight, constants_of(d), **args)
+    assert parallel == serial
+    assert (serial.witness is not None) == (scale < 1.0)
+    assert serial.witness is not None or serial.open_theta

@@ -1,0 +1,58 @@
+"""robust_pi.io.fork_map: the pool gives what a map in this process gives, in order, and the same errors."""
+
+import os
+import threading
+
+import pytest
+
+from robust_pi.errors import NumericalFailure
+from robust_pi.io.fork_map import available_workers, can_fork, limit_workers, ordered_map
+
+
+def _square_and_pid(x):
+    return x * x, os.getpid()
+
+
+def _fails_on_three(x):
+    if x == 3:
+        raise NumericalFailure("step three", "went wrong", "try four")
+    return x
+
+
+@pytest.mark.skipif(not can_fork(), reason="needs fork and a single-threaded test process")
+def test_two_workers_give_the_serial_results_in_order_from_other_processes():
+    values = list(ordered_map(_square_and_pid, range(12), workers=2))
+    assert [v for v, _ in values] == [x * x for x in range(12)]
+    assert {pid for _, pid in values} - {os.getpid()}   # some items ran in a worker
+
+
+def test_one_worker_maps_in_this_process():
+    with limit_workers(1):
+        assert available_workers() == 1
+        values = list(ordered_map(_square_and_pid, range(5)))
+    assert values == [(x * x, os.getpid()) for x in range(5)]
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_an_error_in_fn_is_the_original_exception_at_its_item(workers):
+    """A NumericalFailure (keyword fields that pickling would lose) reaches the caller whole, after the
+    earlier items."""
+    seen = []
+    with pytest.raises(NumericalFailure) as caught:
+        for value in ordered_map(_fails_on_three, range(6), workers=workers):
+            seen.append(value)
+    assert seen == [0, 1, 2]
+    assert caught.value.step == "step three" and caught.value.hint == "try four"
+
+
+def test_no_fork_while_another_thread_runs():
+    release = threading.Event()
+    other = threading.Thread(target=release.wait)
+    other.start()
+    try:
+        assert not can_fork()
+        values = list(ordered_map(_square_and_pid, range(4), workers=2))
+    finally:
+        release.set()
+        other.join()
+    assert {pid for _, pid in values} == {os.getpid()}
