@@ -44,6 +44,7 @@ calibration on these runs, re-checked on fresh runs in the tests -- evidence, no
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from dataclasses import dataclass
 
@@ -51,7 +52,7 @@ import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
 from robust_pi.io.fork_map import ordered_map
-from robust_pi.uncertain.cover import Envelope
+from robust_pi.uncertain.cover import CoverStatus, Envelope
 from robust_pi.uncertain.design import best_continuous_fit, crossover, design_continuous_weight
 from robust_pi.uncertain.corners import Corner, Sensitivity, directional_corners, screening_draw, sensitivities
 from robust_pi.uncertain.experiments import (ExperimentSet, FrequencyData, SineOptions, StepData, StepOptions,
@@ -63,6 +64,7 @@ from robust_pi.uncertain.heading import UncertainHeadingPlant
 from robust_pi.uncertain.membership import membership_ratios
 from robust_pi.uncertain.parameters import UncertainParameter
 from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.sampled_claim import with_sampled_claim
 from robust_pi.uncertain.traction import require_turned
 
 #: rad/s, taken from the step responses (experiments.step_frequency_response): below the sine
@@ -247,11 +249,26 @@ def calibrate(ranges: IdentifiedRanges, *, headroom: float = 1.1) -> Calibration
         discrete = discretise(plant, freq.Tc, prove_sampled=False)  # screening: the grid design only
         ratios = membership_ratios(discrete, freq.omega, freq.G[rows])
         if np.all(ratios <= 1.0 / headroom):
-            discrete = discretise(plant, freq.Tc)  # the chosen one: sampled-data cover proven (sampled_claim.py)
+            discrete = with_sampled_proof(plant, discrete)  # the chosen one: sampled-data cover proven
             ratios = membership_ratios(discrete, freq.omega, freq.G[rows])
             return Calibration(plant=plant, discrete=discrete, ratios=ratios, tried=tried)
     raise NumericalFailure("uncertain plant calibration", "no candidate weight holds every identified run",
                            "the first-order class does not fit this scenario; a richer class is needed")
+
+
+def with_sampled_proof(plant: UncertainHeadingPlant, screened):
+    """``discretise(plant, Tc)`` (the sampled-data cover proven, sampled_claim.py) from its grid-only
+    version ``screened = discretise(plant, Tc, prove_sampled=False)``, without designing W_d again.
+
+    design.design_discrete_weight takes the first weight of its search that is proven on the envelope
+    and covers the sampled grid, and with the proof on, the first such weight whose rigorous claim is
+    not refuted. ``screened`` holds that first weight; when its claim is not refuted it is the answer
+    with the claim added, and otherwise the search goes on in ``discretise``.
+    """
+    proof = with_sampled_claim(screened.cover, screened, screened.weight)
+    if proof.sampled_data_status is CoverStatus.REFUTED:
+        return discretise(plant, screened.Tc)
+    return dataclasses.replace(screened, cover=proof)
 
 
 def build_uncertain_plant(scenario, ranges: IdentifiedRanges, *, headroom: float = 1.1) -> UncertainHeadingPlant:

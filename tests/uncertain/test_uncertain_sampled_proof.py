@@ -115,3 +115,20 @@ def test_bands_on_two_workers_give_the_serial_result(plant, scale, budget):
     assert parallel == serial
     assert (serial.witness is not None) == (scale < 1.0)
     assert serial.witness is not None or serial.open_theta
+
+
+def test_the_screened_plant_with_its_claim_is_the_proven_discretisation():
+    """identify.with_sampled_proof (the grid-only plant plus the rigorous claim) gives what
+    discretise with the proof gives, weight and cover proof included (a narrow plant: a short proof)."""
+    from robust_pi.uncertain.heading import UncertainHeadingPlant
+    from robust_pi.uncertain.identify import with_sampled_proof
+    from robust_pi.uncertain.parameters import UncertainParameter
+    from robust_pi.uncertain.weights import ContinuousWeight
+
+    narrow = UncertainHeadingPlant(
+        k=UncertainParameter(name="k", nominal=0.95, lo=0.9, hi=1.0, unit="1"),
+        tau=UncertainParameter(name="tau", nominal=0.0205, lo=0.02, hi=0.021, unit="s"),
+        delay_lo=0.005, delay_hi=0.0055, neglected_lag=0.001, weight=ContinuousWeight(b1=0.03, b0=0.01, a1=0.012))
+    proven = discretise(narrow, TC)
+    assert proven.cover.sampled_data_status is not None
+    assert with_sampled_proof(narrow, discretise(narrow, TC, prove_sampled=False)) == proven
