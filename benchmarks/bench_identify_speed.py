@@ -1,6 +1,6 @@
 """Identification with the box's corners: the fits and proof on the machine's cores against one process.
 
-Run: ``python benchmarks/bench_identify_speed.py [--formulation FILE] [--repeat N] [--cold-numba]``.
+Run: ``python benchmarks/bench_identify_speed.py [--formulation FILE] [--repeat N] [--cold-numba] [--root CHECKOUT]``.
 
 What is timed is the identification step of ``robust-pi tune`` on an empty plant cache for the
 formulation's ``[identification]`` (default formulations/robust-pi-covering-v1.toml: 16 draws, the
@@ -16,9 +16,12 @@ Two variants in this process, alternating, every in-process cache emptied before
 For each it prints wall time and CPU time (user + sys of this process and of the pool workers it
 reaped: resource.RUSAGE_CHILDREN), split into the simulations, the fits, the sampled-data proof and
 the rest, and whether the two plant documents are byte-identical. The ratio printed is one process
-/ cores, of wall and of CPU. ``--cold-numba`` first runs the same identification once in a child
-process with an empty ``NUMBA_CACHE_DIR`` (the engine compiled as on a fresh installation) and
-prints its wall and CPU. Numbers: benchmarks/README.md "identification with the corners".
+/ cores, of wall and of CPU. Both variants include calibrate's reuse of the chosen candidate's grid
+design (identify.with_sampled_proof); ``--root CHECKOUT`` measures the whole change instead: that
+checkout's identification (e.g. a ``git archive`` of the commit before) and this one's, each in a
+fresh child process, alternating, with their documents compared. ``--cold-numba`` first runs the
+identification once in a child process with an empty ``NUMBA_CACHE_DIR`` (the engine compiled as
+on a fresh installation). Numbers: benchmarks/README.md "identification with the corners".
 """
 
 from __future__ import annotations
@@ -137,18 +140,37 @@ def show(run: dict) -> None:
     print(f"  {run['name']:12s} {run['wall']:6.1f} s wall {run['cpu']:6.1f} s CPU   (wall/CPU s: {parts})")
 
 
-def cold_numba_run(formulation: Path) -> None:
-    """The identification once in a child with an empty numba cache: wall and CPU of the child."""
-    with tempfile.TemporaryDirectory(prefix="robust-pi-numba-") as tmp:
-        env = {**os.environ, "NUMBA_CACHE_DIR": tmp, "PYTHONPATH": os.pathsep.join(
-            p for p in (str(REPOSITORY), os.environ.get("PYTHONPATH")) if p)}
+def child_run(formulation: Path, root: Path, numba_cache: str | None = None) -> tuple[float, float, bytes]:
+    """The identification once in a child process running ``root``'s package (``numba_cache``: its
+    NUMBA_CACHE_DIR): wall and CPU of the child (its pool workers included) and the document's bytes."""
+    with tempfile.TemporaryDirectory(prefix="robust-pi-identify-") as tmp:
+        env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in (str(root), os.environ.get("PYTHONPATH")) if p)}
+        if numba_cache is not None:
+            env["NUMBA_CACHE_DIR"] = numba_cache
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
-        subprocess.run([sys.executable, __file__, "--formulation", str(formulation), "--once"], env=env, check=True)
+        subprocess.run([sys.executable, __file__, "--formulation", str(formulation), "--once", str(Path(tmp) / "doc")],
+                       env=env, check=True, cwd=tmp)
+        wall = time.perf_counter() - t
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
-    print(f"cold numba cache (child process, imports and engine compile included): "
-          f"{time.perf_counter() - t:.1f} s wall, {cpu:.1f} s CPU")
+        document = (Path(tmp) / "doc").read_bytes()
+    return wall, (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime), document
+
+
+def compare_checkouts(formulation: Path, root: Path, repeat: int) -> None:
+    """``root``'s identification against this checkout's, each in a fresh child process, alternating."""
+    totals = {"root": [0.0, 0.0], "this": [0.0, 0.0]}
+    same = True
+    for k in range(repeat):
+        documents = {}
+        for name, package in (("root", root), ("this", REPOSITORY)):
+            wall, cpu, documents[name] = child_run(formulation, package)
+            totals[name][0] += wall
+            totals[name][1] += cpu
+            print(f"  [{k + 1}] {name:4s} ({package}): {wall:6.1f} s wall {cpu:6.1f} s CPU (child process, imports included)")
+        same &= documents["root"] == documents["this"]
+    print(f"{root} / this checkout: wall {totals['root'][0] / totals['this'][0]:.2f}x, "
+          f"CPU {totals['root'][1] / totals['this'][1]:.2f}x; plant documents byte-identical: {same}")
 
 
 def main() -> None:
@@ -156,7 +178,9 @@ def main() -> None:
     parser.add_argument("--formulation", type=Path, default=DEFAULT_FORMULATION)
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--cold-numba", action="store_true", help="also one run with an empty numba cache")
-    parser.add_argument("--once", action="store_true", help=argparse.SUPPRESS)   # the cold-numba child
+    parser.add_argument("--root", type=Path, default=None,
+                        help="also run another checkout's identification in child processes (alternating with this one's)")
+    parser.add_argument("--once", type=Path, default=None, help=argparse.SUPPRESS)   # a child: write the document there
     args = parser.parse_args()
 
     from robust_pi.formulation.loader import load_formulation
@@ -166,15 +190,19 @@ def main() -> None:
     scenario = load_scenario(default_scenario_path())
     formulation = load_formulation(args.formulation)
     spec, seed = formulation.identification, formulation.solver.seed
-    if args.once:
-        identification(scenario, spec, seed)
+    if args.once is not None:
+        args.once.write_bytes(identification(scenario, spec, seed))
         return
     from robust_pi.io.fork_map import available_workers
 
     print(f"{args.formulation.name}: runs {spec.runs}, corners {spec.corners}, seed {seed}; "
           f"{available_workers()} cores; load average at start {os.getloadavg()[0]:.2f}")
     if args.cold_numba:
-        cold_numba_run(args.formulation)
+        with tempfile.TemporaryDirectory(prefix="robust-pi-numba-") as cache:
+            wall, cpu, _ = child_run(args.formulation, REPOSITORY, cache)
+        print(f"cold numba cache (a child process; imports and engine compile included): {wall:.1f} s wall, {cpu:.1f} s CPU")
+    if args.root is not None:
+        compare_checkouts(args.formulation, args.root.resolve(), args.repeat)
     identification(scenario, spec, seed)   # loads the numba kernels (and fills nothing the variants reuse)
     clock = instrument()
     serial_wall, serial_cpu, cores_wall, cores_cpu, same = [], [], [], [], True
