@@ -5,8 +5,9 @@ do not help; processes do. ``ordered_map`` uses a pool of ``fork``-ed worker pro
 start in milliseconds because they inherit the parent's imported modules (a ``spawn``-ed worker
 would import the package again, seconds of CPU, about what the work saves on two cores). Forking a
 process that runs other threads is unsafe (a lock held by another thread stays held in the child),
-so the pool is used only when the calling process runs a single Python thread, on a platform with
-``fork``; otherwise, and for ``workers <= 1`` or fewer than two items, the items are mapped in this
+so the pool is used only when the calling process runs a single Python thread, on Linux (macOS has
+``fork`` but its system libraries are not fork-safe, which is why Python does not default to it there);
+otherwise, and for ``workers <= 1`` or fewer than two items, the items are mapped in this
 process. Each item's result is the same function on the same input either way, so the results do
 not depend on where they ran.
 
@@ -14,7 +15,8 @@ Results are yielded in input order as they complete; a caller that stops iterati
 failure decides the answer) closes the generator, and the items not yet started are cancelled.
 An item whose ``fn`` raises in a worker is run again in this process, which raises the same exception
 at that item (``fn`` is pure), so the caller sees the exception itself, not a pickled copy of it
-(an exception with keyword-only fields may not survive pickling).
+(an exception with keyword-only fields may not survive pickling). If a worker dies, the items
+without a result are mapped in this process.
 """
 
 from __future__ import annotations
@@ -22,8 +24,10 @@ from __future__ import annotations
 import contextlib
 import multiprocessing
 import os
+import sys
 import threading
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from typing import Callable, Iterable, Iterator, TypeVar
 
 T = TypeVar("T")
@@ -55,8 +59,9 @@ def limit_workers(workers: int) -> Iterator[None]:
 
 
 def can_fork() -> bool:
-    """True when a fork pool is safe here: the platform forks and only this thread runs Python."""
-    return "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
+    """True when a fork pool is safe here: Linux, and only this thread runs Python."""
+    return (sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+            and threading.active_count() == 1)
 
 
 def ordered_map(fn: Callable[[T], R], items: Iterable[T], *, workers: int | None = None) -> Iterator[R]:
@@ -73,7 +78,10 @@ def ordered_map(fn: Callable[[T], R], items: Iterable[T], *, workers: int | None
     try:
         futures = [pool.submit(_guarded, fn, item) for item in items]
         for item, future in zip(items, futures):
-            done, value = future.result()
+            try:
+                done, value = future.result()
+            except BrokenProcessPool:   # a worker died (e.g. killed): this item and the rest here
+                done = False
             yield value if done else fn(item)
     finally:
         pool.shutdown(wait=True, cancel_futures=True)

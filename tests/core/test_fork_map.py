@@ -13,6 +13,15 @@ def _square_and_pid(x):
     return x * x, os.getpid()
 
 
+_PARENT = os.getpid()
+
+
+def _dies_in_a_worker(x):
+    if x == 2 and os.getpid() != _PARENT:
+        os._exit(1)   # a worker killed mid-item
+    return x + 1
+
+
 def _fails_on_three(x):
     if x == 3:
         raise NumericalFailure("step three", "went wrong", "try four")
@@ -56,3 +65,8 @@ def test_no_fork_while_another_thread_runs():
         release.set()
         other.join()
     assert {pid for _, pid in values} == {os.getpid()}
+
+
+@pytest.mark.skipif(not can_fork(), reason="needs fork and a single-threaded test process")
+def test_a_dead_worker_leaves_its_items_to_this_process():
+    assert list(ordered_map(_dies_in_a_worker, range(6), workers=2)) == [1, 2, 3, 4, 5, 6]
