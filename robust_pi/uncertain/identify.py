@@ -44,13 +44,15 @@ calibration on these runs, re-checked on fresh runs in the tests -- evidence, no
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
-from robust_pi.uncertain.cover import Envelope
+from robust_pi.io.fork_map import ordered_map
+from robust_pi.uncertain.cover import CoverStatus, Envelope
 from robust_pi.uncertain.design import best_continuous_fit, crossover, design_continuous_weight
 from robust_pi.uncertain.corners import Corner, Sensitivity, directional_corners, screening_draw, sensitivities
 from robust_pi.uncertain.experiments import (ExperimentSet, FrequencyData, SineOptions, StepData, StepOptions,
@@ -62,6 +64,7 @@ from robust_pi.uncertain.heading import UncertainHeadingPlant
 from robust_pi.uncertain.membership import membership_ratios
 from robust_pi.uncertain.parameters import UncertainParameter
 from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.sampled_claim import with_sampled_claim
 from robust_pi.uncertain.traction import require_turned
 
 #: rad/s, taken from the step responses (experiments.step_frequency_response): below the sine
@@ -129,15 +132,25 @@ def step_fits(scenario, data: StepData) -> tuple[RunFit, ...]:
     """fit_run of every run of ``data``; a run in which the robot did not turn is bad input (traction.py).
 
     Checked before any further experiment, so such a scenario is refused without the sine runs.
+    The runs' fits are independent, so they are made on the machine's cores (robust_pi.io.fork_map).
     """
-    fits = []
-    for y in data.y:
-        try:
-            fits.append(fit_run(y, data.Tc, WINDOW))
-        except NoYawResponse:
-            fits.append(None)
+    fits = list(ordered_map(_step_fit, [(y, data.Tc) for y in data.y]))
     require_turned(scenario, data.labels, data.conditions, fits)
     return tuple(fits)
+
+
+def _step_fit(job) -> RunFit | None:
+    """fit_run of one (response, Tc) over WINDOW; None when the robot did not turn."""
+    y, Tc = job
+    try:
+        return fit_run(y, Tc, WINDOW)
+    except NoYawResponse:
+        return None
+
+
+def _frequency_fit(job) -> RunFit:
+    """fit_frequency of one (response, omega, Tc, step fit)."""
+    return fit_frequency(*job)
 
 
 def screen_corners(scenario, *, seed: int, options: StepOptions = StepOptions()):
@@ -168,7 +181,8 @@ def fit_plants(scenario, experiments: ExperimentSet, *, seed: int, options: Step
         array.setflags(write=False)
     steps = step_fits(scenario, data)
     frequency = measure_frequency_response(scenario, data, experiments, seed=seed)
-    fits = tuple(fit_frequency(frequency.G[i], frequency.omega, data.Tc, f) for i, f in enumerate(steps))
+    jobs = [(frequency.G[i], frequency.omega, data.Tc, f) for i, f in enumerate(steps)]
+    fits = tuple(ordered_map(_frequency_fit, jobs))
     outliers = tuple(i for i, (f, st) in enumerate(zip(fits, steps))
                      if st.residual > RESIDUAL_LIMIT or f.residual > FREQUENCY_RESIDUAL_LIMIT)
     return PlantFits(data=data, frequency=frequency, step_fits=steps, fits=fits, outliers=outliers)
@@ -235,11 +249,26 @@ def calibrate(ranges: IdentifiedRanges, *, headroom: float = 1.1) -> Calibration
         discrete = discretise(plant, freq.Tc, prove_sampled=False)  # screening: the grid design only
         ratios = membership_ratios(discrete, freq.omega, freq.G[rows])
         if np.all(ratios <= 1.0 / headroom):
-            discrete = discretise(plant, freq.Tc)  # the chosen one: sampled-data cover proven (sampled_claim.py)
+            discrete = with_sampled_proof(plant, discrete)  # the chosen one: sampled-data cover proven
             ratios = membership_ratios(discrete, freq.omega, freq.G[rows])
             return Calibration(plant=plant, discrete=discrete, ratios=ratios, tried=tried)
     raise NumericalFailure("uncertain plant calibration", "no candidate weight holds every identified run",
                            "the first-order class does not fit this scenario; a richer class is needed")
+
+
+def with_sampled_proof(plant: UncertainHeadingPlant, screened):
+    """``discretise(plant, Tc)`` (the sampled-data cover proven, sampled_claim.py) from its grid-only
+    version ``screened = discretise(plant, Tc, prove_sampled=False)``, without designing W_d again.
+
+    design.design_discrete_weight takes the first weight of its search that is proven on the envelope
+    and covers the sampled grid, and with the proof on, the first such weight whose rigorous claim is
+    not refuted. ``screened`` holds that first weight; when its claim is not refuted it is the answer
+    with the claim added, and otherwise the search goes on in ``discretise``.
+    """
+    proof = with_sampled_claim(screened.cover, screened, screened.weight)
+    if proof.sampled_data_status is CoverStatus.REFUTED:
+        return discretise(plant, screened.Tc)
+    return dataclasses.replace(screened, cover=proof)
 
 
 def build_uncertain_plant(scenario, ranges: IdentifiedRanges, *, headroom: float = 1.1) -> UncertainHeadingPlant:

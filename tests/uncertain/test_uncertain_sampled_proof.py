@@ -3,12 +3,15 @@
 import math
 
 import numpy as np
+import pytest
 from flint import arb
+
+from robust_pi.io.fork_map import limit_workers
 
 from robust_pi.uncertain.cover import CoverStatus
 from robust_pi.uncertain.sampled import sampled_response
 from robust_pi.uncertain.sampled_claim import constants_of, with_sampled_claim
-from robust_pi.uncertain.sampled_proof import check_box, delay_pieces
+from robust_pi.uncertain.sampled_proof import check_box, delay_pieces, prove_sampled_cover
 from robust_pi.uncertain.sampled_terms import shifted, true_numerator, unit_q
 from robust_pi.uncertain.discrete import discretise
 
@@ -95,3 +98,37 @@ def test_budget_exhaustion_is_reported_as_undecided_pieces(plant):
     assert proof.sampled_data_pieces and not any(p.proven for p in proof.sampled_data_pieces)
     assert proof.sampled_data_pieces[0].lo == 0.0 and proof.sampled_data_pieces[-1].hi >= math.pi / TC
     assert "tau_x in [0, 0.008]" in proof.sampled_data_region
+
+
+@pytest.mark.parametrize("scale, budget", [(1.0, dict(bands=8, band_boxes=400, max_boxes=1500)),
+                                           (0.02, dict(bands=8, band_boxes=400, max_boxes=20_000))])
+def test_bands_on_two_workers_give_the_serial_result(plant, scale, budget):
+    """The bands decided in worker processes give the result, box count, open bands and witness
+    included, of the bands decided one after the other (a budget-limited and a refuted case)."""
+    d = discretise(plant, TC, prove_sampled=False)
+    weight = d.weight.scaled(scale)
+    args = dict(tau=(plant.tau.lo, plant.tau.hi), delay=(plant.delay_lo, plant.delay_hi),
+                tau_x_max=plant.neglected_lag, creep=plant.creep, **budget)
+    with limit_workers(1):
+        serial = prove_sampled_cover(weight, constants_of(d), **args)
+    parallel = prove_sampled_cover(weight, constants_of(d), **args)
+    assert parallel == serial
+    assert (serial.witness is not None) == (scale < 1.0)
+    assert serial.witness is not None or serial.open_theta
+
+
+def test_the_screened_plant_with_its_claim_is_the_proven_discretisation():
+    """identify.with_sampled_proof (the grid-only plant plus the rigorous claim) gives what
+    discretise with the proof gives, weight and cover proof included (a narrow plant: a short proof)."""
+    from robust_pi.uncertain.heading import UncertainHeadingPlant
+    from robust_pi.uncertain.identify import with_sampled_proof
+    from robust_pi.uncertain.parameters import UncertainParameter
+    from robust_pi.uncertain.weights import ContinuousWeight
+
+    narrow = UncertainHeadingPlant(
+        k=UncertainParameter(name="k", nominal=0.95, lo=0.9, hi=1.0, unit="1"),
+        tau=UncertainParameter(name="tau", nominal=0.0205, lo=0.02, hi=0.021, unit="s"),
+        delay_lo=0.005, delay_hi=0.0055, neglected_lag=0.001, weight=ContinuousWeight(b1=0.03, b0=0.01, a1=0.012))
+    proven = discretise(narrow, TC)
+    assert proven.cover.sampled_data_status is not None
+    assert with_sampled_proof(narrow, discretise(narrow, TC, prove_sampled=False)) == proven
