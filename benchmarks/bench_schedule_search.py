@@ -10,10 +10,9 @@ Family (|e_y| breakpoints 0 < e_a < e_b < e_c < e_d rad; |Δe_y| breakpoints 0, 
 
 the same in every |Δe_y| column except that at |Δe_y| = 0.015 (the error moving at the 3 rad/s output
 clamp times T_c) Kp of the rows e_c and e_d is multiplied by ``de_kp``, and at |Δe_y| >= 0.005 Kp of the row
-e_b by ``de_kp_b`` (both 1: the Δe_y axis unused). So the
-small-error band |e| <= e_a carries a fixed PI inside the fixed-PI robust set (the heavy corner's lightly
-damped small-amplitude modes live there), the launch band around e_b a high Kp, and the turn (e_c, e_d)
-the integral action.
+e_b by ``de_kp_b`` (both 1: the Δe_y axis unused). So the small-error band |e| <= e_a carries a fixed PI
+inside the fixed-PI robust set (the heavy corner's lightly damped small-amplitude modes live there), the
+launch band around e_b a high Kp, and the turn (e_c, e_d) the integral action.
 
 Score of a table (as robust_pi/schedule_design/outer.py): on ``runs`` draws of ``run_outcome`` at each search seed
 (robust_pi/validation/outcome.py; the draws at the scenario's latency and +1 sample, the heavy / slow-wheel
@@ -23,8 +22,8 @@ corner at +0 and +1, every slip manoeuvre and the heading step),
     J = 1000 + number of failing runs                               otherwise,
 
 the largest over the search seeds (each against SIMC on the same draws);
-J <= 1 means issue 11's item-4 goals are met on those runs (the launch goal against the best fixed
-robust PI is printed too). Search: coordinate descent from ``--start`` (default: the table shipped in
+J <= 1 means issue 11's item-4 goals are met on those runs (the launch against the best fixed robust PI
+is logged, and printed with the confirmation). Search: coordinate descent from ``--start`` (default: the table shipped in
 formulations/scheduled-pi-v1.toml before this search), each parameter in turn multiplied by
 STEP^{±1} (breakpoints kept increasing), a strict improvement kept and the same direction tried again,
 ``passes`` passes or until a pass improves nothing, at most ``budget`` evaluations. Deterministic (the
