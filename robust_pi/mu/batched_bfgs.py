@@ -9,6 +9,9 @@ nonsmooth or smoothed-nonsmooth objectives BFGS with this line search works well
 (Lewis & Overton, Math. Program. 141, 2013). A row stops when its gradient norm is below
 ``gtol`` or its line search fails (no decrease found): its last accepted iterate is kept, so
 f never increases along a row.
+
+The project's other drivers (the compiled one of mu/jit/bfgs.py, the nonsmooth one of synthesis/bfgs.py)
+and why each stays: docs/architecture.md §optimisers.
 """
 
 from __future__ import annotations

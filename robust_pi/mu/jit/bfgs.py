@@ -9,7 +9,9 @@ warm-started from the previous one's point and inverse Hessian. Scalings map bac
 d = d0 d~, g = s d0 g~ (G = s F_R^* G~ F_L, mixed_bound.py).
 
 The result is only a candidate: callers build the scalings and certify them on the original M
-(scalings.certified_upper), so nothing here affects soundness.
+(scalings.certified_upper), so nothing here affects soundness. Beside the numpy driver
+(batched_bfgs.py, the grid D/G step of D-K) it gives the same certified bounds in a fraction of the
+time (docs/architecture.md §optimisers).
 """
 
 from __future__ import annotations
