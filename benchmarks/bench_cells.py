@@ -4,9 +4,9 @@ Run: ``python benchmarks/bench_cells.py [--cuts 0.02,0.045,0.0687,0.118] [--poin
 [--outcome N]``.
 
 On the default scenario with the covering identification (formulations/robust-pi-covering-v1.toml:
-16 draws + corners, seed 0) the identified set is cut along tau (robust_pi.uncertain.cells: every cell
+16 draws + corners, seed 0) the identified set is cut along tau (robust_pi.uncertain.weighting.cells: every cell
 its own k / delay range through the cloud, own calibrated class misfit, own proven weight; lag-shaped
-for the slow cells, robust_pi.uncertain.shaped). Printed: each cell's ranges, weight status and
+for the slow cells, robust_pi.uncertain.weighting.shaped). Printed: each cell's ranges, weight status and
 membership; the union membership ratio of every identified plant; each cell's grid mu_RS upper bound
 (the formulation's 30-point grid and a 200-point grid) at a few gains; the max-Kp design of
 robust_pi.tuning.migo over the union (mu_RS <= 1/1.06 on every cell, every corner loop stable).
@@ -41,8 +41,8 @@ def main() -> None:
     from robust_pi.tuning.freqdata import design_grid
     from robust_pi.tuning.migo import RS_HEADROOM, max_gain_design
     from robust_pi.tuning.pipeline import build_problem
-    from robust_pi.uncertain.cells import partition, union_ratios
-    from robust_pi.uncertain.identify import identify_heading_ranges, inlier_rows
+    from robust_pi.uncertain.weighting.cells import partition, union_ratios
+    from robust_pi.uncertain.identification.identify import identify_heading_ranges, inlier_rows
 
     scenario = load_scenario(ROOT / "scenarios" / "mecanum-heading-v1.toml")
     formulation = load_formulation(ROOT / "formulations" / "robust-pi-covering-v1.toml")

@@ -5,7 +5,7 @@ Run: ``python benchmarks/bench_pole_map.py [--scales 1 0.5 0.25 0] [--gains KP K
 On the default scenario's covering set (robust-pi-covering-v1: 16 draws + the box's corners) prints, for
 each gain pair, each scale of the unmodelled-dynamics weight W_d (``uncertainty_scale``; 1 is the proven
 weight, anything below is *not* a cover — it asks what a tighter weight would buy) and each pole map
-(``linear``: robust_pi.uncertain.discrete; ``rational``: robust_pi.uncertain.pole_map, the same set):
+(``linear``: robust_pi.uncertain.plant.discrete; ``rational``: robust_pi.uncertain.plant.pole_map, the same set):
 
 * the upper bound of μ over the uncertainty blocks on a 36-point grid (10^-3, 0.1, 1 rad/s, 30 points on
   2–60 rad/s, 100, 300, 600 rad/s), its peak and frequency;
@@ -36,7 +36,7 @@ def problem_and_loops(seed: int):
     from robust_pi.tuning.loop import uncertain_loop
     from robust_pi.tuning.pipeline import build_problem
     from robust_pi.uncertain.cache import identified_discrete_plant
-    from robust_pi.uncertain.pole_map import FloorFreeHeadingPlant
+    from robust_pi.uncertain.plant.pole_map import FloorFreeHeadingPlant
 
     sp = REPO / "scenarios" / "mecanum-heading-v1.toml"
     scenario = load_scenario(sp)

@@ -30,7 +30,7 @@ from robust_pi.model.kinematics import inverse_jacobian
 from robust_pi.validation.runner import run_validation
 from robust_pi.uncertain import identified_plant
 from robust_pi.mu import BlockStructure, StateSpace, SweepOptions, mu_sweep
-from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.plant.discrete import discretise
 
 scenario = load_scenario(default_scenario_path())
 Tc = float(scenario.firmware.control_period.value)

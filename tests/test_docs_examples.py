@@ -130,7 +130,7 @@ def _certificate(doc, tmp_path):
 
 
 def _heading_model(doc, tmp_path):
-    from robust_pi.uncertain.heading_model import OPTIONAL, load_heading_model, model_document
+    from robust_pi.uncertain.identification.heading_model import OPTIONAL, load_heading_model, model_document
     path = tmp_path / "plant.json"
     path.write_text(json.dumps(doc), encoding="utf-8")
     model = load_heading_model(path)

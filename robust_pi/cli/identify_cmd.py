@@ -1,7 +1,7 @@
 """``robust-pi identify``: the heading model from a robot's recorded log (docs/identify.md).
 
-A thin adapter: read and validate the log (robust_pi.uncertain.log), fit the heading model at the
-scenario's control period (robust_pi.uncertain.log_identify), write DIR/plant.json
+A thin adapter: read and validate the log (robust_pi.uncertain.identification.log), fit the heading model at the
+scenario's control period (robust_pi.uncertain.identification.log_identify), write DIR/plant.json
 (``robust-pi/heading-model@1``), DIR/report.md and DIR/fit.png, all at the end.
 """
 
@@ -57,9 +57,9 @@ def identify(
 ) -> None:
     from robust_pi.cli.identify_report import fit_png, report_markdown, verdict
     from robust_pi.scenario import default_scenario_path, load_scenario
-    from robust_pi.uncertain.heading_model import model_document
-    from robust_pi.uncertain.log import read_log
-    from robust_pi.uncertain.log_identify import identify_log
+    from robust_pi.uncertain.identification.heading_model import model_document
+    from robust_pi.uncertain.identification.log import read_log
+    from robust_pi.uncertain.identification.log_identify import identify_log
 
     loaded = load_scenario(scenario if scenario is not None else default_scenario_path())
     recorded = read_log(log, loaded.firmware.control_period.value)

@@ -6,8 +6,8 @@ import io
 
 import numpy as np
 
-from robust_pi.uncertain.heading_model import class_misfit
-from robust_pi.uncertain.log_fit import model_rate
+from robust_pi.uncertain.identification.heading_model import class_misfit
+from robust_pi.uncertain.identification.log_fit import model_rate
 
 MAX_PLOTTED_RUNS = 4
 
@@ -109,7 +109,7 @@ def report_markdown(log, ident, scenario) -> str:
               f"95th percentile {max(a.p95 for a in ident.amplitudes):.3g} rad/s, largest step "
               f"{max(a.step for a in ident.amplitudes):.3g} rad/s.",
               "", "## Linear regime", "", verdict(ident), "",
-              "Limits derived from the scenario (robust_pi.uncertain.linear_regime):", linear_words(ident), "",
+              "Limits derived from the scenario (robust_pi.uncertain.identification.linear_regime):", linear_words(ident), "",
               "## Against the scenario's slip plant", "", slip_plant_words(scenario, f), "",
               "## Using it", "", weight, "", "![fit](fit.png)", ""]
     return "\n".join(lines)

@@ -78,7 +78,7 @@ def tune(
                             key="--scheduler" if scheduler else "--workers")
     model = None
     if plant is not None:
-        from robust_pi.uncertain.heading_model import load_heading_model
+        from robust_pi.uncertain.identification.heading_model import load_heading_model
 
         model = load_heading_model(plant)
     sc = load_scenario(scenario_path)

@@ -104,16 +104,16 @@ POLE_MAPS = ("linear", "rational")
 
 @dataclass(frozen=True, kw_only=True)
 class IdentificationSpec:
-    """How the uncertain plant is identified on the slip plant (robust_pi.uncertain.identify).
+    """How the uncertain plant is identified on the slip plant (robust_pi.uncertain.identification.identify).
 
     ``runs``: seeded uniform draws of the scenario's ranges, fitted together with the nominal set
-    and the box's corners (robust_pi.uncertain.corners), each also on the low-mu patch. The one
+    and the box's corners (robust_pi.uncertain.identification.corners), each also on the low-mu patch. The one
     place this number is set: 16 draws keep identification with corners under half a minute cold.
     ``corners``: also fit the box's extreme plants (one-at-a-time screening + directional corners),
     so that the set covers the scenario's corners and not only what random draws reach.
-    ``pole_map``: "linear" (the discrete pole affine in its normalised delta, robust_pi.uncertain.discrete)
+    ``pole_map``: "linear" (the discrete pole affine in its normalised delta, robust_pi.uncertain.plant.discrete)
     or "rational" (the same set with the pole a rational function of delta that never reaches z = 1,
-    robust_pi.uncertain.pole_map: no controller-independent mu floor at DC).
+    robust_pi.uncertain.plant.pole_map: no controller-independent mu floor at DC).
     """
 
     runs: int = 16

@@ -1,6 +1,6 @@
 """What the tune report says about the weight W_d's cover of the sampled heading plant.
 
-W_d is the rate-additive unmodelled-dynamics weight of robust_pi.uncertain.discrete.
+W_d is the rate-additive unmodelled-dynamics weight of robust_pi.uncertain.plant.discrete.
 
 The certificate proves μ < β for the LFT it carries. That the LFT's uncertainty set contains the
 sampled-data heading plant (delay range, neglected lag, class misfit) is a separate claim, proven

@@ -1,4 +1,4 @@
-"""Robust stability over a union of cells (robust_pi.uncertain.cells): design and one certificate.
+"""Robust stability over a union of cells (robust_pi.uncertain.weighting.cells): design and one certificate.
 
 The union of the cells' uncertain plants is robustly stable under the PI iff every cell's loop is.
 For the closed loops M_i(z) (Delta channels of cell i only, ``pipeline.closed_loop_matrices`` with

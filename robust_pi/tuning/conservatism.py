@@ -68,7 +68,7 @@ def mu_gain_margins(problem, gains, *, lo: float, hi: float, steps: int) -> tupl
 
 def set_parameter_sets(scenario, *, runs: int, seed: int):
     """The nominal and the ``runs`` seeded draws of the identification (its experiment set, uniform floor)."""
-    from robust_pi.uncertain.experiments import experiment_set
+    from robust_pi.uncertain.identification.experiments import experiment_set
     from robust_pi.scenario import ParameterDraw
 
     full = experiment_set(scenario, runs=runs, seed=seed)

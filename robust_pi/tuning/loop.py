@@ -22,7 +22,7 @@ import control
 import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
-from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.plant.discrete import discretise
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -33,7 +33,7 @@ class UncertainLoop:
     corners: tuple[control.StateSpace, ...]
     nominal: control.StateSpace
     period: float
-    cover: object = None    # the discrete weight's CoverProof (robust_pi.uncertain.cover), None if not given
+    cover: object = None    # the discrete weight's CoverProof (robust_pi.uncertain.weighting.cover), None if not given
     description: dict | None = None   # robust_pi.uncertain.summary.discrete_summary of the plant (plain data)
     evidence: dict | None = None      # robust_pi.uncertain.summary.identification_evidence (plain data)
 

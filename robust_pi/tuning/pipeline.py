@@ -65,7 +65,7 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
 
     With ``scenario_sha256`` the identified plant comes from / goes to the persistent disk cache
     (robust_pi.uncertain.cache: validated on load, recomputed when anything mismatches). With
-    ``plant`` (a robust_pi.uncertain.heading_model.HeadingModel, identified from a robot's log)
+    ``plant`` (a robust_pi.uncertain.identification.heading_model.HeadingModel, identified from a robot's log)
     its ranges replace the identification on the slip plant (``plant_cache`` = "log").
     """
     check_grid_below_nyquist(formulation, float(scenario.firmware.control_period.value))
@@ -73,12 +73,12 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
     runs, corners = formulation.identification.runs, formulation.identification.corners
     use = None
     if plant is not None:
-        from robust_pi.uncertain.heading_model import discrete_with_evidence
+        from robust_pi.uncertain.identification.heading_model import discrete_with_evidence
 
         disc, evidence = discrete_with_evidence(plant, scenario)
         use = "log"
     elif scenario_sha256 is None:
-        from robust_pi.uncertain.identify import identified_discrete
+        from robust_pi.uncertain.identification.identify import identified_discrete
 
         disc, evidence = identified_discrete(scenario, runs=runs, seed=seed, corners=corners)
     else:
@@ -88,7 +88,7 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
                                                               seed=seed, corners=corners)
         use = cache_use.value
     if formulation.identification.pole_map == "rational":
-        from robust_pi.uncertain.pole_map import FloorFreeHeadingPlant
+        from robust_pi.uncertain.plant.pole_map import FloorFreeHeadingPlant
 
         disc = FloorFreeHeadingPlant.of(disc)
     loop = uncertain_loop(disc, evidence=evidence)

@@ -128,13 +128,13 @@ def _same(a, b, what: str) -> None:
 
 def discrete_from_document(document: dict, source: str, period: float):
     """The discrete plant of an uncertain-plant@1 document, validated as in the module docstring."""
-    from robust_pi.uncertain.cover import CoverPiece, CoverStatus
-    from robust_pi.uncertain.design import discrete_envelope, prove_discrete_cover, sampled_errors
-    from robust_pi.uncertain.discrete import discretise
+    from robust_pi.uncertain.weighting.cover import CoverPiece, CoverStatus
+    from robust_pi.uncertain.weighting.design import discrete_envelope, prove_discrete_cover, sampled_errors
+    from robust_pi.uncertain.plant.discrete import discretise
     from robust_pi.uncertain.plant_file import plant_from_document
-    from robust_pi.uncertain.sampled_claim import region
+    from robust_pi.uncertain.proofs.sampled_claim import region
     from robust_pi.uncertain.summary import cover_summary, discrete_summary
-    from robust_pi.uncertain.weights import DiscreteWeight
+    from robust_pi.uncertain.weighting.weights import DiscreteWeight
 
     plant = plant_from_document(document, source)          # continuous cover re-proven (exact)
     _same(cover_summary(plant.cover)["status"], document["continuous"]["cover"]["status"], "continuous cover")
@@ -170,7 +170,7 @@ def identified_discrete_plant(scenario, *, scenario_sha256: str, runs: int, seed
     cover proven there) and the entry written; warm path: ``load`` (validated, module docstring).
     """
     from robust_pi.errors import BadInputError
-    from robust_pi.uncertain.identify import calibrate, identify_heading_ranges
+    from robust_pi.uncertain.identification.identify import calibrate, identify_heading_ranges
     from robust_pi.uncertain.summary import identification_document
 
     period = float(scenario.firmware.control_period.value)

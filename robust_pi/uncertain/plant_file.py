@@ -16,10 +16,10 @@ from pathlib import Path
 
 from robust_pi.errors import BadInputError
 from robust_pi.io.jsonio import check_keys, check_schema, load_json
-from robust_pi.uncertain.cover import Envelope, prove_continuous_cover
-from robust_pi.uncertain.heading import UncertainHeadingPlant
-from robust_pi.uncertain.parameters import UncertainParameter
-from robust_pi.uncertain.weights import ContinuousWeight
+from robust_pi.uncertain.weighting.cover import Envelope, prove_continuous_cover
+from robust_pi.uncertain.plant.heading import UncertainHeadingPlant
+from robust_pi.uncertain.plant.parameters import UncertainParameter
+from robust_pi.uncertain.weighting.weights import ContinuousWeight
 
 TOP = ("schema", "identification", "calibration", "continuous", "discrete")
 CONTINUOUS = ("model", "time", "parameters", "delay", "neglected_lag", "creep", "blocks", "weight", "cover")

@@ -46,7 +46,7 @@ def write_shipped() -> list[str]:
     from robust_pi.scenario import load_scenario
     from robust_pi.scenario.registry import default_scenario_path
     from robust_pi.uncertain.cache import SCHEMA, SHIPPED_DIR, entry_name
-    from robust_pi.uncertain.identify import calibrate, identify_heading_ranges
+    from robust_pi.uncertain.identification.identify import calibrate, identify_heading_ranges
     from robust_pi.uncertain.summary import identification_document
 
     SHIPPED_DIR.mkdir(parents=True, exist_ok=True)

@@ -87,7 +87,7 @@ def identification_document(ranges, calibration) -> dict:
 
 def _left_out_reason(ranges, i: int) -> str:
     step, fit = ranges.step_fits[i], ranges.fits[i]
-    from robust_pi.uncertain.fits import FREQUENCY_RESIDUAL_LIMIT
+    from robust_pi.uncertain.identification.fits import FREQUENCY_RESIDUAL_LIMIT
 
     what = (f"step-fit residual {step.residual:.3f} > {ranges.residual_limit}" if step.residual > ranges.residual_limit
             else "no measurable response at some sine frequency (the run did not move)" if fit.residual == float("inf")

@@ -8,7 +8,7 @@
    the discrete pole a* = a_c + s_a δ_a, τ* = −T/ln a* (discrete.py: a = e^{−T/τ}). A slip-plant
    parameter set is searched for that realises (k*, τ*): ``candidates`` seeded uniform draws of the
    lag-driving parameters (LAG_PATHS) over the scenario's ranges, all else nominal, are identified
-   by the same step experiment and fit as robust_pi.uncertain.identify (fit_run, 0.3 s window);
+   by the same step experiment and fit as robust_pi.uncertain.identification.identify (fit_run, 0.3 s window);
    k is then trimmed by the gyro scale error (measured rate = (1 + e) × true rate, sensors.py,
    so k ∝ 1 + e, clipped to the scenario's range). The chosen set is re-identified: the
    *achieved* (k, τ) are reported next to the targets. This is a fit of a first-order class to a
@@ -20,7 +20,7 @@
    ‖Δ_c‖∞ = |δ_c*| (replay_complex.py, the all-pass construction of the small-gain theorem's
    necessity part), and the stage F(z) = 1 + W_d(z) Δ_c(z)/R_a(z) on the yaw-rate correction
    (robust_pi.model.lti, FirmwareParams.heading_filter): the loop's rate-additive block
-   G = k G_ref (R_a + W_d Δ_c) = G_a F (robust_pi.uncertain.discrete), with R_a at the witness's
+   G = k G_ref (R_a + W_d Δ_c) = G_a F (robust_pi.uncertain.plant.discrete), with R_a at the witness's
    real part; same factor, sign and place (SISO LTI: F commutes with the delay). Check: the LFT loop with
    (δ_k*, δ_a*) and this F, closed by the PI, has a pole at e^{jω*T} (``model_pole_distance``).
    WITNESS_REAL replays the real part alone (Δ_c = 0), to show what the complex part adds.
@@ -84,7 +84,7 @@ from robust_pi.validation.replay_linear import (RealWitness, linear_radius, phys
                                             real_destabiliser)
 from robust_pi.validation.replay_realise import ParameterRealisation, realise, with_values
 from robust_pi.formulation.loader import IdentificationSpec
-from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.plant.discrete import discretise
 
 if TYPE_CHECKING:
     from robust_pi.model.lti import LtiStage

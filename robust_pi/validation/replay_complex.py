@@ -13,7 +13,7 @@ from −1 to 1. So σ = +1 for arg δ* ∈ (−π, 0), σ = −1 otherwise (targ
 solves B_a(e^{jθ}) = e^{jψ} in closed form: a = (e^{jψ} z − 1)/(e^{jψ} − z) at z = e^{jθ}. A real δ*
 is a constant Δ_c = δ*.
 
-Stage. In the loop of robust_pi.tuning.loop / robust_pi.uncertain.discrete (rate-additive form,
+Stage. In the loop of robust_pi.tuning.loop / robust_pi.uncertain.plant.discrete (rate-additive form,
 commit 61c5950) the plant is G = k G_ref (R_a + W_d Δ_c) with G_ref = T z⁻ⁿ/(z − 1) and
 R_a(z) = ((1 − c) z + (c − a))/(z − a) at the real part's (a, c) (``curve(δ_a)``): the model
 G_a = k G_ref R_a times F(z) = 1 + W_d(z) Δ_c(z) / R_a(z). All of it is SISO LTI, so F may act on

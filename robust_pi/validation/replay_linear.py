@@ -15,7 +15,7 @@ from robust_pi.errors import BadInputError
 
 def physical_values(plant, period: float, delta_k: float, delta_pole: float) -> tuple[float, float]:
     """(k, τ) of normalised (δ_k, δ_a): k = k_c + s_k δ_k; a = a_c + s_a δ_a over [e^{−T/τ_lo}, e^{−T/τ_hi}],
-    τ = −T/ln a (the discrete plant's pole normalisation, robust_pi.uncertain.discrete)."""
+    τ = −T/ln a (the discrete plant's pole normalisation, robust_pi.uncertain.plant.discrete)."""
     a_lo, a_hi = math.exp(-period / plant.tau.lo), math.exp(-period / plant.tau.hi)
     if not -1.0 - 1e-12 <= delta_pole <= 1.0 + 1e-12:
         raise BadInputError(f"delta_pole must lie in [-1, 1], got {delta_pole}", key="delta_pole")
@@ -31,7 +31,7 @@ def linear_radius(k: float, tau: float, delay_samples: int, period: float, kp: f
 
     from robust_pi.validation.replay_complex import perturbed_loop_poles
     from robust_pi.tuning.stability import StabilityTest
-    from robust_pi.uncertain.discrete import discrete_heading_model, zoh_coefficients
+    from robust_pi.uncertain.plant.discrete import discrete_heading_model, zoh_coefficients
 
     a, c = zoh_coefficients(tau, period)
     system = control.ss(discrete_heading_model(k, a, c, period, delay_samples))

@@ -2,7 +2,7 @@
 
 ``candidates`` seeded uniform draws of the lag-driving parameters (LAG_PATHS) over the scenario's
 ranges, all else nominal, are identified by the same step experiment and fit as
-robust_pi.uncertain.identify (fit_run, 0.3 s window); k is then trimmed by the gyro scale error
+robust_pi.uncertain.identification.identify (fit_run, 0.3 s window); k is then trimmed by the gyro scale error
 (measured rate = (1 + e) × true rate, sensors.py, so k ∝ 1 + e, clipped to the scenario's range).
 The chosen set is re-identified: the *achieved* (k, τ) are reported next to the targets.
 """
@@ -47,8 +47,8 @@ def step_fits(scenario, draw, *, seed: int):
     """identify.fit_run of each run's unit-step response (experiments.py's experiment, no patch)."""
     from robust_pi.model.experiments import open_loop_yaw_experiment
     from robust_pi.scenario.mapping import engine_inputs
-    from robust_pi.uncertain.experiments import StepOptions
-    from robust_pi.uncertain.identify import fit_run
+    from robust_pi.uncertain.identification.experiments import StepOptions
+    from robust_pi.uncertain.identification.identify import fit_run
 
     o = StepOptions()
     inputs = engine_inputs(scenario, kp=0.0, ki=0.0, heading_enabled=False, draw=draw)

@@ -14,8 +14,8 @@ import pytest
 from robust_pi.cli.main import run
 from robust_pi.errors import BadInputError
 from robust_pi.scenario import default_scenario_path
-from robust_pi.uncertain.fits import RunFit
-from robust_pi.uncertain.traction import TURN_GAIN, require_turned
+from robust_pi.uncertain.identification.fits import RunFit
+from robust_pi.uncertain.identification.traction import TURN_GAIN, require_turned
 
 #: one random draw, no corners: the cheapest identification (nominal + 1 draw, each also on the patch)
 ONE_RUN = """schema = "robust-pi/formulation@1"
@@ -90,7 +90,7 @@ def test_a_corner_without_traction_is_named(tmp_path, capsys):
 
 
 def test_a_failed_fit_on_a_run_that_turned_stays_a_numerical_failure(tmp_path, capsys, monkeypatch):
-    import robust_pi.uncertain.fits as fits
+    import robust_pi.uncertain.identification.fits as fits
 
     real = fits.least_squares
 

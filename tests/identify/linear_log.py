@@ -1,6 +1,6 @@
 """Logs of the linear heading model k e^{-sT}/(s (tau s + 1)), simulated independently of the fit.
 
-The fit (robust_pi.uncertain.log_fit) superposes closed-form step responses; here the model is
+The fit (robust_pi.uncertain.identification.log_fit) superposes closed-form step responses; here the model is
 integrated on a grid ``FINE`` times finer than the control period with the exact matrix
 exponential of the state (yaw rate, yaw), the correction held over each control period and
 delayed by T rounded to the fine grid (so T is exact to Tc/FINE).

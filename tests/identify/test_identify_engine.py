@@ -23,10 +23,10 @@ from robust_pi.model.experiments import open_loop_yaw_experiment
 from robust_pi.model.params import FloorMap
 from robust_pi.scenario import default_scenario_path, load_scenario, sample
 from robust_pi.scenario.mapping import engine_inputs
-from robust_pi.uncertain.experiments import StepOptions, plain_set, run_step_experiments
-from robust_pi.uncertain.identify import WINDOW, fit_run
-from robust_pi.uncertain.log import read_log
-from robust_pi.uncertain.log_identify import identify_log
+from robust_pi.uncertain.identification.experiments import StepOptions, plain_set, run_step_experiments
+from robust_pi.uncertain.identification.identify import WINDOW, fit_run
+from robust_pi.uncertain.identification.log import read_log
+from robust_pi.uncertain.identification.log_identify import identify_log
 
 SCENARIO = load_scenario(default_scenario_path())
 CRUISE = 0.3

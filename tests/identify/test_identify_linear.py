@@ -17,8 +17,8 @@ from linear_log import prbs, simulate_yaw, write_minimal
 
 from robust_pi.cli.main import run
 from robust_pi.scenario import default_scenario_path, load_scenario
-from robust_pi.uncertain.log import read_log
-from robust_pi.uncertain.log_identify import identify_log
+from robust_pi.uncertain.identification.log import read_log
+from robust_pi.uncertain.identification.log_identify import identify_log
 
 SCENARIO = load_scenario(default_scenario_path())
 TC = SCENARIO.firmware.control_period.value
@@ -120,7 +120,7 @@ def test_large_amplitude_warns(tmp_path, capsys):
 
 def test_limits_follow_the_scenario():
     """The PWM-kick limit is pwm_limit r_lo / (speed_kp (a + b)_hi); the heavy corner accelerates less."""
-    from robust_pi.uncertain.linear_regime import thresholds
+    from robust_pi.uncertain.identification.linear_regime import thresholds
 
     lim = thresholds(SCENARIO, 1.0, 0.02)
     fw, p = SCENARIO.firmware, SCENARIO.parameters()

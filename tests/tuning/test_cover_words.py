@@ -3,7 +3,7 @@
 from dataclasses import dataclass
 
 from robust_pi.report.cover_words import cover_sentence
-from robust_pi.uncertain.cover import CoverPiece
+from robust_pi.uncertain.weighting.cover import CoverPiece
 
 
 @dataclass(frozen=True)

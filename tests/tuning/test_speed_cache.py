@@ -14,10 +14,10 @@ import pytest
 
 from robust_pi.uncertain import UncertainHeadingPlant, UncertainParameter
 from robust_pi.uncertain.cache import CacheUse, cache_dir, cache_key, entry_path, load, store
-from robust_pi.uncertain.cover import Envelope
-from robust_pi.uncertain.design import design_continuous_weight
+from robust_pi.uncertain.weighting.cover import Envelope
+from robust_pi.uncertain.weighting.design import design_continuous_weight
 from robust_pi.uncertain.summary import continuous_summary, discrete_summary
-from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.plant.discrete import discretise
 
 TC = 0.005
 

@@ -2,9 +2,9 @@
 
 import pytest
 
-from robust_pi.uncertain.heading import UncertainHeadingPlant
-from robust_pi.uncertain.parameters import UncertainParameter
-from robust_pi.uncertain.weights import ContinuousWeight
+from robust_pi.uncertain.plant.heading import UncertainHeadingPlant
+from robust_pi.uncertain.plant.parameters import UncertainParameter
+from robust_pi.uncertain.weighting.weights import ContinuousWeight
 
 
 @pytest.fixture

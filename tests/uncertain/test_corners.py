@@ -1,8 +1,8 @@
-"""Directional corners of the box from a one-at-a-time sensitivity table (robust_pi.uncertain.corners)."""
+"""Directional corners of the box from a one-at-a-time sensitivity table (robust_pi.uncertain.identification.corners)."""
 
 import numpy as np
 
-from robust_pi.uncertain.corners import Sensitivity, directional_corners, influential
+from robust_pi.uncertain.identification.corners import Sensitivity, directional_corners, influential
 
 
 def _row(path, dk, dtau, dT):
@@ -44,7 +44,7 @@ def test_the_yaw_latency_is_screened_and_its_ends_are_corners():
     """On the default scenario the ranged yaw latency (1-2 samples) moves the fitted delay by about
     one control period and k, tau by little; the delay+ corners take its top, the delay- its bottom."""
     from robust_pi.scenario import default_scenario_path, load_scenario
-    from robust_pi.uncertain.identify import screen_corners
+    from robust_pi.uncertain.identification.identify import screen_corners
 
     scenario = load_scenario(default_scenario_path())
     table, corners = screen_corners(scenario, seed=0)

@@ -1,4 +1,4 @@
-"""The rational pole map (robust_pi.uncertain.pole_map): same set, no pole at z = 1 for any real delta, no mu floor."""
+"""The rational pole map (robust_pi.uncertain.plant.pole_map): same set, no pole at z = 1 for any real delta, no mu floor."""
 
 import math
 
@@ -11,8 +11,8 @@ from robust_pi.mu.grid_dstep import fast_dg_step
 from robust_pi.tuning.freqdata import closed_loop_response, frequency_data
 from robust_pi.tuning.genplant import build_generalised_plant
 from robust_pi.tuning.loop import close_upper, uncertain_loop
-from robust_pi.uncertain.discrete import discretise
-from robust_pi.uncertain.pole_map import FloorFreeHeadingPlant, RationalPoleMap
+from robust_pi.uncertain.plant.discrete import discretise
+from robust_pi.uncertain.plant.pole_map import FloorFreeHeadingPlant, RationalPoleMap
 
 TC = 0.005
 

@@ -5,13 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from robust_pi.uncertain.cells import _at_edge
-from robust_pi.uncertain.fits import RunFit
-from robust_pi.uncertain.heading import UncertainHeadingPlant
-from robust_pi.uncertain.parameters import UncertainParameter
-from robust_pi.uncertain.shaped import lag_shape
-from robust_pi.uncertain.weights import ContinuousWeight
-from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.weighting.cells import _at_edge
+from robust_pi.uncertain.identification.fits import RunFit
+from robust_pi.uncertain.plant.heading import UncertainHeadingPlant
+from robust_pi.uncertain.plant.parameters import UncertainParameter
+from robust_pi.uncertain.weighting.shaped import lag_shape
+from robust_pi.uncertain.weighting.weights import ContinuousWeight
+from robust_pi.uncertain.plant.discrete import discretise
 
 TC = 0.005
 
@@ -47,9 +47,9 @@ def test_shaped_weight_is_proven_and_covers_the_sampled_need_off_grid():
     """The shaped W_d of a slow cell: sampled-data cover PROVEN; on random (tau, T, w) off the design
     grid the rate need ((1 + c)|G_d - G_a| + c|G_a|)/|G_ref| is below |W_d|; and near crossover it is
     smaller than the unshaped weight (what the shape is for)."""
-    from robust_pi.uncertain.cover import CoverStatus
-    from robust_pi.uncertain.rate_error import rate_need, reference_response
-    from robust_pi.uncertain.sampled import sampled_responses
+    from robust_pi.uncertain.weighting.cover import CoverStatus
+    from robust_pi.uncertain.plant.rate_error import rate_need, reference_response
+    from robust_pi.uncertain.proofs.sampled import sampled_responses
 
     plant = slow_plant()
     d = discretise(plant, TC, shaped=True)

@@ -7,11 +7,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robust_pi.uncertain.bisection import continuous_response, prove_on_interval
-from robust_pi.uncertain.cover import CoverStatus, Envelope, prove_continuous_cover
-from robust_pi.uncertain.design import design_continuous_weight, prove_discrete_cover, sampled_errors
-from robust_pi.uncertain.weights import ContinuousWeight
-from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.proofs.bisection import continuous_response, prove_on_interval
+from robust_pi.uncertain.weighting.cover import CoverStatus, Envelope, prove_continuous_cover
+from robust_pi.uncertain.weighting.design import design_continuous_weight, prove_discrete_cover, sampled_errors
+from robust_pi.uncertain.weighting.weights import ContinuousWeight
+from robust_pi.uncertain.plant.discrete import discretise
 
 #: Delay deviation and neglected lag of docs/math.md §reference-prototype (T in [5, 15] ms, contact pole <= 8 ms).
 ENVELOPE = Envelope(delay_deviation=0.015, neglected_lag=0.008)
@@ -99,7 +99,7 @@ def test_creep_weight_proven_and_smaller_one_rejected():
 def test_discrete_weight_covers_sampled_error_off_the_design_grid(plant):
     """Random (tau, T, tau_x, w), independent of the design grid: the rate error |G_d - G_a|/|G_ref|
     (discrete.py's rate-additive form, G_ref = Tc z^-n/(z - 1)) is below |W_d| (evidence, not proof)."""
-    from robust_pi.uncertain.sampled import sampled_responses
+    from robust_pi.uncertain.proofs.sampled import sampled_responses
 
     d = discretise(plant, 0.005, prove_sampled=False)
     rng = np.random.default_rng(7)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from robust_pi.errors import NumericalFailure
-from robust_pi.uncertain.fits import NoYawResponse, fit_run
+from robust_pi.uncertain.identification.fits import NoYawResponse, fit_run
 
 
 @pytest.mark.parametrize("y, error, match", [(np.zeros(100), NoYawResponse, "did not turn"),

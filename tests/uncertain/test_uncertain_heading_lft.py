@@ -7,8 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robust_pi.errors import BadInputError
-from robust_pi.uncertain.discrete import discrete_heading_model, discretise
-from robust_pi.uncertain.heading import heading_model
+from robust_pi.uncertain.plant.discrete import discrete_heading_model, discretise
+from robust_pi.uncertain.plant.heading import heading_model
 
 DELTAS = [(0.0, 0.0, 0.0), (1.0, -1.0, 0.0), (0.3, -0.7, 0.5), (1.0, 1.0, -1.0), (-1.0, -1.0, 0.6 + 0.8j),
           (-0.2, 0.9, -0.6j)]
@@ -80,9 +80,9 @@ def test_discrete_corners_are_exact_zoh_with_integer_delay(plant):
 @settings(max_examples=40, deadline=None)
 def test_lft_property_random_deltas(dk, dt, re, im):
     """Random points of the uncertainty set: continuous LFT = direct model (1e-10)."""
-    from robust_pi.uncertain.parameters import UncertainParameter
-    from robust_pi.uncertain.heading import UncertainHeadingPlant
-    from robust_pi.uncertain.weights import ContinuousWeight
+    from robust_pi.uncertain.plant.parameters import UncertainParameter
+    from robust_pi.uncertain.plant.heading import UncertainHeadingPlant
+    from robust_pi.uncertain.weighting.weights import ContinuousWeight
 
     plant = UncertainHeadingPlant(
         k=UncertainParameter(name="k", nominal=0.95, lo=0.70, hi=1.06, unit="1"),

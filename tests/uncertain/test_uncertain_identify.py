@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from robust_pi.scenario import default_scenario_path, load_scenario
-from robust_pi.uncertain.identify import (build_uncertain_plant, calibrate, fit_run, identify_heading_ranges,
+from robust_pi.uncertain.identification.identify import (build_uncertain_plant, calibrate, fit_run, identify_heading_ranges,
                                           inlier_rows, step_shape)
-from robust_pi.uncertain.cover import CoverStatus
-from robust_pi.uncertain.membership import membership_ratios
-from robust_pi.uncertain.sampled import sampled_response
-from robust_pi.uncertain.sampled_claim import sampled_result
+from robust_pi.uncertain.weighting.cover import CoverStatus
+from robust_pi.uncertain.identification.membership import membership_ratios
+from robust_pi.uncertain.proofs.sampled import sampled_response
+from robust_pi.uncertain.proofs.sampled_claim import sampled_result
 
 RUNS = 6
 
@@ -210,8 +210,8 @@ def test_held_out_corners_lie_inside_the_uncertain_plant(scenario, ranges, calib
     """Box vertices that identification did not fit (the heavy corner, random vertices of all ranges),
     measured on the nonlinear plant: every one the first-order class describes is a member of the
     uncertain plant (rho <= 1 at every measured frequency); the heavy corner must be one of them."""
-    from robust_pi.uncertain.experiments import plain_set
-    from robust_pi.uncertain.identify import fit_plants
+    from robust_pi.uncertain.identification.experiments import plain_set
+    from robust_pi.uncertain.identification.identify import fit_plants
 
     draw, labels = _held_out_corners(scenario, 6, seed=11)
     held = fit_plants(scenario, plain_set(draw, labels), seed=3)

@@ -5,7 +5,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from robust_pi.errors import BadInputError
-from robust_pi.uncertain.parameters import UncertainParameter
+from robust_pi.uncertain.plant.parameters import UncertainParameter
 
 
 def test_asymmetric_range_is_centred_at_midpoint():

@@ -5,12 +5,12 @@ import math
 import numpy as np
 from flint import arb
 
-from robust_pi.uncertain.cover import CoverStatus
-from robust_pi.uncertain.sampled import sampled_response
-from robust_pi.uncertain.sampled_claim import constants_of, with_sampled_claim
-from robust_pi.uncertain.sampled_proof import check_box, delay_pieces
-from robust_pi.uncertain.sampled_terms import shifted, true_numerator, unit_q
-from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.weighting.cover import CoverStatus
+from robust_pi.uncertain.proofs.sampled import sampled_response
+from robust_pi.uncertain.proofs.sampled_claim import constants_of, with_sampled_claim
+from robust_pi.uncertain.proofs.sampled_proof import check_box, delay_pieces
+from robust_pi.uncertain.proofs.sampled_terms import shifted, true_numerator, unit_q
+from robust_pi.uncertain.plant.discrete import discretise
 
 TC = 0.005
 

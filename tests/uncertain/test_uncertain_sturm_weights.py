@@ -5,8 +5,8 @@ import pytest
 from flint import fmpq, fmpq_poly
 
 from robust_pi.errors import BadInputError
-from robust_pi.uncertain.sturm import positive_on, to_fmpq
-from robust_pi.uncertain.weights import ContinuousWeight, DiscreteWeight, nyquist_boost
+from robust_pi.uncertain.proofs.sturm import positive_on, to_fmpq
+from robust_pi.uncertain.weighting.weights import ContinuousWeight, DiscreteWeight, nyquist_boost
 
 
 def test_positive_on_intervals():

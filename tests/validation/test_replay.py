@@ -13,7 +13,7 @@ from robust_pi.scenario import default_scenario_path, load_scenario
 from robust_pi.validation.replay import ReplayTarget, replay_worst_case
 from robust_pi.validation.replay_linear import physical_values
 from robust_pi.validation.replay_realise import GYRO_SCALE, step_fits, with_values
-from robust_pi.uncertain.parameters import UncertainParameter
+from robust_pi.uncertain.plant.parameters import UncertainParameter
 
 T = 0.005
 KP, KI = 28.57, 1200.0          # hand-tuned: the SIMC Kp with ~6x its integral gain (fast offset removal)

@@ -13,8 +13,8 @@ from robust_pi.errors import BadInputError, NumericalFailure
 from robust_pi.tuning.genplant import pi_controller
 from robust_pi.validation.replay_complex import (all_pass_interpolant, perturbed_loop_poles, tail_oscillation,
                                              unit_circle_distance, witness_filter)
-from robust_pi.uncertain.discrete import discrete_heading_model, zoh_coefficients
-from robust_pi.uncertain.weights import DiscreteWeight
+from robust_pi.uncertain.plant.discrete import discrete_heading_model, zoh_coefficients
+from robust_pi.uncertain.weighting.weights import DiscreteWeight
 
 T = 0.005
 GRID = np.linspace(1e-3, math.pi / T * (1 - 1e-9), 4001)

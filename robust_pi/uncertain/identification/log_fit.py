@@ -25,7 +25,7 @@ from scipy.optimize import least_squares
 from scipy.signal import fftconvolve
 
 from robust_pi.errors import NumericalFailure
-from robust_pi.uncertain.fits import LOWER, STARTS, UPPER, RunFit, step_shape
+from robust_pi.uncertain.identification.fits import LOWER, STARTS, UPPER, RunFit, step_shape
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -22,8 +22,8 @@ from fractions import Fraction
 
 from flint import acb, arb
 
-from robust_pi.uncertain.dual import Dual, modulus_bounds
-from robust_pi.uncertain.sampled_terms import (ModelConstants, lag_part_bound, model_numerator, reference_numerator,
+from robust_pi.uncertain.proofs.dual import Dual, modulus_bounds
+from robust_pi.uncertain.proofs.sampled_terms import (ModelConstants, lag_part_bound, model_numerator, reference_numerator,
                                                shifted, true_numerator, unit_q)
 
 THETA_MAX = math.nextafter(math.pi, 4.0)  # a float just above pi

@@ -28,11 +28,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
-from robust_pi.uncertain.cover import Envelope
-from robust_pi.uncertain.design import best_continuous_fit, crossover
-from robust_pi.uncertain.identify import CREEPS, LAGS, IdentifiedRanges, inlier_rows, plant_with
-from robust_pi.uncertain.membership import membership_ratios
-from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.weighting.cover import Envelope
+from robust_pi.uncertain.weighting.design import best_continuous_fit, crossover
+from robust_pi.uncertain.identification.identify import CREEPS, LAGS, IdentifiedRanges, inlier_rows, plant_with
+from robust_pi.uncertain.identification.membership import membership_ratios
+from robust_pi.uncertain.plant.discrete import discretise
 
 @dataclass(frozen=True, kw_only=True)
 class Cell:
@@ -110,8 +110,8 @@ def build_cell(ranges: IdentifiedRanges, lo: float, hi: float, *, headroom: floa
 
 def _screening(plant, Tc: float):
     """The discrete plant with the best grid-fitted (unproven) shaped weight: for choosing (c, tau_x) cheaply."""
-    from robust_pi.uncertain.discrete import DiscreteUncertainHeadingPlant
-    from robust_pi.uncertain.shaped import shaped_fits
+    from robust_pi.uncertain.plant.discrete import DiscreteUncertainHeadingPlant
+    from robust_pi.uncertain.weighting.shaped import shaped_fits
 
     draft = discretise(plant, Tc, prove_sampled=False)
     fields = {f.name: getattr(draft, f.name) for f in dataclasses.fields(draft) if f.name not in ("weight", "cover")}

@@ -131,7 +131,7 @@ class FloorFreeHeadingPlant:
     coordinate phi) is the base plant's; only ``lft``, ``blocks`` and ``delta_names`` differ.
     """
 
-    base: object           # robust_pi.uncertain.discrete.DiscreteUncertainHeadingPlant
+    base: object           # robust_pi.uncertain.plant.discrete.DiscreteUncertainHeadingPlant
     pole_map: RationalPoleMap
 
     @classmethod

@@ -24,8 +24,8 @@ from pathlib import Path
 from robust_pi.errors import BadInputError
 from robust_pi.io.digest import sha256_file
 from robust_pi.io.jsonio import check_keys, check_schema, load_json
-from robust_pi.uncertain.fits import LOWER, UPPER, RunFit
-from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.identification.fits import LOWER, UPPER, RunFit
+from robust_pi.uncertain.plant.discrete import discretise
 
 SCHEMA = "robust-pi/heading-model@1"
 REQUIRED = ("schema", "k", "tau_s", "delay_s", "period_s", "residual", "source")
@@ -144,7 +144,7 @@ class _Ranges:
 
 def class_misfit(model: HeadingModel, source: str) -> float:
     """c of W_m: the smallest of identify.CREEPS >= the log's residual (module docstring)."""
-    from robust_pi.uncertain.identify import CREEPS
+    from robust_pi.uncertain.identification.identify import CREEPS
 
     fitting = [c for c in CREEPS if c >= model.residual]
     if not fitting:
@@ -156,7 +156,7 @@ def class_misfit(model: HeadingModel, source: str) -> float:
 
 def uncertain_plant(model: HeadingModel, scenario):
     """(continuous UncertainHeadingPlant, c) of a model at the scenario's control period (module docstring)."""
-    from robust_pi.uncertain.identify import plant_with
+    from robust_pi.uncertain.identification.identify import plant_with
 
     source = model.path or "heading model"
     period = scenario.firmware.control_period.value

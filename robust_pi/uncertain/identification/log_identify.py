@@ -16,11 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robust_pi.uncertain.fits import LOWER, UPPER
-from robust_pi.uncertain.heading_model import HeadingModel, Range
-from robust_pi.uncertain.linear_regime import Amplitude, Thresholds, amplitude, thresholds
-from robust_pi.uncertain.log import HeadingLog
-from robust_pi.uncertain.log_fit import LogFit, fit_log_runs, model_rate
+from robust_pi.uncertain.identification.fits import LOWER, UPPER
+from robust_pi.uncertain.identification.heading_model import HeadingModel, Range
+from robust_pi.uncertain.identification.linear_regime import Amplitude, Thresholds, amplitude, thresholds
+from robust_pi.uncertain.identification.log import HeadingLog
+from robust_pi.uncertain.identification.log_fit import LogFit, fit_log_runs, model_rate
 
 #: half-width of a run's interval in standard errors (about 95 % for a normal estimate)
 SIGMAS = 2.0

@@ -56,11 +56,11 @@ import control
 import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
-from robust_pi.uncertain.heading import DELTA_NAMES, Corner, UncertainHeadingPlant, keep_states
-from robust_pi.uncertain.lft import Realisation, upper_lft
-from robust_pi.uncertain.parameters import UncertainParameter
-from robust_pi.uncertain.rate_error import rate_bound_holds
-from robust_pi.uncertain.weights import DiscreteWeight
+from robust_pi.uncertain.plant.heading import DELTA_NAMES, Corner, UncertainHeadingPlant, keep_states
+from robust_pi.uncertain.plant.lft import Realisation, upper_lft
+from robust_pi.uncertain.plant.parameters import UncertainParameter
+from robust_pi.uncertain.plant.rate_error import rate_bound_holds
+from robust_pi.uncertain.weighting.weights import DiscreteWeight
 
 
 def zoh_coefficients(tau: float, Tc: float) -> tuple[float, float]:
@@ -214,11 +214,11 @@ def discretise(plant: UncertainHeadingPlant, Tc: float, *, weight: DiscreteWeigh
     fields = dict(continuous=plant, Tc=Tc, delay_samples=n, pole=pole, c_coeffs=coeffs)
     if weight is not None:
         return DiscreteUncertainHeadingPlant(weight=weight, **fields)
-    from robust_pi.uncertain.design import design_discrete_weight
+    from robust_pi.uncertain.weighting.design import design_discrete_weight
 
     draft = DiscreteUncertainHeadingPlant(weight=DiscreteWeight(num=(1.0,), den=(), dt=Tc), **fields)
     if shaped:
-        from robust_pi.uncertain.shaped import design_shaped_weight
+        from robust_pi.uncertain.weighting.shaped import design_shaped_weight
 
         designed, proof = design_shaped_weight(draft)
         return DiscreteUncertainHeadingPlant(weight=designed, cover=proof, **fields)

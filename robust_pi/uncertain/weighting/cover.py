@@ -33,8 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 from flint import fmpq, fmpq_poly
 
-from robust_pi.uncertain.sturm import positive_on, to_fmpq
-from robust_pi.uncertain.weights import ContinuousWeight
+from robust_pi.uncertain.proofs.sturm import positive_on, to_fmpq
+from robust_pi.uncertain.weighting.weights import ContinuousWeight
 
 
 class CoverStatus(enum.Enum):

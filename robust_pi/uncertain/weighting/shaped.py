@@ -27,11 +27,11 @@ import math
 import numpy as np
 
 from robust_pi.errors import NumericalFailure
-from robust_pi.uncertain.cover import CoverProof, CoverStatus, grid_margin
-from robust_pi.uncertain.design import (Q_BOOSTS, SAMPLED_HEADROOM, continuous_fits,
+from robust_pi.uncertain.weighting.cover import CoverProof, CoverStatus, grid_margin
+from robust_pi.uncertain.weighting.design import (Q_BOOSTS, SAMPLED_HEADROOM, continuous_fits,
                                         discrete_envelope, sampled_errors, sampled_need)
-from robust_pi.uncertain.sampled_claim import with_sampled_claim
-from robust_pi.uncertain.weights import DiscreteWeight, nyquist_boost
+from robust_pi.uncertain.proofs.sampled_claim import with_sampled_claim
+from robust_pi.uncertain.weighting.weights import DiscreteWeight, nyquist_boost
 
 #: tau_s of the lag shape as multiples of the cell's smallest tau (1: |l_p| follows the fastest
 #: member's |R_a|; below 1: a gentler roll-off that leaves room for the fractional delay)

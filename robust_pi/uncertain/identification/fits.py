@@ -15,7 +15,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from robust_pi.errors import NumericalFailure
-from robust_pi.uncertain.sampled import sampled_response
+from robust_pi.uncertain.proofs.sampled import sampled_response
 
 #: a run whose step fit leaves more than 10 % RMS of its yaw-rate response unexplained is not
 #: described by the first-order class (seen at the mu N traction limit and at the fastest corners)

@@ -15,7 +15,7 @@ from typing import Callable
 
 from flint import acb, arb
 
-from robust_pi.uncertain.weights import ContinuousWeight, DiscreteWeight
+from robust_pi.uncertain.weighting.weights import ContinuousWeight, DiscreteWeight
 
 
 @dataclass(frozen=True, kw_only=True)

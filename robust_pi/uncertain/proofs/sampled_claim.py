@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import dataclasses
 
-from robust_pi.uncertain.cover import CoverPiece, CoverProof, CoverStatus
-from robust_pi.uncertain.sampled_proof import THETA_MAX, SampledProofResult, prove_sampled_cover
-from robust_pi.uncertain.sampled_terms import ModelConstants
+from robust_pi.uncertain.weighting.cover import CoverPiece, CoverProof, CoverStatus
+from robust_pi.uncertain.proofs.sampled_proof import THETA_MAX, SampledProofResult, prove_sampled_cover
+from robust_pi.uncertain.proofs.sampled_terms import ModelConstants
 
 BANDS = 64
 BAND_BOXES = 8_000

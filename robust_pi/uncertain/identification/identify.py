@@ -50,19 +50,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
-from robust_pi.uncertain.cover import Envelope
-from robust_pi.uncertain.design import best_continuous_fit, crossover, design_continuous_weight
-from robust_pi.uncertain.corners import Corner, Sensitivity, directional_corners, screening_draw, sensitivities
-from robust_pi.uncertain.experiments import (ExperimentSet, FrequencyData, SineOptions, StepData, StepOptions,
+from robust_pi.uncertain.weighting.cover import Envelope
+from robust_pi.uncertain.weighting.design import best_continuous_fit, crossover, design_continuous_weight
+from robust_pi.uncertain.identification.corners import Corner, Sensitivity, directional_corners, screening_draw, sensitivities
+from robust_pi.uncertain.identification.experiments import (ExperimentSet, FrequencyData, SineOptions, StepData, StepOptions,
                                              experiment_set, plain_set, run_sine_experiments, run_step_experiments,
                                              step_frequency_response)
-from robust_pi.uncertain.fits import (FREQUENCY_RESIDUAL_LIMIT, RESIDUAL_LIMIT, RunFit, fit_frequency,  # noqa: F401
+from robust_pi.uncertain.identification.fits import (FREQUENCY_RESIDUAL_LIMIT, RESIDUAL_LIMIT, RunFit, fit_frequency,  # noqa: F401
                                       NoYawResponse, fit_run, step_shape)  # (RunFit, limits re-exported)
-from robust_pi.uncertain.heading import UncertainHeadingPlant
-from robust_pi.uncertain.membership import membership_ratios
-from robust_pi.uncertain.parameters import UncertainParameter
-from robust_pi.uncertain.discrete import discretise
-from robust_pi.uncertain.traction import require_turned
+from robust_pi.uncertain.plant.heading import UncertainHeadingPlant
+from robust_pi.uncertain.identification.membership import membership_ratios
+from robust_pi.uncertain.plant.parameters import UncertainParameter
+from robust_pi.uncertain.plant.discrete import discretise
+from robust_pi.uncertain.identification.traction import require_turned
 
 #: rad/s, taken from the step responses (experiments.step_frequency_response): below the sine
 #: experiments' lowest harmonic (2 pi / 1 s = 6.3 rad/s), where the step has its energy

@@ -32,9 +32,9 @@ import control
 import numpy as np
 
 from robust_pi.errors import BadInputError
-from robust_pi.uncertain.lft import Realisation, upper_lft
-from robust_pi.uncertain.parameters import UncertainParameter
-from robust_pi.uncertain.weights import ContinuousWeight
+from robust_pi.uncertain.plant.lft import Realisation, upper_lft
+from robust_pi.uncertain.plant.parameters import UncertainParameter
+from robust_pi.uncertain.weighting.weights import ContinuousWeight
 
 #: Order of the perturbation channels in every heading LFT.
 DELTA_NAMES = ("k", "tau", "multiplicative")

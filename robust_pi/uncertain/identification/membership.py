@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from robust_pi.uncertain.rate_error import reference_response
+from robust_pi.uncertain.plant.rate_error import reference_response
 
 
 def family_responses(plant, omega: np.ndarray, points: int = 81) -> np.ndarray:

@@ -29,13 +29,13 @@ import math
 import numpy as np
 
 from robust_pi.errors import NumericalFailure
-from robust_pi.uncertain.bisection import discrete_response, prove_on_interval
-from robust_pi.uncertain.cover import (CoverPiece, CoverProof, CoverStatus, Envelope, cover_proof, grid_margin,
+from robust_pi.uncertain.proofs.bisection import discrete_response, prove_on_interval
+from robust_pi.uncertain.weighting.cover import (CoverPiece, CoverProof, CoverStatus, Envelope, cover_proof, grid_margin,
                                       prove_continuous_cover)
-from robust_pi.uncertain.sampled_claim import with_sampled_claim
-from robust_pi.uncertain.rate_error import reference_response
-from robust_pi.uncertain.sampled import sampled_responses
-from robust_pi.uncertain.weights import ContinuousWeight, DiscreteWeight, nyquist_boost
+from robust_pi.uncertain.proofs.sampled_claim import with_sampled_claim
+from robust_pi.uncertain.plant.rate_error import reference_response
+from robust_pi.uncertain.proofs.sampled import sampled_responses
+from robust_pi.uncertain.weighting.weights import ContinuousWeight, DiscreteWeight, nyquist_boost
 
 HF_FACTORS = (1.1, 1.25, 1.5, 2.0)
 DC_FACTORS = (1.01, 1.1, 1.25, 1.5, 2.0)
