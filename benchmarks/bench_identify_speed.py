@@ -81,9 +81,9 @@ class StageClock:
 
 def instrument() -> StageClock:
     """Wrap the simulations, the fits and the sampled-data proof where identify.py calls them."""
-    import robust_pi.uncertain.experiments as experiments
-    import robust_pi.uncertain.identify as identify
-    import robust_pi.uncertain.sampled_claim as claim
+    import robust_pi.uncertain.identification.experiments as experiments
+    import robust_pi.uncertain.identification.identify as identify
+    import robust_pi.uncertain.proofs.sampled_claim as claim
 
     clock = StageClock()
     for name in ("run_step_experiments", "run_sine_experiments"):
@@ -97,9 +97,9 @@ def instrument() -> StageClock:
 
 def clear_caches() -> None:
     """Empty every in-process cache of identification and the proofs (so each variant computes all)."""
-    import robust_pi.uncertain.design as design
-    import robust_pi.uncertain.identify as identify
-    import robust_pi.uncertain.sampled_claim as claim
+    import robust_pi.uncertain.weighting.design as design
+    import robust_pi.uncertain.identification.identify as identify
+    import robust_pi.uncertain.proofs.sampled_claim as claim
 
     for cached in (identify._identify, identify._identified_plant, identify._identified_discrete):
         cached.cache_clear()
@@ -110,7 +110,7 @@ def clear_caches() -> None:
 def identification(scenario, spec, seed: int) -> bytes:
     """The cold identification step of tune: the plant-cache document's bytes."""
     from robust_pi.io.atomic import dumps_json
-    from robust_pi.uncertain.identify import calibrate, identify_heading_ranges
+    from robust_pi.uncertain.identification.identify import calibrate, identify_heading_ranges
     from robust_pi.uncertain.summary import identification_document
 
     ranges = identify_heading_ranges(scenario, runs=spec.runs, seed=seed, corners=spec.corners)

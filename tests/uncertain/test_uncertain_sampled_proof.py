@@ -8,12 +8,12 @@ from flint import arb
 
 from robust_pi.io.fork_map import limit_workers
 
-from robust_pi.uncertain.cover import CoverStatus
-from robust_pi.uncertain.sampled import sampled_response
-from robust_pi.uncertain.sampled_claim import constants_of, with_sampled_claim
-from robust_pi.uncertain.sampled_proof import check_box, delay_pieces, prove_sampled_cover
-from robust_pi.uncertain.sampled_terms import shifted, true_numerator, unit_q
-from robust_pi.uncertain.discrete import discretise
+from robust_pi.uncertain.weighting.cover import CoverStatus
+from robust_pi.uncertain.proofs.sampled import sampled_response
+from robust_pi.uncertain.proofs.sampled_claim import constants_of, with_sampled_claim
+from robust_pi.uncertain.proofs.sampled_proof import check_box, delay_pieces, prove_sampled_cover
+from robust_pi.uncertain.proofs.sampled_terms import shifted, true_numerator, unit_q
+from robust_pi.uncertain.plant.discrete import discretise
 
 TC = 0.005
 
@@ -120,10 +120,10 @@ def test_bands_on_two_workers_give_the_serial_result(plant, scale, budget):
 def test_the_screened_plant_with_its_claim_is_the_proven_discretisation():
     """identify.with_sampled_proof (the grid-only plant plus the rigorous claim) gives what
     discretise with the proof gives, weight and cover proof included (a narrow plant: a short proof)."""
-    from robust_pi.uncertain.heading import UncertainHeadingPlant
-    from robust_pi.uncertain.identify import with_sampled_proof
-    from robust_pi.uncertain.parameters import UncertainParameter
-    from robust_pi.uncertain.weights import ContinuousWeight
+    from robust_pi.uncertain.plant.heading import UncertainHeadingPlant
+    from robust_pi.uncertain.identification.identify import with_sampled_proof
+    from robust_pi.uncertain.plant.parameters import UncertainParameter
+    from robust_pi.uncertain.weighting.weights import ContinuousWeight
 
     narrow = UncertainHeadingPlant(
         k=UncertainParameter(name="k", nominal=0.95, lo=0.9, hi=1.0, unit="1"),
