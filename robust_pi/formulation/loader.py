@@ -100,6 +100,8 @@ class SolverSpec:
 
 #: ``[identification] pole_map`` values (IdentificationSpec).
 POLE_MAPS = ("linear", "rational")
+#: ``[identification] misfit`` values (IdentificationSpec).
+MISFITS = ("rate-additive", "relative", "split")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -114,11 +116,17 @@ class IdentificationSpec:
     ``pole_map``: "linear" (the discrete pole affine in its normalised delta, robust_pi.uncertain.discrete)
     or "rational" (the same set with the pole a rational function of delta that never reaches z = 1,
     robust_pi.uncertain.pole_map: no controller-independent mu floor at DC).
+    ``misfit``: "rate-additive" (the class misfit inside the one rate-additive weight W_d,
+    robust_pi.uncertain.discrete) or "relative" (the misfit as its own complex block relative to the
+    wheel loop's rate response, W_d proven for the rest: robust_pi.tuning.split_misfit) or "split"
+    (a relative weight for everything the model's relative error explains and a rate-additive one near
+    Nyquist, proven together: robust_pi.tuning.split_weights).
     """
 
     runs: int = 16
     corners: bool = False
     pole_map: str = "linear"
+    misfit: str = "rate-additive"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -263,7 +271,7 @@ def _full_order(value: object, form: Formulation, source: str) -> FullOrderSpec 
 
 
 def _identification(t: dict, source: str) -> IdentificationSpec:
-    T.keys(t, ("runs", "corners", "pole_map"), (), T.at(source, "identification"))
+    T.keys(t, ("runs", "corners", "pole_map", "misfit"), (), T.at(source, "identification"))
     corners = t.get("corners", IdentificationSpec.corners)
     if not isinstance(corners, bool):
         raise BadInputError(f"expected true or false, got {corners!r}", source=source, key="identification.corners")
@@ -271,8 +279,12 @@ def _identification(t: dict, source: str) -> IdentificationSpec:
     if pole_map not in POLE_MAPS:
         raise BadInputError(f"expected one of {', '.join(POLE_MAPS)}, got {pole_map!r}", source=source,
                             key="identification.pole_map")
+    misfit = t.get("misfit", IdentificationSpec.misfit)
+    if misfit not in MISFITS:
+        raise BadInputError(f"expected one of {', '.join(MISFITS)}, got {misfit!r}", source=source,
+                            key="identification.misfit")
     return IdentificationSpec(runs=T.integer(t.get("runs", IdentificationSpec.runs), T.at(source, "identification.runs"),
-                                             lo=1, hi=1000), corners=corners, pole_map=pole_map)
+                                             lo=1, hi=1000), corners=corners, pole_map=pole_map, misfit=misfit)
 
 
 def _controller(t: dict, source: str) -> ControllerSpec:

@@ -74,7 +74,8 @@ def uncertain_loop(disc, *, evidence: dict | None = None) -> UncertainLoop:
     nominal = close_upper(lft, np.zeros(structure.delta_shape))
     return UncertainLoop(lft=lft, blk=blk, names=block_names(disc.delta_names, structure),
                          corners=corners, nominal=nominal, period=float(disc.Tc), cover=disc.cover,
-                         description=discrete_summary(disc), evidence=evidence)
+                         description=disc.summary() if hasattr(disc, "summary") else discrete_summary(disc),
+                         evidence=evidence)
 
 
 def adapt_uncertain_plant(plant, period: float, **options) -> UncertainLoop:

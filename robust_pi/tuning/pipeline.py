@@ -87,7 +87,12 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
         disc, cache_use, evidence = identified_discrete_plant(scenario, scenario_sha256=scenario_sha256, runs=runs,
                                                               seed=seed, corners=corners)
         use = cache_use.value
-    if formulation.identification.pole_map == "rational":
+    if formulation.identification.misfit != "rate-additive":
+        from robust_pi.tuning.split_misfit import SplitMisfitPlant
+
+        disc = SplitMisfitPlant.of(disc, rational=formulation.identification.pole_map == "rational",
+                                   form=formulation.identification.misfit)
+    elif formulation.identification.pole_map == "rational":
         from robust_pi.uncertain.pole_map import FloorFreeHeadingPlant
 
         disc = FloorFreeHeadingPlant.of(disc)
