@@ -101,7 +101,7 @@ class SolverSpec:
 #: ``[identification] pole_map`` values (IdentificationSpec).
 POLE_MAPS = ("linear", "rational")
 #: ``[identification] misfit`` values (IdentificationSpec).
-MISFITS = ("rate-additive", "relative", "split")
+MISFITS = ("rate-additive", "relative")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -118,9 +118,7 @@ class IdentificationSpec:
     robust_pi.uncertain.pole_map: no controller-independent mu floor at DC).
     ``misfit``: "rate-additive" (the class misfit inside the one rate-additive weight W_d,
     robust_pi.uncertain.discrete) or "relative" (the misfit as its own complex block relative to the
-    wheel loop's rate response, W_d proven for the rest: robust_pi.tuning.split_misfit) or "split"
-    (a relative weight for everything the model's relative error explains and a rate-additive one near
-    Nyquist, proven together: robust_pi.tuning.split_weights).
+    wheel loop's rate response, W_d proven for the rest: robust_pi.tuning.split_misfit).
     """
 
     runs: int = 16

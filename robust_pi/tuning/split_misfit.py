@@ -13,8 +13,9 @@ Split. With G_true = G_d (1 + eps) the error is exactly
     G_true - G_a = (G_d - G_a)(1 + eps) + G_a eps,
 
 so for every plant of the set |(G_true - G_a)/(k G_ref) - R_a eps| <= (1 + c) |G_d - G_a|/|k G_ref|.
-Hence, with W_0 proven to cover the misfit-free need |G_d - G_a|/|k G_ref| (sampled_proof.py with
-c = 0: every tau, T, tau_x of the ranges, every w in [0, pi/Tc]),
+Hence, with W_0 proven to cover the misfit-free need |G_d - G_a|/|k G_ref| (sampled_proof.py for
+every tau, T, tau_x of the ranges and every w in [0, pi/Tc]; proven there for the class misfit
+PROOF_FLOOR, which implies c = 0, see below),
 
     G_true = k G_ref (R_a (1 + c Delta_r) + (1 + c) W_0 Delta_c),   |Delta_r| <= 1, |Delta_c| <= 1,
 
@@ -22,13 +23,14 @@ at every frequency (Delta_r = eps/c, Delta_c = the remainder over (1 + c) W_0, b
 two complex scalar blocks, one relative on the wheel loop's rate response R_a (it scales with the
 plant's own |R_a|), one rate-additive. This is the frequency-wise cover that the mu test uses
 (docs/math.md), the same argument as for the single block, with one more block in the structure.
-The set contains the single-block set's plants (same k, pole, delay ranges, same c), and for a
-slow wheel loop it is tighter wherever c dominates the need: at crossover on the covering set,
-c = 0.15 against a residual delay of 6.6 ms (w D = 0.1 at 15 rad/s).
+It rests on the same evidence as the single block (k, pole and delay ranges, the class misfit c of
+the identified plants: every plant that claim covers is in this set too), and for a slow wheel loop
+it is tighter wherever c dominates the need: on the covering set c = 0.15 against a residual delay
+of 6.6 ms (w D = 0.1 at 15 rad/s).
 
 LFT. The rate r = R_a(delta_a) v (v the delayed input) is the signal that discrete.py's psi state
 integrates: psi+ = psi + Tc r + Tc w_c. The added channel is z_r = c r, and w_r enters psi+ as
-Tc w_r; nothing else changes. With the rational pole map (pole_map.py) the pole channels are
+Tc w_r; nothing else changes. (A frequency-dependent W_r filters r the same way, add_relative_channel.) With the rational pole map (pole_map.py) the pole channels are
 substituted after the channel is added.
 """
 
@@ -189,8 +191,9 @@ class SplitMisfitPlant:
 
     ``base``: discrete.py's plant with the rate-additive weight W_d and the CoverProof of the claim;
     ``relative``: W_r (a DiscreteWeight); ``misfit``: the identified class misfit c; ``form``:
-    "relative" (W_r = c, W_d = (1 + c) W_0) or "split" (W_r and W_d designed and proven together,
-    split_weights.py); ``pole_map``: robust_pi.uncertain.pole_map.RationalPoleMap or None (linear map).
+    "relative" (W_r = c, W_d = (1 + c) W_0; a frequency-dependent W_r proven together with W_d is what
+    split_proof.py decides, not designed here yet); ``pole_map``: robust_pi.uncertain.pole_map.RationalPoleMap
+    or None (linear map).
     """
 
     base: object
@@ -211,10 +214,6 @@ class SplitMisfitPlant:
         if form == "relative":
             w0, proof = misfit_free_weight(disc, use_cache=use_cache)
             w_d, w_r = w0.scaled(1.0 + c), DiscreteWeight(num=(c,), den=(), dt=disc.Tc)
-        elif form == "split":
-            from robust_pi.tuning.split_weights import joint_weights
-
-            w_r, w_d, proof = joint_weights(disc, use_cache=use_cache)
         else:
             raise BadInputError(f"unknown misfit form {form!r}", key="identification.misfit")
         if not proof.fully_proven:
@@ -259,9 +258,7 @@ class SplitMisfitPlant:
 
         out = discrete_summary(self.base)
         claim = ("W_d = (1 + c) W_0, W_r = c; the cover is W_0's (design.py, proven for the class misfit "
-                 f"{PROOF_FLOOR}, which implies 0)" if self.form == "relative" else
-                 "W_r and W_d proven together: (1 + c)|q^(m-n) N_t - N_m| + c|N_m| < |W_d||N_ref| + |W_r||N_m| "
-                 "(robust_pi.tuning.split_proof)")
+                 f"{PROOF_FLOOR}, which implies 0)")
         out.update(model="k Tc z^-n/(z - 1) (R_a(z) (1 + W_r(z) Delta_r) + W_d(z) Delta_c), R_a = ((1 - c) z + "
                          "(c - a))/(z - a): the exact ZOH of k/(s (tau s + 1)) z^-n, a block relative to the wheel "
                          "loop's rate response R_a and a rate-additive block (robust_pi.tuning.split_misfit)",
@@ -277,3 +274,25 @@ class SplitMisfitPlant:
                                "(robust_pi.uncertain.pole_map)", "x0": m.x0, "xs": m.xs,
                                "linear_coordinate": "phi = (a - a0)/s, the parameter's centre a0 and half width s"}
         return out
+
+
+def membership_ratios(plant: SplitMisfitPlant, omega: np.ndarray, G: np.ndarray, *, k_points: int = 41) -> np.ndarray:
+    """rho per run (rows of G at omega) for the split set; rho <= 1: the run is in the family.
+
+    As robust_pi.uncertain.membership for the rate-additive form, with the admissible deviation
+    of a measured response from the model k G_ref R_a(a) now k |G_ref| (|W_d| + |W_r| |R_a(a)|):
+    rho = min over the (k, a) grid of max_f |G - k G_ref R_a| / (k |G_ref| (|W_d| + |W_r| |R_a|)).
+    A grid minimum is >= the true minimum, so rho <= 1 is a sound conclusion at the measured frequencies.
+    """
+    from robust_pi.uncertain.membership import family_responses
+    from robust_pi.uncertain.rate_error import reference_response
+
+    base = plant.base
+    ref = np.abs(reference_response(omega, base.Tc, base.delay_samples))
+    family = family_responses(base, omega)                           # G_ref R_a at k = 1, (points, f)
+    allowed = (np.abs(base.weight.response(omega))[None, :] * ref[None, :]
+               + np.abs(plant.relative.response(omega))[None, :] * np.abs(family))
+    ks = np.linspace(base.k.lo, base.k.hi, k_points)
+    model = ks[None, None, :, None] * family[None, :, None, :]
+    ratio = np.abs(G[:, None, None, :] - model) / (ks[None, None, :, None] * allowed[None, :, None, :])
+    return ratio.max(axis=3).min(axis=(1, 2))

@@ -111,6 +111,16 @@ def test_identification_pole_map_is_linear_by_default_and_checked(tmp_path):
     assert info.value.key == "identification.pole_map"
 
 
+def test_identification_misfit_is_rate_additive_by_default_and_checked(tmp_path):
+    assert load_formulation(DEFAULT).identification.misfit == "rate-additive"
+    covering = load_formulation(REPO / "formulations" / "robust-pi-covering-maxkp-v1.toml").identification
+    assert covering.misfit == "relative" and covering.corners and covering.pole_map == "rational"
+    path = _variant(tmp_path, "[solver]", "[identification]\nmisfit = \"multiplicative\"\n\n[solver]")
+    with pytest.raises(BadInputError, match="rate-additive, relative") as info:
+        load_formulation(path)
+    assert info.value.key == "identification.misfit"
+
+
 SCHEDULED = REPO / "formulations" / "scheduled-pi-v1.toml"
 
 

@@ -133,3 +133,22 @@ def test_joint_box_verdicts_agree_with_independent_numerics(disc):
             elif verdict == "refuted":
                 assert need > cover
     assert {"proven", "refuted"} <= verdicts
+
+
+def test_membership_charges_a_relative_misfit_to_the_relative_block(disc):
+    """A response equal to the model times (1 + 0.9 c) is in the split set with a tiny W_d, and not
+    in the rate-additive family with the same W_d alone (robust_pi.uncertain.membership)."""
+    from robust_pi.tuning.split_misfit import membership_ratios
+    from robust_pi.uncertain.membership import membership_ratios as rate_additive_ratios
+
+    c = 0.1
+    tiny = disc.weight.scaled(0.01)
+    base = __import__("dataclasses").replace(disc, weight=tiny)
+    split = SplitMisfitPlant(base=base, relative=DiscreteWeight(num=(c,), den=(), dt=TC), misfit=c, form="relative")
+    omega = np.array([2.0, 12.6, 25.1, 60.0])
+    z = np.exp(1j * omega * TC)
+    G = (_model(disc, 0.2, -0.3, z) * (1 + 0.9 * c * np.exp(1j * omega / 10)))[None, :]
+    assert membership_ratios(split, omega, G)[0] <= 1.0
+    assert rate_additive_ratios(base, omega, G)[0] > 1.0
+    outside = (_model(disc, 0.2, -0.3, z) * (1 + 3 * c * np.exp(1j * omega / 10)))[None, :]
+    assert membership_ratios(split, omega, outside)[0] > 1.0
