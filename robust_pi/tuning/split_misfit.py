@@ -22,7 +22,7 @@ PROOF_FLOOR, which implies c = 0, see below),
 at every frequency (Delta_r = eps/c, Delta_c = the remainder over (1 + c) W_0, both of modulus <= 1):
 two complex scalar blocks, one relative on the wheel loop's rate response R_a (it scales with the
 plant's own |R_a|), one rate-additive. This is the frequency-wise cover that the mu test uses
-(docs/math.md), the same argument as for the single block, with one more block in the structure.
+(docs/math.md §relative-misfit), the same argument as for the single block, with one more block in the structure.
 It rests on the same evidence as the single block (k, pole and delay ranges, the class misfit c of
 the identified plants: every plant that claim covers is in this set too), and for a slow wheel loop
 it is tighter wherever c dominates the need: on the covering set c = 0.15 against a residual delay
