@@ -22,7 +22,8 @@ PROOF_FLOOR, which implies c = 0, see below),
 at every frequency (Delta_r = eps/c, Delta_c = the remainder over (1 + c) W_0, both of modulus <= 1):
 two complex scalar blocks, one relative on the wheel loop's rate response R_a (it scales with the
 plant's own |R_a|), one rate-additive. This is the frequency-wise cover that the mu test uses
-(docs/math.md §relative-misfit), the same argument as for the single block, with one more block in the structure.
+(docs/math.md §relative-misfit), the same argument as for the single block, with one more block
+in the structure.
 It rests on the same evidence as the single block (k, pole and delay ranges, the class misfit c of
 the identified plants: every plant that claim covers is in this set too), and for a slow wheel loop
 it is tighter wherever c dominates the need: on the covering set c = 0.15 against a residual delay
@@ -30,8 +31,8 @@ of 6.6 ms (w D = 0.1 at 15 rad/s).
 
 LFT. The rate r = R_a(delta_a) v (v the delayed input) is the signal that discrete.py's psi state
 integrates: psi+ = psi + Tc r + Tc w_c. The added channel is z_r = c r, and w_r enters psi+ as
-Tc w_r; nothing else changes. (A frequency-dependent W_r filters r the same way, add_relative_channel.) With the rational pole map (pole_map.py) the pole channels are
-substituted after the channel is added.
+Tc w_r; nothing else changes (a frequency-dependent W_r filters r the same way, add_relative_channel).
+With the rational pole map (pole_map.py) the pole channels are substituted after the channel is added.
 """
 
 from __future__ import annotations
@@ -107,7 +108,8 @@ def misfit_free_weight(disc, *, use_cache: bool = True):
     a warm entry is re-checked on the envelope (arb bisection, cheap) and on the sampled grid; the
     rigorous sampled-data status is the stored one (deterministic for the same key).
     """
-    from robust_pi.uncertain.design import design_discrete_weight, discrete_envelope, prove_discrete_cover, sampled_errors
+    from robust_pi.uncertain.design import (design_discrete_weight, discrete_envelope, prove_discrete_cover,
+                                            sampled_errors)
     from robust_pi.uncertain.sampled_claim import with_sampled_claim
 
     draft = misfit_free_draft(disc)

@@ -9,8 +9,9 @@ sampled_terms.py; R_a = N_m/N_ref) it suffices that
     (1 + c) |q^{m-n} N_t - N_m| + c |N_m|  <  |W_d| |N_ref| + |W_r| |N_m|        (**)
 
 for every theta = w Tc in [0, pi], tau, T, tau_x in the set's ranges. W_r = 0 is sampled_proof.py's (*).
-(docs/math.md §relative-misfit.) (**) is decided by the same branch and bound (centred forms of dual.py on boxes of (theta, tau, g[,
-tau_x]), split along the widest contribution), with the lower bound of |N_m| now on the right side.
+(docs/math.md §relative-misfit.) (**) is decided by the same branch and bound (centred forms of
+dual.py on boxes of (theta, tau, g[, tau_x]), split along the widest contribution), with the lower
+bound of |N_m| now on the right side.
 The box evaluation and the delay pieces are sampled_proof.py's own.
 """
 

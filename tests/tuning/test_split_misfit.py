@@ -5,6 +5,8 @@ closed-form ZOH model, linear and rational pole maps), and the joint box test ag
 sampled_proof.check_box for W_r = 0 and with independent numerics (matrix exponentials) otherwise.
 """
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -143,7 +145,7 @@ def test_membership_charges_a_relative_misfit_to_the_relative_block(disc):
 
     c = 0.1
     tiny = disc.weight.scaled(0.01)
-    base = __import__("dataclasses").replace(disc, weight=tiny)
+    base = dataclasses.replace(disc, weight=tiny)
     split = SplitMisfitPlant(base=base, relative=DiscreteWeight(num=(c,), den=(), dt=TC), misfit=c, form="relative")
     omega = np.array([2.0, 12.6, 25.1, 60.0])
     z = np.exp(1j * omega * TC)
