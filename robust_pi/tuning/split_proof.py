@@ -12,7 +12,7 @@ for every theta = w Tc in [0, pi], tau, T, tau_x in the set's ranges. W_r = 0 is
 (docs/math.md §relative-misfit.) (**) is decided by the same branch and bound (centred forms of
 dual.py on boxes of (theta, tau, g[, tau_x]), split along the widest contribution), with the lower
 bound of |N_m| now on the right side.
-The box evaluation and the delay pieces are sampled_proof.py's own.
+The delay pieces are sampled_proof.py's; the box evaluation uses the same numerators (sampled_terms.py).
 """
 
 from __future__ import annotations
@@ -20,9 +20,50 @@ from __future__ import annotations
 from flint import arb
 
 from robust_pi.uncertain.dual import Dual, modulus_bounds
-from robust_pi.uncertain.sampled_proof import (THETA_MAX, SampledProofResult, _centre_radius, _evaluate, _merge,
-                                               _weight_value, _witness, delay_pieces)
-from robust_pi.uncertain.sampled_terms import ModelConstants, lag_part_bound, unit_q
+from robust_pi.uncertain.sampled_proof import THETA_MAX, SampledProofResult, delay_pieces
+from robust_pi.uncertain.sampled_terms import (ModelConstants, lag_part_bound, model_numerator, reference_numerator,
+                                               shifted, true_numerator, unit_q)
+
+
+# The four helpers below are sampled_proof.py's private ones, repeated here (same formulas) so that this
+# module imports only its public names.
+
+def _centre_radius(lo: float, hi: float) -> tuple[float, arb]:
+    """A float centre x0 in [lo, hi] and an arb radius r with [lo, hi] inside [x0 - r, x0 + r]."""
+    x0 = min(max(0.5 * (lo + hi), lo), hi)
+    return x0, max((arb(hi) - x0).upper(), (x0 - arb(lo)).upper())
+
+
+def _evaluate(m: int, k: ModelConstants, variables):
+    """(q^{m-n} N_t - N_m, N_m, N_ref) at plain balls or Duals; variables (theta, tau, g[, tau_x])."""
+    theta, tau, g = variables[:3]
+    tau_x = variables[3] if len(variables) > 3 else None
+    q = unit_q(theta)
+    nm = model_numerator(q, tau, k)
+    return shifted(true_numerator(q, tau, g, tau_x, k), q, m - k.n) - nm, nm, reference_numerator(q, tau, k)
+
+
+def _weight_value(weight, q):
+    """A DiscreteWeight as a function of q = z^-1 (q a ball or a Dual)."""
+    num = arb(weight.num[-1])
+    for v in reversed(weight.num[:-1]):
+        num = num * q + arb(v)
+    if not weight.den:
+        return num
+    den = arb(weight.den[-1])
+    for v in reversed(weight.den[:-1]):
+        den = den * q + arb(v)
+    return num / (den * q + 1)
+
+
+def _merge(intervals) -> tuple[tuple[float, float], ...]:
+    out: list[list[float]] = []
+    for lo, hi in sorted(intervals):
+        if out and lo <= out[-1][1]:
+            out[-1][1] = max(out[-1][1], hi)
+        else:
+            out.append([lo, hi])
+    return tuple((lo, hi) for lo, hi in out)
 
 
 def _weight_bounds(weight, theta_duals, theta_mid, radii):
@@ -84,7 +125,10 @@ def prove_split_cover(weight_d, weight_r, constants: ModelConstants, *, tau: tup
             if verdict == "proven":
                 continue
             if verdict == "refuted":
-                return SampledProofResult(proven=False, boxes=count + used, open_theta=(), witness=_witness(box, m, Tc))
+                theta, tau_c, g = (_centre_radius(a, b)[0] for a, b in box[:3])
+                tau_x = 0.0 if len(box) < 4 or box[3][0] == 0.0 else _centre_radius(*box[3])[0]
+                return SampledProofResult(proven=False, boxes=count + used, open_theta=(),
+                                          witness=(theta / Tc, tau_c, tau_x, (m + 1) * Tc - g))
             a, b = box[verdict]
             mid = 0.5 * (a + b)
             if used + len(stack) >= band_boxes or not a < mid < b:
