@@ -20,69 +20,28 @@ from __future__ import annotations
 from flint import arb
 
 from robust_pi.uncertain.proofs.dual import Dual, modulus_bounds
-from robust_pi.uncertain.proofs.sampled_proof import THETA_MAX, SampledProofResult, delay_pieces
-from robust_pi.uncertain.proofs.sampled_terms import (ModelConstants, lag_part_bound, model_numerator, reference_numerator,
-                                               shifted, true_numerator, unit_q)
-
-
-# The four helpers below are sampled_proof.py's private ones, repeated here (same formulas) so that this
-# module imports only its public names.
-
-def _centre_radius(lo: float, hi: float) -> tuple[float, arb]:
-    """A float centre x0 in [lo, hi] and an arb radius r with [lo, hi] inside [x0 - r, x0 + r]."""
-    x0 = min(max(0.5 * (lo + hi), lo), hi)
-    return x0, max((arb(hi) - x0).upper(), (x0 - arb(lo)).upper())
-
-
-def _evaluate(m: int, k: ModelConstants, variables):
-    """(q^{m-n} N_t - N_m, N_m, N_ref) at plain balls or Duals; variables (theta, tau, g[, tau_x])."""
-    theta, tau, g = variables[:3]
-    tau_x = variables[3] if len(variables) > 3 else None
-    q = unit_q(theta)
-    nm = model_numerator(q, tau, k)
-    return shifted(true_numerator(q, tau, g, tau_x, k), q, m - k.n) - nm, nm, reference_numerator(q, tau, k)
-
-
-def _weight_value(weight, q):
-    """A DiscreteWeight as a function of q = z^-1 (q a ball or a Dual)."""
-    num = arb(weight.num[-1])
-    for v in reversed(weight.num[:-1]):
-        num = num * q + arb(v)
-    if not weight.den:
-        return num
-    den = arb(weight.den[-1])
-    for v in reversed(weight.den[:-1]):
-        den = den * q + arb(v)
-    return num / (den * q + 1)
-
-
-def _merge(intervals) -> tuple[tuple[float, float], ...]:
-    out: list[list[float]] = []
-    for lo, hi in sorted(intervals):
-        if out and lo <= out[-1][1]:
-            out[-1][1] = max(out[-1][1], hi)
-        else:
-            out.append([lo, hi])
-    return tuple((lo, hi) for lo, hi in out)
+from robust_pi.uncertain.proofs.sampled_proof import (THETA_MAX, SampledProofResult, centre_radius, delay_pieces,
+                                                     error_numerators, merge_intervals, weight_value)
+from robust_pi.uncertain.proofs.sampled_terms import ModelConstants, lag_part_bound, unit_q
 
 
 def _weight_bounds(weight, theta_duals, theta_mid, radii):
     """(lower bound of |W| on the theta range, |W| at the centre) of a DiscreteWeight."""
-    w_box = _weight_value(weight, unit_q(theta_duals))
+    w_box = weight_value(weight, unit_q(theta_duals))
     if not isinstance(w_box, Dual):
         w_box = Dual(w_box, tuple(arb(0) for _ in radii))
-    w_mid = _weight_value(weight, unit_q(theta_mid))
+    w_mid = weight_value(weight, unit_q(theta_mid))
     return modulus_bounds(w_mid, w_box, radii[:1])[0], w_mid
 
 
 def check_split_box(box, m: int, k: ModelConstants, weight_d, weight_r, creep: float):
     """'proven', 'refuted' or the index of the variable to split, for (**) (module docstring)."""
     lag_from_zero = box[3][1] if len(box) > 3 and box[3][0] == 0.0 else None
-    parts = [_centre_radius(lo, hi) for lo, hi in (box[:3] if lag_from_zero is not None else box)]
+    parts = [centre_radius(lo, hi) for lo, hi in (box[:3] if lag_from_zero is not None else box)]
     mids, radii = [arb(x0) for x0, _ in parts], [r for _, r in parts]
     duals = [Dual.variable(arb(x0, r), i, len(parts)) for i, (x0, r) in enumerate(parts)]
-    d_box, n_box, r_box = _evaluate(m, k, duals)
-    d_mid, n_mid, r_mid = _evaluate(m, k, mids)
+    d_box, n_box, r_box = error_numerators(m, k, duals)
+    d_mid, n_mid, r_mid = error_numerators(m, k, mids)
     wd_lo, wd_mid = _weight_bounds(weight_d, duals[0], mids[0], radii)
     wr_lo, wr_mid = _weight_bounds(weight_r, duals[0], mids[0], radii)
     extra = arb(0)
@@ -125,8 +84,8 @@ def prove_split_cover(weight_d, weight_r, constants: ModelConstants, *, tau: tup
             if verdict == "proven":
                 continue
             if verdict == "refuted":
-                theta, tau_c, g = (_centre_radius(a, b)[0] for a, b in box[:3])
-                tau_x = 0.0 if len(box) < 4 or box[3][0] == 0.0 else _centre_radius(*box[3])[0]
+                theta, tau_c, g = (centre_radius(a, b)[0] for a, b in box[:3])
+                tau_x = 0.0 if len(box) < 4 or box[3][0] == 0.0 else centre_radius(*box[3])[0]
                 return SampledProofResult(proven=False, boxes=count + used, open_theta=(),
                                           witness=(theta / Tc, tau_c, tau_x, (m + 1) * Tc - g))
             a, b = box[verdict]
@@ -136,4 +95,4 @@ def prove_split_cover(weight_d, weight_r, constants: ModelConstants, *, tau: tup
                 break
             stack += [(m, box[:verdict] + (half,) + box[verdict + 1:]) for half in ((mid, b), (a, mid))]
         count += used
-    return SampledProofResult(proven=not open_bands, boxes=count, open_theta=_merge(open_bands), witness=None)
+    return SampledProofResult(proven=not open_bands, boxes=count, open_theta=merge_intervals(open_bands), witness=None)

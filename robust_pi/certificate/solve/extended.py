@@ -12,7 +12,6 @@ under diag(T⁻ᵀ, T⁻ᵀ)), rounded, and re-proven exactly on the original ve
 
 from __future__ import annotations
 
-import warnings
 from typing import Sequence
 
 import cvxpy as cp
@@ -20,7 +19,7 @@ import numpy as np
 
 from robust_pi.certificate.check.exact import round_significant
 from robust_pi.certificate.check.extended import prove_extended_stability
-from robust_pi.certificate.solve.quadratic_discrete import decay_margin, lyapunov_sum, whitening
+from robust_pi.certificate.solve.quadratic_discrete import decay_margin, lyapunov_sum, solve_quietly, whitening
 from robust_pi.errors import NegativeVerdict, NumericalFailure
 
 STEP = "extended (parameter-dependent) Lyapunov LMI"
@@ -36,16 +35,10 @@ def _solve(rows, margin: float):
             D = A - np.eye(n)
             N = cp.bmat([[-(G @ D + D.T @ G.T), P - G + D.T @ G.T], [P - G.T + G @ D, G + G.T - P]])
             cons.append(cp.symmetric_wrap((N + N.T) / 2) >> margin * np.eye(2 * n))
-    problem = cp.Problem(cp.Minimize(gamma), cons)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        try:
-            problem.solve(solver=cp.CLARABEL)
-        except cp.error.SolverError as exc:
-            return f"solver error ({exc})", None, None
+    status = solve_quietly(cp.Problem(cp.Minimize(gamma), cons))
     if G.value is None:
-        return problem.status, None, None
-    return problem.status, [0.5 * (P.value + P.value.T) for P in Ps], G.value
+        return status, None, None
+    return status, [0.5 * (P.value + P.value.T) for P in Ps], G.value
 
 
 def extended_lyapunov(vertices: Sequence[Sequence[np.ndarray]], *, start: np.ndarray | None = None,

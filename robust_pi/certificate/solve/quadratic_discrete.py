@@ -66,15 +66,20 @@ def solve_delta_form(mats: Sequence[np.ndarray], margin: float) -> tuple[str, np
         D = A - np.eye(n)
         L = D.T @ P + P @ D + D.T @ P @ D
         cons.append(cp.symmetric_wrap((L + L.T) / 2) << -margin * np.eye(n))
-    problem = cp.Problem(cp.Minimize(gamma), cons)
+    status = solve_quietly(cp.Problem(cp.Minimize(gamma), cons))
+    value = None if P.value is None else 0.5 * (P.value + P.value.T)
+    return status, value
+
+
+def solve_quietly(problem) -> str:
+    """Solve ``problem`` with Clarabel, cvxpy's UserWarnings silenced: its status, or "solver error (...)"."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         try:
             problem.solve(solver=cp.CLARABEL)
         except cp.error.SolverError as exc:
-            return f"solver error ({exc})", None
-    value = None if P.value is None else 0.5 * (P.value + P.value.T)
-    return problem.status, value
+            return f"solver error ({exc})"
+    return problem.status
 
 
 def whitening(P: np.ndarray) -> np.ndarray:

@@ -39,7 +39,7 @@ class SampledProofResult:
     witness: tuple[float, float, float, float] | None  # (omega rad/s, tau, tau_x, T) where (*) fails
 
 
-def _centre_radius(lo: float, hi: float) -> tuple[float, arb]:
+def centre_radius(lo: float, hi: float) -> tuple[float, arb]:
     """A float centre x0 in [lo, hi] and an arb radius r with [lo, hi] inside [x0 - r, x0 + r]."""
     x0 = 0.5 * (lo + hi)
     x0 = min(max(x0, lo), hi)
@@ -65,7 +65,7 @@ def delay_pieces(lo: float, hi: float, Tc: float) -> list[tuple[int, float, floa
     return out
 
 
-def _evaluate(m: int, k: ModelConstants, variables):
+def error_numerators(m: int, k: ModelConstants, variables):
     """(q^{m-n} N_t - N_m, N_m, N_ref) at plain balls or Duals; variables (theta, tau, g[, tau_x])."""
     theta, tau, g = variables[:3]
     tau_x = variables[3] if len(variables) > 3 else None
@@ -74,7 +74,7 @@ def _evaluate(m: int, k: ModelConstants, variables):
     return shifted(true_numerator(q, tau, g, tau_x, k), q, m - k.n) - nm, nm, reference_numerator(q, tau, k)
 
 
-def _weight_value(weight, q):
+def weight_value(weight, q):
     """W_d as a function of q = z^-1 (q a ball or a Dual)."""
     num = arb(weight.num[-1])
     for v in reversed(weight.num[:-1]):
@@ -96,15 +96,15 @@ def check_box(box, m: int, k: ModelConstants, weight, creep: float):
     gradient split into the parts along and across f(x0)).
     """
     lag_from_zero = box[3][1] if len(box) > 3 and box[3][0] == 0.0 else None
-    parts = [_centre_radius(lo, hi) for lo, hi in (box[:3] if lag_from_zero is not None else box)]
+    parts = [centre_radius(lo, hi) for lo, hi in (box[:3] if lag_from_zero is not None else box)]
     mids, radii = [arb(x0) for x0, _ in parts], [r for _, r in parts]
     duals = [Dual.variable(arb(x0, r), i, len(parts)) for i, (x0, r) in enumerate(parts)]
-    d_box, n_box, r_box = _evaluate(m, k, duals)
-    d_mid, n_mid, r_mid = _evaluate(m, k, mids)
-    w_box = _weight_value(weight, unit_q(duals[0]))
+    d_box, n_box, r_box = error_numerators(m, k, duals)
+    d_mid, n_mid, r_mid = error_numerators(m, k, mids)
+    w_box = weight_value(weight, unit_q(duals[0]))
     if not isinstance(w_box, Dual):  # a constant weight
         w_box = Dual(w_box, tuple(arb(0) for _ in parts))
-    w_mid = _weight_value(weight, unit_q(mids[0]))
+    w_mid = weight_value(weight, unit_q(mids[0]))
     extra = arb(0)
     if lag_from_zero is not None and lag_from_zero > 0.0:
         extra = lag_part_bound(unit_q(arb(*parts[0])), arb(*parts[1]), arb(*parts[2]), lag_from_zero, k)
@@ -156,7 +156,7 @@ def prove_sampled_cover(weight, constants: ModelConstants, *, tau: tuple[float, 
             count += outcome.used
     finally:
         outcomes.close()
-    return SampledProofResult(proven=not open_bands, boxes=count, open_theta=_merge(open_bands), witness=None)
+    return SampledProofResult(proven=not open_bands, boxes=count, open_theta=merge_intervals(open_bands), witness=None)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -204,12 +204,13 @@ def _decide_band(band: _Band) -> _BandOutcome:
 
 def _witness(box, m: int, Tc: float) -> tuple[float, float, float, float]:
     """(omega, tau, tau_x, T) of the box centre where (*) was refuted (tau_x = 0 for [0, t] boxes)."""
-    theta, tau, g = (_centre_radius(lo, hi)[0] for lo, hi in box[:3])
-    tau_x = 0.0 if len(box) < 4 or box[3][0] == 0.0 else _centre_radius(*box[3])[0]
+    theta, tau, g = (centre_radius(lo, hi)[0] for lo, hi in box[:3])
+    tau_x = 0.0 if len(box) < 4 or box[3][0] == 0.0 else centre_radius(*box[3])[0]
     return theta / Tc, tau, tau_x, (m + 1) * Tc - g
 
 
-def _merge(intervals) -> tuple[tuple[float, float], ...]:
+def merge_intervals(intervals) -> tuple[tuple[float, float], ...]:
+    """The union of closed intervals (lo, hi) as sorted disjoint intervals."""
     out: list[list[float]] = []
     for lo, hi in sorted(intervals):
         if out and lo <= out[-1][1]:
