@@ -110,11 +110,13 @@ for ax in axes:
     ax.set_xlabel("t (s)"); ax.set_ylabel("true heading − setpoint (deg)"); ax.grid(alpha=0.3)
 axes[0].legend(fontsize=8)
 fig.tight_layout()"""),
-    ("md", """Reading: the schedule keeps the max-Kp design's gains where the error is small (where the linear
-proof holds), adds proportional gain in the launch band and integral gain for large turns. It is robust
-where the traditional PI oscillates and holds the launch better than the best fixed robust PI while
-turning far faster; on the current plant it does not beat the traditional PI's launch peak by the 10 %
-issue 11 asks for (benchmarks/README.md)."""),
+    ("md", """Reading: the schedule keeps moderate gains where the error is small (the one node pair whose
+linear proof holds), puts much more proportional gain in the launch band and integral gain for large turns
+(where the output clamp limits what the gain can do). On these draws it is robust where the traditional PI
+oscillates, its launch peak is well below the traditional PI's and far below the best fixed robust PI's, and it
+turns as fast as the traditional PI. That is a simulation verdict with little room: the table was found by a
+search on the nonlinear plant, on 100 draws one of seed 0's 710 runs oscillates, and its neighbours in the
+search fail (benchmarks/README.md, "Gain schedule: the searched table")."""),
 ]
 
 if __name__ == "__main__":
