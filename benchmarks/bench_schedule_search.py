@@ -9,10 +9,12 @@ Family (|e_y| breakpoints 0 < e_a < e_b < e_c < e_d rad; |Δe_y| breakpoints 0, 
     Ki(|e|) = ki0 at 0 and e_a, ki_b at e_b, ki_c at e_c, ki_d at e_d,
 
 the same in every |Δe_y| column except that at |Δe_y| = 0.015 (the error moving at the 3 rad/s output
-clamp times T_c) Kp of the rows e_c and e_d is multiplied by ``de_kp``, and at |Δe_y| >= 0.005 Kp of the row
-e_b by ``de_kp_b`` (both 1: the Δe_y axis unused). So the small-error band |e| <= e_a carries a fixed PI
-inside the fixed-PI robust set (the heavy corner's lightly damped small-amplitude modes live there), the
-launch band around e_b a high Kp, and the turn (e_c, e_d) the integral action.
+clamp times T_c) Kp of the rows e_c and e_d is multiplied by ``de_kp``, at |Δe_y| >= 0.005 Kp of the row
+e_b by ``de_kp_b``, and at |Δe_y| = 0.015 only Kp of the row e_b by ``de_kp_b2`` (all 1: the Δe_y axis
+unused; ``de_kp_b2`` leaves the launch band's Kp unchanged for |Δe_y| <= 0.005, bilinear in between). So the
+small-error band |e| <= e_a carries a fixed PI inside the fixed-PI robust set (the heavy corner's lightly
+damped small-amplitude modes live there), the launch band around e_b a high Kp, and the turn (e_c, e_d) the
+integral action.
 
 Score of a table (as robust_pi/schedule_design/outer.py): on ``runs`` draws of ``run_outcome`` at each search seed
 (robust_pi/validation/outcome.py; the draws at the scenario's latency and +1 sample, the heavy / slow-wheel
@@ -62,6 +64,7 @@ def table_arrays(p: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
     kp = np.repeat(kp_rows[:, None], len(DE_BREAKPOINTS), axis=1)
     kp[3:, -1] *= p["de_kp"]
     kp[2, 1:] *= p.get("de_kp_b", 1.0)
+    kp[2, 2] *= p.get("de_kp_b2", 1.0)
     ki = np.repeat(ki_rows[:, None], len(DE_BREAKPOINTS), axis=1)
     return e_bp, np.array(DE_BREAKPOINTS), kp, ki
 
