@@ -141,7 +141,7 @@ def test_shipped_schedule_formulation_is_byte_identical_and_has_node_tables():
 def test_schedule_node_table_errors_name_the_key(tmp_path, edit, key, message):
     text = SCHEDULED.read_text()
     edits = {"drop a kp row": ("kp = [[18.112, 18.112, 18.112],\n      [18.112, 18.112, 18.112],", "kp = [[18.112, 18.112, 18.112],"),
-             "short kp row": ("[93.75, 93.75, 93.75]", "[93.75, 93.75]"),
+             "short kp row": ("[93.75, 93.75, 70.3125]", "[93.75, 93.75]"),
              "negative ki": ("ki = [[12.5, 12.5, 12.5],\n      [12.5, 12.5, 12.5],\n      [59.6045, 59.6045, 59.6045],",
                              "ki = [[12.5, 12.5, 12.5],\n      [12.5, 12.5, 12.5],\n      [59.6045, -1.0, 59.6045],")}
     old, new = edits[edit]
