@@ -115,8 +115,9 @@ linear proof holds), puts much more proportional gain in the launch band and int
 (where the output clamp limits what the gain can do). On these draws it is robust where the traditional PI
 oscillates, its launch peak is well below the traditional PI's and far below the best fixed robust PI's, and it
 turns as fast as the traditional PI. That is a simulation verdict with little room: the table was found by a
-search on the nonlinear plant, on 100 draws one of seed 0's 710 runs oscillates, and its neighbours in the
-search fail (benchmarks/README.md, "Gain schedule: the searched table")."""),
+search on the nonlinear plant with the seeds it is measured on in view; on 100 draws it is robust on 11 of 12
+seeds (one run of seed 11 oscillates), and moving the launch band's Kp or Ki by 10 % makes the heavy corner's
+launch oscillate (benchmarks/README.md, "Gain schedule: the searched table" and "Gain schedule: less launch-band Kp at the clamped error rate")."""),
 ]
 
 if __name__ == "__main__":
