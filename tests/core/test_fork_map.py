@@ -1,7 +1,10 @@
 """robust_pi.io.fork_map: the pool gives what a map in this process gives, in order, and the same errors."""
 
 import os
+import subprocess
+import sys
 import threading
+from pathlib import Path
 
 import pytest
 
@@ -13,13 +16,7 @@ def _square_and_pid(x):
     return x * x, os.getpid()
 
 
-_PARENT = os.getpid()
-
-
-def _dies_in_a_worker(x):
-    if x == 2 and os.getpid() != _PARENT:
-        os._exit(1)   # a worker killed mid-item
-    return x + 1
+REPO = Path(__file__).resolve().parents[2]
 
 
 def _fails_on_three(x):
@@ -28,11 +25,30 @@ def _fails_on_three(x):
     return x
 
 
-@pytest.mark.skipif(not can_fork(), reason="needs fork and a single-threaded test process")
+_IN_A_FRESH_PROCESS = """
+import os, sys
+from robust_pi.io.fork_map import can_fork, ordered_map
+def square_and_pid(x):
+    return x * x, os.getpid()
+if not can_fork():
+    sys.exit(3)
+values = list(ordered_map(square_and_pid, range(12), workers=2))
+assert [v for v, _ in values] == [x * x for x in range(12)], values
+assert {pid for _, pid in values} - {os.getpid()}, values   # some items ran in a worker
+"""
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="the pool forks on Linux only")
 def test_two_workers_give_the_serial_results_in_order_from_other_processes():
-    values = list(ordered_map(_square_and_pid, range(12), workers=2))
-    assert [v for v, _ in values] == [x * x for x in range(12)]
-    assert {pid for _, pid in values} - {os.getpid()}   # some items ran in a worker
+    """In a fresh, single-threaded process (this one may run other tests' threads, and then maps in-process)."""
+    done = _fresh_process(_IN_A_FRESH_PROCESS)
+    assert done.returncode == 0, done.stderr
+
+
+def _fresh_process(code: str) -> subprocess.CompletedProcess:
+    """Run ``code`` in a new interpreter on this checkout: single-threaded, so the pool may fork."""
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env={**os.environ, "PYTHONPATH": str(REPO)}, timeout=120)
 
 
 def test_one_worker_maps_in_this_process():
@@ -67,6 +83,20 @@ def test_no_fork_while_another_thread_runs():
     assert {pid for _, pid in values} == {os.getpid()}
 
 
-@pytest.mark.skipif(not can_fork(), reason="needs fork and a single-threaded test process")
+_DEAD_WORKER = """
+import os, sys
+from robust_pi.io.fork_map import can_fork, ordered_map
+PARENT = os.getpid()
+def dies_in_a_worker(x):
+    if x == 2 and os.getpid() != PARENT:
+        os._exit(1)   # a worker killed mid-item
+    return x + 1
+if not can_fork():
+    sys.exit(3)
+assert list(ordered_map(dies_in_a_worker, range(6), workers=2)) == [1, 2, 3, 4, 5, 6]
+"""
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="the pool forks on Linux only")
 def test_a_dead_worker_leaves_its_items_to_this_process():
-    assert list(ordered_map(_dies_in_a_worker, range(6), workers=2)) == [1, 2, 3, 4, 5, 6]
+    assert _fresh_process(_DEAD_WORKER).returncode == 0
