@@ -43,8 +43,9 @@ from pathlib import Path
 
 import numpy as np
 
+from robust_pi.schedule_design.outer import IAE_GOAL, LAUNCH_GOAL, score
+
 STEP = 1.25
-LAUNCH_GOAL, IAE_GOAL = 0.9, 1.05
 DE_BREAKPOINTS = (0.0, 0.005, 0.015)
 #: robust-pi-maxkp-v1's design, the best fixed robust PI on the default scenario (benchmarks/README.md,
 #: "outcome on the plant with the gyro low-pass and the ranged latency")
@@ -92,13 +93,6 @@ def ratios(s, simc, fixed) -> dict:
     return {"launch_simc": s.launch_peak_deg / simc.launch_peak_deg,
             "launch_fixed": s.launch_peak_deg / fixed.launch_peak_deg,
             "iae_simc": s.heading_step_iae_deg_s / simc.heading_step_iae_deg_s}
-
-
-def score(s, simc) -> float:
-    if not s.robust:
-        return 1000.0 + len(s.failures)
-    return max(s.launch_peak_deg / simc.launch_peak_deg / LAUNCH_GOAL,
-               s.heading_step_iae_deg_s / simc.heading_step_iae_deg_s / IAE_GOAL)
 
 
 def search(evaluate, start: dict, *, passes: int, budget: int, say) -> tuple[dict, float, int]:
@@ -171,7 +165,7 @@ def main() -> None:
         worst, parts = -1.0, []
         for seed, (simc, fixed) in refs.items():
             s = run_outcome(scenario, {"s": make_table(p, period)}, OutcomeOptions(runs=args.runs, seed=seed)).controller("s")
-            j, r = score(s, simc), ratios(s, simc, fixed)
+            j, r = score(s, simc)[0], ratios(s, simc, fixed)
             worst = max(worst, j)
             parts.append({"seed": seed, "J": j, "launch": s.launch_peak_deg, "iae": s.heading_step_iae_deg_s,
                           "failures": len(s.failures), **r})
