@@ -194,8 +194,8 @@ class SplitMisfitPlant:
     ``base``: discrete.py's plant with the rate-additive weight W_d and the CoverProof of the claim;
     ``relative``: W_r (a DiscreteWeight); ``misfit``: the identified class misfit c; ``form``:
     "relative" (W_r = c, W_d = (1 + c) W_0; a frequency-dependent W_r proven together with W_d is what
-    split_proof.py decides, not designed here yet); ``pole_map``: robust_pi.uncertain.pole_map.RationalPoleMap
-    or None (linear map).
+    robust_pi.uncertain.proofs.sampled_proof decides with ``weight_r``, not designed here yet); ``pole_map``:
+    robust_pi.uncertain.plant.pole_map.RationalPoleMap or None (linear map).
     """
 
     base: object

@@ -1,4 +1,4 @@
-"""The class misfit as a relative block (robust_pi.tuning.split_misfit) and the joint cover test (split_proof.py).
+"""The class misfit as a relative block (robust_pi.tuning.split_misfit) and the joint cover test (claim (**) of robust_pi.uncertain.proofs.sampled_proof).
 
 Fast: the LFT with the relative channel is R_a (1 + W_r Delta_r) + W_d Delta_c (checked against the
 closed-form ZOH model, linear and rational pole maps), and the joint box test agrees with
@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 from robust_pi.tuning.split_misfit import SplitMisfitPlant, add_relative_channel
-from robust_pi.tuning.split_proof import check_split_box
 from robust_pi.uncertain.plant.discrete import discretise
 from robust_pi.uncertain.plant.heading import UncertainHeadingPlant
 from robust_pi.uncertain.plant.parameters import UncertainParameter
@@ -107,7 +106,7 @@ def test_joint_box_test_without_relative_weight_is_the_rate_additive_one(disc):
         box = ((theta, theta + 1e-3), (tau, tau + 1e-4), (g, g + 1e-5), (0.004, 0.004 + 1e-5))
         weight = disc.weight.scaled(float(rng.choice([0.05, 0.3, 2.0])))
         m = int(rng.integers(1, 3))
-        assert check_split_box(box, m, k, weight, zero, disc.continuous.creep) == check_box(
+        assert check_box(box, m, k, weight, disc.continuous.creep, weight_r=zero) == check_box(
             box, m, k, weight, disc.continuous.creep)
 
 
@@ -122,7 +121,7 @@ def test_joint_box_verdicts_agree_with_independent_numerics(disc):
         m = int(rng.integers(1, 3))
         box = [(theta, theta + 1e-3), (tau, tau + 1e-4), (g, g + 1e-5)]
         box.append((0.0, 1e-5) if i % 3 == 0 else (0.004, 0.004 + 1e-5))
-        verdict = check_split_box(tuple(box), m, k, w_d, w_r, disc.continuous.creep)
+        verdict = check_box(tuple(box), m, k, w_d, disc.continuous.creep, weight_r=w_r)
         verdicts.add(verdict if isinstance(verdict, str) else "split")
         points = [[lo + rng.uniform() * (hi - lo) for lo, hi in box] for _ in range(5)]
         if verdict == "refuted":

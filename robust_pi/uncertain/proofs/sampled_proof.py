@@ -12,6 +12,15 @@ box centre the point enclosures give lower(lhs) > upper(rhs), (*) fails there (a
 witness); otherwise X is halved along the variable with the largest gradient x radius
 contribution. Boxes left after ``max_boxes`` are reported, not hidden: their theta-ranges are
 the frequencies where the cover is only sampled (CoverProof.sampled_data_pieces).
+
+With a relative weight W_r as well (the class misfit as its own block, G_true = k G_ref (R_a (1 + W_r
+Delta_r) + W_d Delta_c), robust_pi.tuning.split_misfit; docs/math.md §relative-misfit), a true plant
+with rate error E lies in the set where |E| <= |W_r| |R_a| + |W_d| (R_a = N_m/N_ref), and the claim is
+
+    (1 + c) |q^{m-n} N_t - N_m| + c |N_m|  <  |W_d| |N_ref| + |W_r| |N_m|        (**)
+
+decided by the same branch and bound (``weight_r``; W_r = None is (*)), with the lower bound of |N_m|
+now on the right side.
 """
 
 from __future__ import annotations
@@ -20,7 +29,7 @@ import math
 from dataclasses import dataclass
 from fractions import Fraction
 
-from flint import acb, arb
+from flint import arb
 
 from robust_pi.io.fork_map import ordered_map
 
@@ -87,8 +96,18 @@ def weight_value(weight, q):
     return num / (den * q + 1)
 
 
-def check_box(box, m: int, k: ModelConstants, weight, creep: float):
-    """'proven', 'refuted' or the index of the variable to split (module docstring).
+def _weight_bounds(weight, theta_duals, theta_mid, radii):
+    """(lower bound of |W| on the theta range, W at the centre) of a DiscreteWeight."""
+    w_box = weight_value(weight, unit_q(theta_duals))
+    if not isinstance(w_box, Dual):  # a constant weight
+        w_box = Dual(w_box, tuple(arb(0) for _ in radii))
+    w_mid = weight_value(weight, unit_q(theta_mid))
+    return modulus_bounds(w_mid, w_box, radii[:1])[0], w_mid
+
+
+def check_box(box, m: int, k: ModelConstants, weight, creep: float, weight_r=None):
+    """'proven', 'refuted' or the index of the variable to split, for (*) or, with ``weight_r``, (**)
+    (module docstring).
 
     box = ((theta), (tau), (g)[, (tau_x)]); a tau_x range starting at 0 is not a variable of the
     centred form: its part is bounded by ``lag_part_bound`` (the tau_x -> 0 limit is removable).
@@ -101,24 +120,26 @@ def check_box(box, m: int, k: ModelConstants, weight, creep: float):
     duals = [Dual.variable(arb(x0, r), i, len(parts)) for i, (x0, r) in enumerate(parts)]
     d_box, n_box, r_box = error_numerators(m, k, duals)
     d_mid, n_mid, r_mid = error_numerators(m, k, mids)
-    w_box = weight_value(weight, unit_q(duals[0]))
-    if not isinstance(w_box, Dual):  # a constant weight
-        w_box = Dual(w_box, tuple(arb(0) for _ in parts))
-    w_mid = weight_value(weight, unit_q(mids[0]))
+    w_lo, w_mid = _weight_bounds(weight, duals[0], mids[0], radii)
     extra = arb(0)
     if lag_from_zero is not None and lag_from_zero > 0.0:
         extra = lag_part_bound(unit_q(arb(*parts[0])), arb(*parts[1]), arb(*parts[2]), lag_from_zero, k)
     c = arb(creep)
     _, d_hi, d_share = modulus_bounds(d_mid, d_box, radii)
-    _, n_hi, n_share = modulus_bounds(n_mid, n_box, radii)
+    n_lo, n_hi, n_share = modulus_bounds(n_mid, n_box, radii)
     r_lo, _, r_share = modulus_bounds(r_mid, r_box, radii)
-    w_lo = modulus_bounds(w_mid, w_box, radii[:1])[0]
-    if (w_lo * r_lo - (1 + c) * (d_hi + extra) - c * n_hi) > 0:
+    relative_lo, relative_mid, relative_scale = arb(0), arb(0), 0.0   # the W_r |N_m| term of (**)
+    if weight_r is not None:
+        wr_lo, wr_mid = _weight_bounds(weight_r, duals[0], mids[0], radii)
+        relative_lo, relative_mid = wr_lo * n_lo, abs(wr_mid) * abs(n_mid)
+        relative_scale = float(abs(wr_mid).upper())
+    if (w_lo * r_lo + relative_lo - (1 + c) * (d_hi + extra) - c * n_hi) > 0:
         return "proven"
-    if ((1 + c) * abs(d_mid) + c * abs(n_mid) - abs(w_mid) * abs(r_mid)) > 0:
+    if ((1 + c) * abs(d_mid) + c * abs(n_mid) - abs(w_mid) * abs(r_mid) - relative_mid) > 0:
         return "refuted"
     scale = float(abs(w_mid).upper())
-    wide = [(1 + creep) * sd + creep * sn + scale * sr for sd, sn, sr in zip(d_share, n_share, r_share)]
+    wide = [(1 + creep) * sd + (creep + relative_scale) * sn + scale * sr
+            for sd, sn, sr in zip(d_share, n_share, r_share)]
     if extra > 0:
         wide.append(float(extra.upper()))
     return max(range(len(wide)), key=wide.__getitem__)
@@ -126,8 +147,8 @@ def check_box(box, m: int, k: ModelConstants, weight, creep: float):
 
 def prove_sampled_cover(weight, constants: ModelConstants, *, tau: tuple[float, float],
                         delay: tuple[float, float], tau_x_max: float, creep: float, bands: int = 64,
-                        band_boxes: int = 20_000, max_boxes: int = 200_000) -> SampledProofResult:
-    """Decide (*) on [0, pi] x tau x delay x [0, tau_x_max] (module docstring).
+                        band_boxes: int = 20_000, max_boxes: int = 200_000, weight_r=None) -> SampledProofResult:
+    """Decide (*) on [0, pi] x tau x delay x [0, tau_x_max] (module docstring), or (**) with ``weight_r``.
 
     [0, pi] is cut into ``bands`` equal theta-bands, each decided by depth-first bisection with at
     most ``band_boxes`` boxes; a band that runs out is reported open as a whole, and so is every
@@ -139,7 +160,8 @@ def prove_sampled_cover(weight, constants: ModelConstants, *, tau: tuple[float, 
     pieces = delay_pieces(delay[0], delay[1], constants.Tc)
     edges = [THETA_MAX * i / bands for i in range(bands)] + [THETA_MAX]
     jobs = [_Band(lo=lo, hi=hi, pieces=tuple(pieces), tau=tuple(tau), tau_x_max=tau_x_max, constants=constants,
-                  weight=weight, creep=creep, band_boxes=band_boxes) for lo, hi in zip(edges[:-1], edges[1:])]
+                  weight=weight, weight_r=weight_r, creep=creep, band_boxes=band_boxes)
+            for lo, hi in zip(edges[:-1], edges[1:])]
     count, open_bands = 0, []
     outcomes = ordered_map(_decide_band, jobs)
     try:
@@ -170,6 +192,7 @@ class _Band:
     tau_x_max: float
     constants: ModelConstants
     weight: object
+    weight_r: object                            # None: claim (*); a DiscreteWeight: (**)
     creep: float
     band_boxes: int
 
@@ -189,7 +212,7 @@ def _decide_band(band: _Band) -> _BandOutcome:
     while stack:
         m, box = stack.pop()
         used += 1
-        verdict = check_box(box, m, band.constants, band.weight, band.creep)
+        verdict = check_box(box, m, band.constants, band.weight, band.creep, band.weight_r)
         if verdict == "proven":
             continue
         if verdict == "refuted":
