@@ -29,7 +29,7 @@ def test_files_follow_the_umask(tmp_path, umask, mask):
     umask(mask)
     single = atomic_write_json(tmp_path / "a.json", {"a": 1})
     staged = OutputSet(tmp_path / "set")
-    staged.add_text("b.md", "text")
+    staged.add_text("b.txt", "text")
     staged.add_bytes("plots/c.png", b"\x89PNG")
     written = [single, *staged.commit()]
     assert [_mode(p) for p in written] == [0o666 & ~mask] * 3
