@@ -50,10 +50,9 @@ def certify_gains(problem: TuneProblem, kp: float, ki: float, *, mu_grid: float,
 def levels_to_try(mu_grid: float, goal: float, headroom: float, up_to_goal: bool = False) -> list[float]:
     """The levels of the module docstring, in the order they are tried."""
     first = (1.0 + headroom) * mu_grid
-    levels = [first] + ([goal] if goal > first else []) + [2.0 * first]
     if up_to_goal:      # the LMI is easier at a higher level, so after the goal failed a lower one would too
         return [first, goal] if first < goal else [goal]
-    return levels
+    return [first] + ([goal] if goal > first else []) + [2.0 * first]
 
 
 def certify_loop(problem: TuneProblem, A, B, C, D, *, mu_grid: float, source: dict,
