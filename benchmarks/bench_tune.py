@@ -13,6 +13,11 @@ identification, calibration and the sampled-data cover proof) and then again wit
 the cache in a temporary directory (ROBUST_PI_CACHE), and checks that both gains.json are equal.
 It prints wall and CPU (user + sys) time of each run: on the shared machine the CPU time is the
 less load-dependent number.
+
+``python benchmarks/bench_tune.py --cli --root CHECKOUT [--repeat N]`` compares another checkout's
+package (e.g. a copy of main) with this one: after one run of each to fill their caches, N warm runs
+of each, alternating (``root`` first), every output file of each run compared byte for byte with
+the first run of ``root``; it prints every run and the means.
 """
 
 from __future__ import annotations
@@ -94,6 +99,45 @@ def cli() -> None:
         _line(f"gains.json identical cold/warm: {gains[0] == gains[1]}; target tune + certify < 10 s")
 
 
+REPOSITORY = Path(__file__).resolve().parents[1]
+
+
+def _tune_once(root: Path, out: Path, env: dict) -> tuple[float, float, int]:
+    """One ``robust-pi tune --quiet --out out`` of ``root``'s package in a child process: (wall, CPU, exit)."""
+    env = {**env, "PYTHONPATH": os.pathsep.join(p for p in (str(root), os.environ.get("PYTHONPATH")) if p)}
+    t0, c0 = time.perf_counter(), _children_cpu()
+    proc = subprocess.run([sys.executable, "-m", "robust_pi.cli.main", "tune", "--quiet", "--out", str(out)],
+                          env=env, cwd=str(root), check=False)
+    return time.perf_counter() - t0, _children_cpu() - c0, proc.returncode
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {p.relative_to(folder).as_posix(): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def compare_cli(root: Path, repeat: int) -> None:
+    """Warm ``robust-pi tune`` of ``root`` against this checkout, alternating (module docstring)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        env = {**os.environ, "ROBUST_PI_CACHE": str(Path(tmp) / "cache")}
+        runs = {"root": [], "this": []}
+        reference = None
+        for i in range(repeat + 1):
+            for name, package in (("root", root), ("this", REPOSITORY)):
+                out = Path(tmp) / f"{name}-{i}"
+                wall, cpu, code = _tune_once(package, out, env)
+                files = _files(out)
+                reference = reference or files
+                same = files == reference
+                load = os.getloadavg()[0]
+                _line(f"{'fill' if i == 0 else f'run {i}'} {name:4s} ({package}): {wall:7.2f} s wall, {cpu:7.2f} s CPU, "
+                      f"exit {code}, load {load:.1f}; {len(files)} files byte-identical to root's first run: {same}")
+                if i:
+                    runs[name].append((wall, cpu))
+        for name, values in runs.items():
+            walls, cpus = zip(*values)
+            _line(f"{name}: mean {np.mean(walls):.2f} s wall, {np.mean(cpus):.2f} s CPU over {len(values)} warm runs")
+
+
 def _children_cpu() -> float:
     import resource
 
@@ -105,5 +149,15 @@ def _line(text: str) -> None:
     print(text, flush=True)
 
 
+def _option(name: str, default=None):
+    args = sys.argv[1:]
+    return args[args.index(name) + 1] if name in args else default
+
+
 if __name__ == "__main__":
-    cli() if "--cli" in sys.argv[1:] else main(full_order="--no-full-order" not in sys.argv[1:])
+    if "--cli" in sys.argv[1:] and _option("--root"):
+        compare_cli(Path(_option("--root")).resolve(), int(_option("--repeat", 3)))
+    elif "--cli" in sys.argv[1:]:
+        cli()
+    else:
+        main(full_order="--no-full-order" not in sys.argv[1:])

@@ -24,12 +24,25 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import cvxpy as cp
 import numpy as np
 
 from robust_pi.errors import NumericalFailure
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.scalings import Scalings
+
+
+class _Cvxpy:
+    """cvxpy, imported at its first use here: the package imports this module on the way to the
+    solver-free D step (mu.grid_dstep), which needs no cvxpy, and a tune run's design then does not
+    pay for the import (robust_pi.tuning.run: the certificate imports it in the helper process)."""
+
+    def __getattr__(self, name: str):
+        import cvxpy
+
+        return getattr(cvxpy, name)
+
+
+cp = _Cvxpy()
 
 
 @dataclass(frozen=True, kw_only=True)

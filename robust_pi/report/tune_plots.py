@@ -35,16 +35,21 @@ def plot_lines() -> list[str]:
     return out[:-1]
 
 
-def plots(problem, kp: float, ki: float, omega, mu_tuned, mu_base) -> dict[str, bytes]:
-    """Every tune plot's PNG bytes (module docstring)."""
+def plots(problem, kp: float, ki: float, omega, mu_tuned, mu_base, only: tuple[str, ...] | None = None) -> dict[str, bytes]:
+    """Every tune plot's PNG bytes (module docstring), or those of the files named in ``only`` (each plot
+    depends on its own data alone, so a caller may draw them in parts, e.g. in two processes)."""
     import matplotlib
 
     matplotlib.use("Agg")
     gains = ((kp, ki), tuple(problem.baseline))
-    return {"plots/mu.png": mu_png(omega, mu_tuned, mu_base),
-            "plots/sensitivity.png": sensitivity_png(problem.loop, gains),
-            "plots/step.png": slip_step_png(problem.loop, gains),
-            "plots/heading_step.png": heading_step_png(problem.loop, gains)}
+    draw = {"plots/mu.png": lambda: mu_png(omega, mu_tuned, mu_base),
+            "plots/sensitivity.png": lambda: sensitivity_png(problem.loop, gains),
+            "plots/step.png": lambda: slip_step_png(problem.loop, gains),
+            "plots/heading_step.png": lambda: heading_step_png(problem.loop, gains)}
+    unknown = sorted(set(only or ()) - set(draw))
+    if unknown:
+        raise ValueError(f"no tune plot {unknown[0]!r}; the plots are {list(draw)}")
+    return {path: make() for path, make in draw.items() if only is None or path in only}
 
 
 def mu_png(omega, mu_tuned, mu_base) -> bytes:

@@ -213,12 +213,28 @@ def _one(scenario, name: str, value, options: OutcomeOptions, draws: ParameterDr
 def run_outcome(scenario, gains: dict[str, object], options: OutcomeOptions = OutcomeOptions()) -> Outcome:
     """The outcome of each named controller on ``scenario``: ``gains[name]`` is a pair (kp, ki)
     (1/s, 1/s^2), a gain schedule or a state-space controller (module docstring)."""
-    if options.runs < 1 or options.extra_latency < 1:
-        raise BadInputError(f"need runs >= 1 and extra_latency >= 1, got {options.runs}, {options.extra_latency}",
-                            key="OutcomeOptions")
+    _check(options)
     draws = sample(scenario, np.random.default_rng(options.seed), options.runs)
-    controllers = tuple(_one(scenario, name, value, options, draws) for name, value in gains.items())
+    return outcome_of(scenario, tuple(_one(scenario, name, value, options, draws) for name, value in gains.items()),
+                      options)
+
+
+def named_outcome(scenario, name: str, value, options: OutcomeOptions = OutcomeOptions()) -> ControllerOutcome:
+    """The outcome of one named controller, as ``run_outcome`` computes it among others: every controller
+    sees the same draws and noise, so computing them one at a time (e.g. in another process) changes nothing."""
+    _check(options)
+    return _one(scenario, name, value, options, sample(scenario, np.random.default_rng(options.seed), options.runs))
+
+
+def outcome_of(scenario, controllers: tuple[ControllerOutcome, ...], options: OutcomeOptions) -> Outcome:
+    """The ``Outcome`` of controllers' outcomes computed with ``options`` (``named_outcome``), in report order."""
     values = options.corner.values(scenario)
     corner = {p: values[p] for p in options.corner.ends}
     return Outcome(scenario=scenario.name, latency=(scenario.sensors.yaw_latency.lo, scenario.sensors.yaw_latency.hi),
                    options=options, corner_values=corner, manoeuvres=outcome_manoeuvres(scenario), controllers=controllers)
+
+
+def _check(options: OutcomeOptions) -> None:
+    if options.runs < 1 or options.extra_latency < 1:
+        raise BadInputError(f"need runs >= 1 and extra_latency >= 1, got {options.runs}, {options.extra_latency}",
+                            key="OutcomeOptions")

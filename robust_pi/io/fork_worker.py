@@ -1,0 +1,192 @@
+"""One ``fork``-ed helper process that runs pure jobs beside this process, results collected later.
+
+``robust_pi.io.fork_map`` maps one function over a list and waits for all of it; a tune run instead
+has a few *different* steps that do not depend on each other (the certificate beside the front's
+μ_RS and the simulations) and one step whose inputs are known early (the traditional PI's
+validation, known before the design). ``ForkWorker`` forks one child when it is created, so the child
+inherits every module this process has imported and the ``shared`` objects as they are at that
+moment (the problem of a tune run, which need not be picklable); ``submit(fn, *args)`` sends a job
+(``fn`` a module-level function, ``args`` pickled, an argument that *is* one of the shared objects sent
+by name) and returns a handle whose ``result()`` waits for the job's value. The child runs the jobs
+one after another in the order submitted while this process goes on with its own work, so two
+independent steps use the two cores.
+
+The results do not depend on where a job ran: each is the same function on the same inputs in a
+copy of the same process (the job sees the child's copy of the modules as of the fork, so a job must
+not rely on state this process changes after the fork). If the worker cannot be forked (not Linux,
+or another thread runs in this process: forking then is unsafe, see fork_map), or ``enabled`` is
+False, each job runs here when submitted. If a job raises in the child, or the child dies, the job
+is run again here when its result is asked for (jobs are pure), so the caller sees the exception
+itself (not a pickled copy) and a lost child costs time, not the result.
+
+The child never runs this process's ``atexit`` handlers or flushes its buffers: it ends with
+``os._exit``; ``close()`` (or garbage collection of the worker) ends a child that is still running.
+"""
+
+from __future__ import annotations
+
+import collections
+import os
+import pickle
+import signal
+import struct
+from typing import Any, Callable
+
+from robust_pi.io.fork_map import can_fork
+
+_HEADER = struct.Struct("!Q")   # length prefix of every message
+
+
+class _Shared:
+    """The name of a shared object in a job's arguments (the child substitutes its copy)."""
+
+    def __init__(self, name: str):
+        self.name = name
+
+
+class Job:
+    """A submitted job; ``result()`` is fn(*args, **kwargs) (module docstring)."""
+
+    def __init__(self, worker: "ForkWorker | None", index: int, fn: Callable, args: tuple, kwargs: dict,
+                 value: Any = None, done: bool = False):
+        self._worker, self._index, self._call = worker, index, (fn, args, kwargs)
+        self._value, self._done = value, done
+
+    def result(self) -> Any:
+        if not self._done:
+            ok, value = self._worker._collect(self._index)
+            if not ok:   # raised in the child, or the child is gone: here, so the exception is the real one
+                fn, args, kwargs = self._call
+                value = fn(*args, **kwargs)
+            self._value, self._done, self._worker, self._call = value, True, None, None
+        return self._value
+
+
+class ForkWorker:
+    """The helper process of the module docstring; ``shared``: objects the child holds from the fork on."""
+
+    def __init__(self, shared: dict[str, Any] | None = None, *, enabled: bool = True):
+        self._shared = dict(shared or {})
+        self._pid = None
+        self._results: dict[int, tuple[bool, Any]] = {}
+        self._pending: collections.deque[int] = collections.deque()   # sent, reply not yet read (in order)
+        self._next = 0
+        if not (enabled and can_fork()):
+            return
+        jobs_r, jobs_w = os.pipe()
+        out_r, out_w = os.pipe()
+        pid = os.fork()
+        if pid == 0:   # the child
+            os.close(jobs_w)
+            os.close(out_r)
+            _serve(jobs_r, out_w, self._shared)   # never returns
+        os.close(jobs_r)
+        os.close(out_w)
+        self._pid, self._jobs, self._out = pid, os.fdopen(jobs_w, "wb"), os.fdopen(out_r, "rb")
+
+    @property
+    def forked(self) -> bool:
+        """True while jobs go to a child process (False: they run here)."""
+        return self._pid is not None
+
+    def submit(self, fn: Callable, *args, **kwargs) -> Job:
+        """Send fn(*args, **kwargs) to the child (or run it here: module docstring)."""
+        if self._pid is None:
+            return Job(None, -1, fn, args, kwargs, value=fn(*args, **kwargs), done=True)
+        named = {id(obj): name for name, obj in self._shared.items()}
+        wire = lambda value: _Shared(named[id(value)]) if id(value) in named else value   # noqa: E731
+        index, self._next = self._next, self._next + 1
+        try:
+            data = pickle.dumps((fn, tuple(map(wire, args)), {k: wire(v) for k, v in kwargs.items()}),
+                                protocol=pickle.HIGHEST_PROTOCOL)
+            self._jobs.write(_HEADER.pack(len(data)) + data)
+            self._jobs.flush()
+            self._pending.append(index)
+        except (pickle.PicklingError, TypeError, AttributeError, OSError):   # not sendable: here, at result()
+            self._results[index] = (False, None)
+        return Job(self, index, fn, args, kwargs)
+
+    def _collect(self, index: int) -> tuple[bool, Any]:
+        """(True, value) of job ``index``, or (False, None) when the child did not deliver it."""
+        while index not in self._results and self._pending:
+            message = _read(self._out)
+            if message is None:   # the child is gone: every job without a reply runs here
+                self._reap()
+                self._results.update((i, (False, None)) for i in self._pending)
+                self._pending.clear()
+                break
+            try:
+                reply = pickle.loads(message)
+            except Exception:  # noqa: BLE001 -- a value that does not unpickle here: the job runs here
+                reply = (False, None)
+            self._results[self._pending.popleft()] = reply
+        return self._results.pop(index, (False, None))
+
+    def close(self) -> None:
+        """End the child (if any): at the end of its job stream when every reply was read, else by
+        SIGTERM; jobs without a result then run here when asked for."""
+        if self._pid is None:
+            return
+        for stream in (self._jobs, self._out):
+            try:
+                stream.close()
+            except OSError:
+                pass
+        if self._pending:
+            try:
+                os.kill(self._pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+        self._reap()
+        self._results.update((i, (False, None)) for i in self._pending)
+        self._pending.clear()
+
+    def _reap(self) -> None:
+        if self._pid is None:
+            return
+        try:
+            os.waitpid(self._pid, 0)
+        except ChildProcessError:
+            pass
+        self._pid = None
+
+    def __enter__(self) -> "ForkWorker":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        if getattr(self, "_pid", None) is not None:
+            self.close()
+
+
+def _read(stream) -> bytes | None:
+    header = stream.read(_HEADER.size)
+    if len(header) < _HEADER.size:
+        return None
+    (size,) = _HEADER.unpack(header)
+    data = stream.read(size)
+    return data if len(data) == size else None
+
+
+def _serve(jobs_fd: int, out_fd: int, shared: dict[str, Any]) -> None:
+    """The child's loop: run each job, send (ok, value); end at the end of the job stream."""
+    code = 0
+    try:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        jobs, out = os.fdopen(jobs_fd, "rb"), os.fdopen(out_fd, "wb")
+        while (message := _read(jobs)) is not None:
+            try:
+                fn, args, kwargs = pickle.loads(message)
+                real = lambda value: shared[value.name] if isinstance(value, _Shared) else value   # noqa: E731
+                reply = (True, fn(*map(real, args), **{k: real(v) for k, v in kwargs.items()}))
+                data = pickle.dumps(reply, protocol=pickle.HIGHEST_PROTOCOL)
+            except Exception:  # noqa: BLE001 -- the parent runs the job again and sees the exception itself
+                data = pickle.dumps((False, None), protocol=pickle.HIGHEST_PROTOCOL)
+            out.write(_HEADER.pack(len(data)) + data)
+            out.flush()
+    except BaseException:  # noqa: BLE001 -- a broken pipe or a signal: the parent runs what is missing
+        code = 1
+    finally:
+        os._exit(code)
