@@ -26,6 +26,7 @@ The child never runs this process's ``atexit`` handlers or flushes its buffers: 
 from __future__ import annotations
 
 import collections
+import gc
 import os
 import pickle
 import signal
@@ -75,11 +76,13 @@ class ForkWorker:
             return
         jobs_r, jobs_w = os.pipe()
         out_r, out_w = os.pipe()
+        gc.freeze()   # the child's collector leaves the inherited objects alone: fewer copied pages
         pid = os.fork()
         if pid == 0:   # the child
             os.close(jobs_w)
             os.close(out_r)
             _serve(jobs_r, out_w, self._shared)   # never returns
+        gc.unfreeze()
         os.close(jobs_r)
         os.close(out_w)
         self._pid, self._jobs, self._out = pid, os.fdopen(jobs_w, "wb"), os.fdopen(out_r, "rb")

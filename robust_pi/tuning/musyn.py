@@ -79,20 +79,34 @@ class MusynResult:
 
 def structured_musyn(gp: GeneralisedPlant, omega: np.ndarray, kp_range, ki_range, *,
                      starts: list[tuple[float, float]], stable: Callable[[float, float], bool],
-                     options: MusynOptions) -> MusynResult:
-    """Minimise the peak robust-performance μ upper bound over (Kp, Ki); module docstring."""
+                     options: MusynOptions, beside=None) -> MusynResult:
+    """Minimise the peak robust-performance μ upper bound over (Kp, Ki); module docstring. ``beside``:
+    a helper process (robust_pi.io.fork_worker.ForkWorker) that may make one of the D-K runs (``musyn_on_grid``)."""
     fd = frequency_data(gp.system, np.asarray(omega, dtype=float), gp.period)
     return musyn_on_grid(fd, gp.blocks(performance=True), kp_range, ki_range, starts=starts, stable=stable,
-                         options=options)
+                         options=options, beside=beside)
 
 
 def musyn_on_grid(fd: FrequencyData, structure, kp_range, ki_range, *, starts: list[tuple[float, float]],
-                  stable: Callable[[float, float], bool], options: MusynOptions) -> MusynResult:
-    """``structured_musyn`` on given frequency data and block structure (M = G11 + P q on the grid)."""
+                  stable: Callable[[float, float], bool], options: MusynOptions, beside=None) -> MusynResult:
+    """``structured_musyn`` on given frequency data and block structure (M = G11 + P q on the grid).
+
+    The D-K runs are independent (``_dk_runs``: each frequency of each run is its own row of the batched
+    D step, so a run's numbers do not depend on the runs beside it); with a forked ``beside`` (fast D
+    step, two or more start points) the last start's run is made there while the others run here."""
     lmi = level_lmi(structure) if options.d_step == "lmi" else None
     points = _starts(starts, kp_range, ki_range, stable, options)
+    args = (kp_range, ki_range, stable, options)
+    there = None
+    if beside is not None and beside.forked and lmi is None and len(points) > 1:
+        there = beside.submit(dk_runs, fd, structure, points[-1:], *args)
+        points_here = points[:-1]
+    else:
+        points_here = points
     gradient = LoopGradient(fd) if options.k_method == KStepMethod.CASADI_BFGS else None
-    results = _dk_runs(fd, structure, lmi, gradient, points, kp_range, ki_range, stable, options)
+    results = _dk_runs(fd, structure, lmi, gradient, points_here, *args)
+    if there is not None:
+        results += there.result()
     best = min(results, key=lambda r: r.mu_grid)                   # first of equals: deterministic
     return MusynResult(kp=best.kp, ki=best.ki, mu_grid=best.mu_grid, omega=best.omega, upper=best.upper,
                        history=best.history, status=best.status, starts=tuple(points), first=results[0].first,
@@ -112,6 +126,13 @@ class _Run:
     methods: list = field(default_factory=list)
     status: MusynStatus = MusynStatus.ITERATION_LIMIT
     active: bool = True
+
+
+def dk_runs(fd: FrequencyData, structure, points, kp_range, ki_range, stable, options: MusynOptions) -> list[MusynResult]:
+    """``_dk_runs`` with the fast D step and the options' K-step gradient, from picklable inputs (a job
+    for another process)."""
+    gradient = LoopGradient(fd) if options.k_method == KStepMethod.CASADI_BFGS else None
+    return _dk_runs(fd, structure, None, gradient, points, kp_range, ki_range, stable, options)
 
 
 def _dk_runs(fd: FrequencyData, structure, lmi, gradient, points, kp_range, ki_range, stable,

@@ -108,15 +108,17 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
                        plant_cache=use)
 
 
-def design(problem: TuneProblem, *, seed: int, starts: list[tuple[float, float]] | None = None) -> Design:
-    """Run the formulation's objective from the baseline PI (or ``starts``) and seeded restarts."""
+def design(problem: TuneProblem, *, seed: int, starts: list[tuple[float, float]] | None = None,
+           beside=None) -> Design:
+    """Run the formulation's objective from the baseline PI (or ``starts``) and seeded restarts (``beside``:
+    a helper process for one of the D-K runs, tuning.musyn.musyn_on_grid; the same design either way)."""
     c, s = problem.formulation.controller, problem.formulation.solver
     if problem.formulation.objective.kind == "multi-model-hinf":
         mm = multimodel_hinf(problem, seed=seed)
         return Design(kp=mm.kp, ki=mm.ki, objective="multi-model-hinf", value=mm.gamma, musyn=None)
     options = MusynOptions(restarts=s.restarts, seed=seed, tolerance=s.tolerance, dk_iterations=s.dk_iterations)
     r = structured_musyn(problem.gp, problem.omega, c.kp_range, c.ki_range, starts=starts or [problem.baseline],
-                         stable=problem.stable, options=options)
+                         stable=problem.stable, options=options, beside=beside)
     return Design(kp=r.kp, ki=r.ki, objective="robust-performance-mu", value=r.mu_grid, musyn=r)
 
 
@@ -127,8 +129,10 @@ def with_performance_level(problem: TuneProblem, level: float) -> TuneProblem:
     return replace(problem, gp=gp, level=float(level))
 
 
-def design_problem(problem: TuneProblem, *, seed: int, log=None) -> tuple[TuneProblem, Design, LevelResult | None]:
-    """``design``, or for ``objective.performance = "maximise"`` the level search of level.py.
+def design_problem(problem: TuneProblem, *, seed: int, log=None,
+                   beside=None) -> tuple[TuneProblem, Design, LevelResult | None]:
+    """``design``, or for ``objective.performance = "maximise"`` the level search of level.py (``beside``:
+    passed to ``design``).
 
     Returns the problem the design is about (with the chosen level's W_p), the design, and the
     level search (None for fixed weights).
@@ -137,11 +141,12 @@ def design_problem(problem: TuneProblem, *, seed: int, log=None) -> tuple[TunePr
     if o.kind == "robust-stability-max-kp":
         return _max_gain_problem(problem, log=log)
     if o.performance != "maximise":
-        return problem, design(problem, seed=seed), None
+        return problem, design(problem, seed=seed, beside=beside), None
     baseline = [problem.baseline]
 
     def design_at(level, starts):
-        return design(with_performance_level(problem, level), seed=seed, starts=list(starts) + baseline)
+        return design(with_performance_level(problem, level), seed=seed, starts=list(starts) + baseline,
+                      beside=beside)
 
     result, d = maximise_level(design_at, lo=o.level_range[0], hi=o.level_range[1], steps=o.level_steps,
                                target=o.goal / LEVEL_HEADROOM, log=log)

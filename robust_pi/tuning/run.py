@@ -14,6 +14,7 @@ from robust_pi.io.digest import sha256_file
 from robust_pi.io.atomic import dumps_json
 from robust_pi.io.kernel_cache import first_run_note
 from robust_pi.model.engine import precompile
+from robust_pi.model.engine.warmup import compile_engine
 from robust_pi.io.fork_worker import ForkWorker
 from robust_pi.tuning.certify_gains import refuse_solver_failures
 from robust_pi.tuning.front import front_pool, margin_front
@@ -75,6 +76,8 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     problem = build_problem(scenario, formulation, seed=seed, scenario_sha256=scenario_sha256, plant=plant)
     say(f"identified plant: {CACHE_WORDS[problem.plant_cache]}")
     options = OutcomeOptions(runs=VALIDATION_RUNS, seed=seed)
+    if concurrent and not compiling and precompile.engine_cached():
+        compile_engine()   # the simulation kernel loaded once, here, for both processes (numba's cache)
     shared = {"problem": problem, "scenario": scenario, "loop": problem.loop, "options": options}   # options: not picklable
     with ForkWorker(shared, enabled=concurrent) as helper:
         helper.submit(warm_certificate)
@@ -86,7 +89,7 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
                                                     options)
         baseline_margins = helper.submit(corner_margins, problem.loop, *problem.baseline)
         say("structured mu-synthesis (D-K) ...")
-        problem, d, level = design_problem(problem, seed=seed, log=say)
+        problem, d, level = design_problem(problem, seed=seed, log=say, beside=helper)
         require_nominally_stable(problem, d.kp, d.ki, "the designed gains")   # exit 1 with the poles, nothing written
         mu_tuned = grid_mu(problem, d.kp, d.ki) if d.musyn is None else d.musyn.upper
         mu_grid = float(np.max(mu_tuned))
@@ -95,8 +98,7 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
                   "performance_level": problem.level, "uncertain_plant": problem.loop.description,
                   "identification_evidence": problem.loop.evidence}
         say("certifying every frequency (GKYP cover, exact check) ...")
-        certified = helper.submit(certificate_file, problem, d.kp, d.ki, mu_grid=mu_grid, source=source,
-                                  goal=formulation.objective.goal)
+        certified = helper.submit(certificate_file, problem, d.kp, d.ki, mu_grid=mu_grid, source=source)
         reuse = d.musyn is not None and d.musyn.starts[0] == problem.baseline   # first D step was at the baseline
         mu_base = grid_mu(problem, *problem.baseline, after=d.musyn.first if reuse else None)
         plot_args = (problem, d.kp, d.ki, problem.omega, mu_tuned, mu_base)

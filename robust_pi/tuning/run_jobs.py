@@ -19,22 +19,17 @@ class CertifiedFile:
     document: bytes | None                   # certificate.json (None: not certified)
 
 
-def certificate_file(problem, kp: float, ki: float, *, mu_grid: float, source: dict, goal: float) -> CertifiedFile:
-    """``certify_gains`` of (kp, ki) and, when certified, its certificate.json (the certificate described
-    with the formulation's goal and these gains, robust_pi.certificate.solve.certificate.describe)."""
+def certificate_file(problem, kp: float, ki: float, *, mu_grid: float, source: dict) -> CertifiedFile:
+    """``certify_gains`` of (kp, ki) and, when certified, its certificate.json: the certificate states the
+    formulation's goal and these gains (``stated``: the fields robust_pi.certificate.solve.certificate.describe
+    would add, set before the certificate's one exact check instead of re-checking it after them)."""
     from robust_pi.certificate import certificate_to_json
-    from robust_pi.certificate.model import FixedGains
-    from robust_pi.certificate.solve.certificate import describe
     from robust_pi.io.atomic import dumps_json
     from robust_pi.tuning.certify_gains import certify_gains
 
-    outcome = certify_gains(problem, kp, ki, mu_grid=mu_grid, source=source)
-    if outcome.certificate is None:
-        return CertifiedFile(beta=outcome.beta, tried=tuple(outcome.tried), document=None)
-    named = describe(outcome.certificate, goal_beta=goal,
-                     controller=FixedGains(kp=kp, ki=ki, control_period=problem.loop.period))
-    return CertifiedFile(beta=outcome.beta, tried=tuple(outcome.tried),
-                         document=dumps_json(certificate_to_json(named)).encode())
+    outcome = certify_gains(problem, kp, ki, mu_grid=mu_grid, source=source, stated=True)
+    document = None if outcome.certificate is None else dumps_json(certificate_to_json(outcome.certificate)).encode()
+    return CertifiedFile(beta=outcome.beta, tried=tuple(outcome.tried), document=document)
 
 
 def warm_certificate() -> None:
