@@ -31,6 +31,7 @@ import os
 import pickle
 import signal
 import struct
+from pathlib import Path
 from typing import Any, Callable
 
 from robust_pi.io.fork_map import can_fork
@@ -76,6 +77,7 @@ class ForkWorker:
             return
         jobs_r, jobs_w = os.pipe()
         out_r, out_w = os.pipe()
+        _widen(out_w)
         gc.freeze()   # the child's collector leaves the inherited objects alone: fewer copied pages
         pid = os.fork()
         if pid == 0:   # the child
@@ -162,6 +164,22 @@ class ForkWorker:
     def __del__(self) -> None:
         if getattr(self, "_pid", None) is not None:
             self.close()
+
+
+#: the reply pipe's capacity asked for (Linux; the default 64 KiB would make the helper wait, with a reply
+#: such as a certificate.json of 120 KiB written, until this process reads it, instead of starting its next job)
+PIPE_BYTES = 1 << 20
+
+
+def _widen(fd: int) -> None:
+    """Ask for ``PIPE_BYTES`` of pipe buffer (best effort: up to the system's limit, else the default)."""
+    try:
+        import fcntl
+
+        limit = int(Path("/proc/sys/fs/pipe-max-size").read_text())
+        fcntl.fcntl(fd, fcntl.F_SETPIPE_SZ, min(PIPE_BYTES, limit))
+    except (ImportError, AttributeError, OSError, ValueError):
+        pass
 
 
 def _read(stream) -> bytes | None:
