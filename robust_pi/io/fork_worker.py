@@ -8,8 +8,8 @@ inherits every module this process has imported and the ``shared`` objects as th
 moment (the problem of a tune run, which need not be picklable); ``submit(fn, *args)`` sends a job
 (``fn`` a module-level function, ``args`` pickled, an argument that *is* one of the shared objects sent
 by name) and returns a handle whose ``result()`` waits for the job's value. The child runs the jobs
-one after another in the order submitted while this process goes on with its own work, so two
-independent steps use the two cores.
+one after another in the order submitted (``submit_first``: before those still waiting) while this
+process goes on with its own work, so two independent steps use the two cores.
 
 The results do not depend on where a job ran: each is the same function on the same inputs in a
 copy of the same process (the job sees the child's copy of the modules as of the fork, so a job must
@@ -29,6 +29,7 @@ import collections
 import gc
 import os
 import pickle
+import select
 import signal
 import struct
 from pathlib import Path
@@ -36,7 +37,8 @@ from typing import Any, Callable
 
 from robust_pi.io.fork_map import can_fork
 
-_HEADER = struct.Struct("!Q")   # length prefix of every message
+_JOB = struct.Struct("!QQ?")    # a job's header: length, index, urgent
+_REPLY = struct.Struct("!QQ")   # a reply's header: length, index
 
 
 class _Shared:
@@ -71,7 +73,7 @@ class ForkWorker:
         self._shared = dict(shared or {})
         self._pid = None
         self._results: dict[int, tuple[bool, Any]] = {}
-        self._pending: collections.deque[int] = collections.deque()   # sent, reply not yet read (in order)
+        self._pending: set[int] = set()   # sent, reply not yet read
         self._next = 0
         if not (enabled and can_fork()):
             return
@@ -96,6 +98,14 @@ class ForkWorker:
 
     def submit(self, fn: Callable, *args, **kwargs) -> Job:
         """Send fn(*args, **kwargs) to the child (or run it here: module docstring)."""
+        return self._send(False, fn, args, kwargs)
+
+    def submit_first(self, fn: Callable, *args, **kwargs) -> Job:
+        """As ``submit``, but the child runs it before the jobs still waiting there (not before the one it
+        is running), e.g. a job this process will soon wait for, sent after jobs it will not need for a while."""
+        return self._send(True, fn, args, kwargs)
+
+    def _send(self, urgent: bool, fn: Callable, args: tuple, kwargs: dict) -> Job:
         if self._pid is None:
             return Job(None, -1, fn, args, kwargs, value=fn(*args, **kwargs), done=True)
         named = {id(obj): name for name, obj in self._shared.items()}
@@ -104,9 +114,9 @@ class ForkWorker:
         try:
             data = pickle.dumps((fn, tuple(map(wire, args)), {k: wire(v) for k, v in kwargs.items()}),
                                 protocol=pickle.HIGHEST_PROTOCOL)
-            self._jobs.write(_HEADER.pack(len(data)) + data)
+            self._jobs.write(_JOB.pack(len(data), index, urgent) + data)
             self._jobs.flush()
-            self._pending.append(index)
+            self._pending.add(index)
         except (pickle.PicklingError, TypeError, AttributeError, OSError):   # not sendable: here, at result()
             self._results[index] = (False, None)
         return Job(self, index, fn, args, kwargs)
@@ -114,8 +124,10 @@ class ForkWorker:
     def _collect(self, index: int) -> tuple[bool, Any]:
         """(True, value) of job ``index``, or (False, None) when the child did not deliver it."""
         while index not in self._results and self._pending:
-            message = _read(self._out)
-            if message is None:   # the child is gone: every job without a reply runs here
+            header = self._out.read(_REPLY.size)
+            size, done = _REPLY.unpack(header) if len(header) == _REPLY.size else (0, None)
+            message = self._out.read(size) if done is not None else b""
+            if done is None or len(message) < size:   # the child is gone: every job without a reply runs here
                 self._reap()
                 self._results.update((i, (False, None)) for i in self._pending)
                 self._pending.clear()
@@ -124,7 +136,8 @@ class ForkWorker:
                 reply = pickle.loads(message)
             except Exception:  # noqa: BLE001 -- a value that does not unpickle here: the job runs here
                 reply = (False, None)
-            self._results[self._pending.popleft()] = reply
+            self._results[done] = reply
+            self._pending.discard(done)
         return self._results.pop(index, (False, None))
 
     def close(self) -> None:
@@ -182,22 +195,51 @@ def _widen(fd: int) -> None:
         pass
 
 
-def _read(stream) -> bytes | None:
-    header = stream.read(_HEADER.size)
-    if len(header) < _HEADER.size:
-        return None
-    (size,) = _HEADER.unpack(header)
-    data = stream.read(size)
-    return data if len(data) == size else None
+class _Inbox:
+    """The child's end of the job pipe: complete jobs as (index, urgent, message), read as they arrive."""
+
+    def __init__(self, fd: int):
+        self.fd, self.buffer, self.closed = fd, b"", False
+
+    def take(self, block: bool) -> list[tuple[int, bool, bytes]]:
+        """The jobs complete in the pipe now; with ``block``, wait for at least one (or the end of the stream)."""
+        while not self.closed:
+            ready = block or select.select([self.fd], [], [], 0)[0]
+            if not ready:
+                break
+            chunk = os.read(self.fd, 1 << 16)
+            self.closed = not chunk
+            self.buffer += chunk
+            jobs = self._split()
+            if jobs or not block:
+                return jobs
+        return self._split()
+
+    def _split(self) -> list[tuple[int, bool, bytes]]:
+        jobs = []
+        while len(self.buffer) >= _JOB.size:
+            size, index, urgent = _JOB.unpack_from(self.buffer)
+            if len(self.buffer) < _JOB.size + size:
+                break
+            jobs.append((index, urgent, self.buffer[_JOB.size:_JOB.size + size]))
+            self.buffer = self.buffer[_JOB.size + size:]
+        return jobs
 
 
 def _serve(jobs_fd: int, out_fd: int, shared: dict[str, Any]) -> None:
-    """The child's loop: run each job, send (ok, value); end at the end of the job stream."""
+    """The child's loop: run each job (urgent ones first, else in order), reply (index, (ok, value)); end
+    when the job stream has ended and every job has run."""
     code = 0
     try:
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        jobs, out = os.fdopen(jobs_fd, "rb"), os.fdopen(out_fd, "wb")
-        while (message := _read(jobs)) is not None:
+        inbox, out = _Inbox(jobs_fd), os.fdopen(out_fd, "wb")
+        waiting: dict[bool, collections.deque] = {True: collections.deque(), False: collections.deque()}
+        while True:
+            for index, urgent, message in inbox.take(block=not (waiting[True] or waiting[False])):
+                waiting[urgent].append((index, message))
+            if not (waiting[True] or waiting[False]):
+                break   # the stream ended
+            index, message = (waiting[True] or waiting[False]).popleft()
             try:
                 fn, args, kwargs = pickle.loads(message)
                 real = lambda value: shared[value.name] if isinstance(value, _Shared) else value   # noqa: E731
@@ -205,7 +247,7 @@ def _serve(jobs_fd: int, out_fd: int, shared: dict[str, Any]) -> None:
                 data = pickle.dumps(reply, protocol=pickle.HIGHEST_PROTOCOL)
             except Exception:  # noqa: BLE001 -- the parent runs the job again and sees the exception itself
                 data = pickle.dumps((False, None), protocol=pickle.HIGHEST_PROTOCOL)
-            out.write(_HEADER.pack(len(data)) + data)
+            out.write(_REPLY.pack(len(data), index) + data)
             out.flush()
     except BaseException:  # noqa: BLE001 -- a broken pipe or a signal: the parent runs what is missing
         code = 1

@@ -99,7 +99,7 @@ def musyn_on_grid(fd: FrequencyData, structure, kp_range, ki_range, *, starts: l
     args = (kp_range, ki_range, stable, options)
     there = None
     if beside is not None and beside.forked and lmi is None and len(points) > 1:
-        there = beside.submit(dk_runs, fd, structure, points[-1:], *args)
+        there = beside.submit_first(dk_runs, fd, structure, points[-1:], *args)   # this process will wait for it
         points_here = points[:-1]
     else:
         points_here = points

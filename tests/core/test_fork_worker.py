@@ -14,7 +14,7 @@ from robust_pi.io.fork_worker import ForkWorker
 REPO = Path(__file__).resolve().parents[2]
 
 _IN_A_FRESH_PROCESS = """
-import os, signal, sys, threading
+import os, signal, sys, threading, time
 from robust_pi.errors import NumericalFailure
 from robust_pi.io.fork_worker import ForkWorker
 from tests.core.test_fork_worker import fails, kill_self, pid_and, total
@@ -44,6 +44,9 @@ with ForkWorker({"shared": shared}) as helper:
     assert after.result()[1] == 99 * 99
     unpicklable = helper.submit(pid_and, 3, extra=lambda: None)   # a lambda does not pickle: runs here
     assert unpicklable.result() == (os.getpid(), 9)
+    helper.submit(time.sleep, 0.5)                           # keeps the helper busy while the next two arrive
+    normal, urgent = helper.submit(time.monotonic), helper.submit_first(time.monotonic)
+    assert urgent.result() < normal.result(), "submit_first runs before the jobs waiting in the helper"
     doomed = helper.submit(kill_self)                        # the helper dies: the job and later ones run here
     later = helper.submit(pid_and, 4)
     assert doomed.result() == os.getpid()
