@@ -58,10 +58,11 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
     """The tune run: design, certificate, plots, validation and front, and every output file's bytes.
 
     ``concurrent``: the steps that do not depend on each other run on two processes
-    (robust_pi.io.fork_worker, forked once the plant is built): the helper validates the traditional PI
-    and takes its corner margins while this process designs, then certifies the design and draws the
-    tune plots while this process computes the front's μ_RS, validates the design and simulates the
-    front. Every step is the same function on the same inputs either way, so the files are the same
+    (robust_pi.io.fork_worker, forked once the plant is built): the helper makes one of the D-K runs
+    (tuning.musyn), validates the traditional PI and takes its corner margins while this process makes
+    the other runs, then certifies the design and draws two of the tune plots (``HELPER_PLOTS``) while
+    this process computes the front's μ_RS, validates the design, simulates the front and draws the
+    other plots. Every step is the same function on the same inputs either way, so the files are the same
     bytes as with ``concurrent=False`` (every step here, in order)."""
     say = log or (lambda text: None)
     note = first_run_note()
