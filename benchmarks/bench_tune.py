@@ -14,6 +14,15 @@ the cache in a temporary directory (ROBUST_PI_CACHE), and checks that both gains
 It prints wall and CPU (user + sys) time of each run: on the shared machine the CPU time is the
 less load-dependent number.
 
+``python benchmarks/bench_tune.py --stages`` runs ``robust-pi tune --quiet`` (the default scenario, plant
+cache and numba cache as they are) in this process with a timer around each step of
+robust_pi.tuning.run, in whichever process runs it (the tune's helper process too): wall interval and
+CPU seconds (process_time) of every step, then the two chains of the critical path in CPU seconds: this
+process's whole CPU (its simulation threads counted), and its CPU until the design ends plus the
+helper's CPU after it. On two idle cores the wall time is about the longer chain; on a shared machine
+the wall times are inflated (and, with the kernel's autogroup scheduling, the two processes of one
+command share one group's CPU time), so the CPU chains are the better estimate.
+
 ``python benchmarks/bench_tune.py --cli --root CHECKOUT [--repeat N]`` compares another checkout's
 package (e.g. a copy of main) with this one: after one run of each to fill their caches, N warm runs
 of each, alternating (``root`` first), every output file of each run compared byte for byte with
@@ -149,13 +158,82 @@ def _line(text: str) -> None:
     print(text, flush=True)
 
 
+#: (module, attribute) of every step timed by ``stages`` (a function submitted to the helper is timed in
+#: the helper: the wrapper replaces it under its own name, so it pickles by reference as before)
+STEPS = (("robust_pi.tuning.run", "build_problem"), ("robust_pi.tuning.run", "compile_engine"),
+         ("robust_pi.tuning.run", "design_problem"), ("robust_pi.tuning.musyn", "dk_runs"),
+         ("robust_pi.tuning.run", "grid_mu"), ("robust_pi.tuning.run", "front_pool"),
+         ("robust_pi.validation.outcome", "named_outcome"), ("robust_pi.tuning.run", "margin_front"),
+         ("robust_pi.tuning.margins", "corner_margins"), ("robust_pi.tuning.run", "front_plot"),
+         ("robust_pi.tuning.run_jobs", "warm_certificate"), ("robust_pi.tuning.run_jobs", "certificate_file"),
+         ("robust_pi.report.tune_plots", "plots"), ("robust_pi.tuning.run", "report_markdown"))
+
+
+def stages() -> None:
+    """``robust-pi tune --quiet`` in this process with every step of ``STEPS`` timed (module docstring)."""
+    import functools
+    import importlib
+
+    t0 = time.perf_counter()
+    run_module = importlib.import_module("robust_pi.tuning.run")
+    main_pid, records = os.getpid(), []
+    read, write = os.pipe()
+
+    def timed(fn, name):
+        @functools.wraps(fn)
+        def inner(*args, **kwargs):
+            start, cpu = time.perf_counter() - t0, time.process_time()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                now = time.process_time()
+                line = f"{os.getpid()} {name} {start:.3f} {time.perf_counter() - t0:.3f} {now - cpu:.3f} {now:.3f}\n"
+                os.write(write, line.encode())   # one short write: whole lines from both processes
+        return inner
+
+    for module_name, name in STEPS:
+        module = importlib.import_module(module_name)
+        original = getattr(module, name)
+        wrapped = timed(original, name)
+        for holder in (module, run_module, importlib.import_module("robust_pi.tuning.pipeline")):
+            if getattr(holder, name, None) is original:   # every name the step is called by
+                setattr(holder, name, wrapped)
+    imports_cpu = time.process_time()
+    _line(f"imports of robust_pi.tuning.run: {time.perf_counter() - t0:.2f} s wall, {imports_cpu:.2f} s CPU "
+          "(interpreter start included)")
+    from robust_pi.cli.main import run
+
+    argv, sys.argv = sys.argv, ["robust-pi", "tune", "--quiet", "--out", tempfile.mkdtemp(prefix="bench-tune-")]
+    try:
+        run()
+    except SystemExit:
+        pass
+    finally:
+        sys.argv = argv
+    total_cpu = time.process_time()
+    os.close(write)
+    with os.fdopen(read) as stream:
+        records = [line.split() for line in stream.read().splitlines()]
+    design_end = main_until_design = None
+    for pid, name, start, end, cpu, cpu_now in records:
+        who = "main  " if int(pid) == main_pid else "helper"
+        _line(f"  {who} {name:18s} {float(start):7.2f} - {float(end):7.2f} s   CPU {float(cpu):6.2f} s")
+        if name == "design_problem":
+            design_end, main_until_design = float(end), float(cpu_now)
+    helper_after = sum(float(c) for p, n, s_, e, c, _ in records if int(p) != main_pid and float(s_) >= design_end)
+    _line(f"chains (CPU s): this process {total_cpu:.2f}; this process until the design ends "
+          f"{main_until_design:.2f} + the helper after it {helper_after:.2f} = {main_until_design + helper_after:.2f}")
+
+
 def _option(name: str, default=None):
     args = sys.argv[1:]
     return args[args.index(name) + 1] if name in args else default
 
 
 if __name__ == "__main__":
-    if "--cli" in sys.argv[1:] and _option("--root"):
+    if "--stages" in sys.argv[1:]:
+        stages()
+    elif "--cli" in sys.argv[1:] and _option("--root"):
         compare_cli(Path(_option("--root")).resolve(), int(_option("--repeat", 3)))
     elif "--cli" in sys.argv[1:]:
         cli()

@@ -15,7 +15,7 @@ The results do not depend on where a job ran: each is the same function on the s
 copy of the same process (the job sees the child's copy of the modules as of the fork, so a job must
 not rely on state this process changes after the fork). If the worker cannot be forked (not Linux,
 or another thread runs in this process: forking then is unsafe, see fork_map), or ``enabled`` is
-False, each job runs here when submitted. If a job raises in the child, or the child dies, the job
+False, each job runs here when submitted (if it raises, ``result()`` runs it again and raises there). If a job raises in the child, or the child dies, the job
 is run again here when its result is asked for (jobs are pure), so the caller sees the exception
 itself (not a pickled copy) and a lost child costs time, not the result.
 
@@ -106,8 +106,11 @@ class ForkWorker:
         return self._send(True, fn, args, kwargs)
 
     def _send(self, urgent: bool, fn: Callable, args: tuple, kwargs: dict) -> Job:
-        if self._pid is None:
-            return Job(None, -1, fn, args, kwargs, value=fn(*args, **kwargs), done=True)
+        if self._pid is None:   # here, now; an exception is raised by result(), as for a job of the helper
+            try:
+                return Job(None, -1, fn, args, kwargs, value=fn(*args, **kwargs), done=True)
+            except Exception:  # noqa: BLE001 -- result() calls fn again and raises it there
+                return Job(self, -1, fn, args, kwargs)
         named = {id(obj): name for name, obj in self._shared.items()}
         wire = lambda value: _Shared(named[id(value)]) if id(value) in named else value   # noqa: E731
         index, self._next = self._next, self._next + 1

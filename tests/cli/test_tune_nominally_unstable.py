@@ -24,7 +24,7 @@ T = 0.005
 
 def _problem():
     plant = control.ss([[1.0]], [[T]], [[1.0]], [[0.0]], T)      # heading integrator, one sample
-    return SimpleNamespace(loop=SimpleNamespace(nominal=plant, period=T), plant_cache=None)
+    return SimpleNamespace(loop=SimpleNamespace(nominal=plant, period=T), plant_cache=None, baseline=(28.57, 204.1))
 
 
 @pytest.mark.parametrize("kp, ki", [(5.0, 5.0), (100.0, 50.0), (500.0, 10.0)])
@@ -39,7 +39,7 @@ def test_tune_refuses_a_nominally_unstable_design_with_its_poles(monkeypatch):
     problem = _problem()
     monkeypatch.setattr(tune_run, "build_problem", lambda *a, **k: problem)
     monkeypatch.setattr(tune_run, "design_problem", lambda p, **k: (p, SimpleNamespace(kp=kp, ki=ki), None))
-    monkeypatch.setattr(tune_run, "certify_gains", lambda *a, **k: pytest.fail("certified unstable gains"))
+    monkeypatch.setattr(tune_run, "certificate_file", lambda *a, **k: pytest.fail("certified unstable gains"))
     with pytest.raises(NegativeVerdict) as caught:
         tune_run.run_tune(SimpleNamespace(name="s"), SimpleNamespace(name="f"), scenario_path=default_scenario_path(),
                           formulation_path=default_scenario_path(), seed=0)

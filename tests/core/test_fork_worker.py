@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from robust_pi.errors import NumericalFailure
 from robust_pi.io.fork_worker import ForkWorker
 
 REPO = Path(__file__).resolve().parents[2]
@@ -93,6 +94,10 @@ def test_disabled_or_threaded_runs_each_job_here_when_submitted():
         job = helper.submit(calls.append, 1)
         assert calls == [1]                      # ran at submit
         assert job.result() is None
+        failing = helper.submit(fails, 2)        # raises when its result is asked for, as a helper's job
+        with pytest.raises(NumericalFailure) as caught:
+            failing.result()
+        assert caught.value.step == "step 2"
     release = threading.Event()
     other = threading.Thread(target=release.wait)
     other.start()
