@@ -29,7 +29,7 @@ import time
 import numpy as np
 import slycot
 
-from robust_pi.mu.batch import mixed_bounds_batch
+from robust_pi.mu.bounds import mixed_bounds_batch
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.bounds import MuOptions, mu_bounds
 from robust_pi.mu.examples import heading_loop

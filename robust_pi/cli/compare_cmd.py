@@ -9,7 +9,7 @@ kind "scheduled") or, without it, the node table of the shipped formulation sche
 nodes are certified at their frozen points only where ``robust-pi tune`` proves them); ``full-order-dk``
 = the robust-pi/controller@1 file of ``--controller`` or, without it, the full-order D-K design of
 ``robust-pi tune --formulation full-order-dk-v1.toml`` (discrete at the control period; from the D-K
-disk cache when a tune or compare already designed it: robust_pi.tuning.full_order_design) — not
+disk cache when a tune or compare already designed it: robust_pi.fullorder.design) — not
 certified here either. Writes DIR/metrics.json (robust-pi/comparison@1), DIR/report.md,
 DIR/plots/heading.png and the large-disturbance figures (compare_figures.LARGE_PAIR, LARGE_ALL) all
 at the end (OutputSet). Exit 1 (after writing) when a run of a compared controller was flagged unstable or in
@@ -147,7 +147,7 @@ def _designed_dk(loaded, scenario_path: Path, period: float, say):
     """(spec, None): the full-order D-K controller of ``robust-pi tune --formulation full-order-dk-v1.toml``
     (no certificate); (None, reason) when the design fails numerically (the comparison runs without it)."""
     from robust_pi.errors import NumericalFailure
-    from robust_pi.tuning.full_order_design import designed_controller
+    from robust_pi.fullorder.design import designed_controller
     from robust_pi.validation.compare import state_space_spec
 
     say("no --controller: the full-order D-K controller as robust-pi tune designs it ...")

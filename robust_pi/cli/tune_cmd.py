@@ -11,7 +11,7 @@ verb and the files of theirs this run replaces. An ``--out`` that is an existing
 input, refused before the (long) computation.
 
 A formulation with ``controller.structure = "full-order"`` (formulations/full-order-dk-v1.toml)
-runs the study's full-order D-K design instead (robust_pi.tuning.full_order_run): controller.json,
+runs the study's full-order D-K design instead (robust_pi.fullorder.run): controller.json,
 comparison.json, certificate.json (when the loop is certified), report.md, plots/*.png; the exit
 code is the same rule (1: the full-order loop's goal is not certified).
 
@@ -65,7 +65,7 @@ def tune(
     from robust_pi.formulation.loader import default_formulation_path, load_formulation
     from robust_pi.tuning.pipeline import check_grid_below_nyquist
     from robust_pi.tuning.run import run_tune
-    from robust_pi.tuning.full_order_run import run_full_order_tune
+    from robust_pi.fullorder.run import run_full_order_tune
 
     scenario_path = scenario or default_scenario_path()
     formulation_path = formulation or default_formulation_path()

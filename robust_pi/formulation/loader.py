@@ -10,7 +10,7 @@ or unstable weight, an empty frequency range, an unknown objective kind, or a sc
 fixed-gain formulation are ``BadInputError`` naming the file and the key path.
 
 ``controller.structure = "full-order"`` (with the optional ``[full_order]`` table, ``FullOrderSpec``)
-asks for the study's full-order D-K controller instead of the PI (robust_pi.tuning.full_order_run);
+asks for the study's full-order D-K controller instead of the PI (robust_pi.fullorder.run);
 it needs kind "fixed", objective kind "robust-performance-mu" and performance "fixed".
 
 Objective kinds (their math is in ``robust_pi.tuning.multimodel`` and ``robust_pi.tuning.musyn``):

@@ -8,13 +8,12 @@ Public API:
     mu_sweep(StateSpace, structure, freqs, SweepOptions()) -> MuSweep   -- over frequency (sweep.py)
     certified_upper(M, Scalings)                        -- re-check any D, G (scalings.py)
     mixed_bounds_batch(Ms, structure) -> [(upper, Scalings)]  -- many matrices, one structure
-                                                           (batch.py; compiled loop for 1x1/full blocks)
+                                                           (bounds.py; compiled loop for 1x1/full blocks)
     dg_problem(structure)                               -- the DPP D-G LMI, built once (lmi.py)
 """
 
-from robust_pi.mu.batch import mixed_bounds_batch
 from robust_pi.mu.blocks import Block, BlockStructure
-from robust_pi.mu.bounds import MuBounds, MuOptions, dg_problem, mu_bounds
+from robust_pi.mu.bounds import MuBounds, MuOptions, dg_problem, mixed_bounds_batch, mu_bounds
 from robust_pi.mu.scalings import Scalings, certified_upper, lmi_matrix
 from robust_pi.mu.sweep import SweepOptions, mu_sweep
 from robust_pi.mu.sweep_result import MuSweep, SweepPoint

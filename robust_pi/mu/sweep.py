@@ -8,7 +8,7 @@ refining every point would give, to that tolerance. Each new D-G solution is als
 (re-certified by scalings.py) at every grid point still above the best, which settles flat peaks
 with a handful of LMIs. Grid points are added around the peak (adaptive refinement) and inside
 intervals the frozen-scaling test cannot prove (Ferreres' bisection); the full lower-bound
-search runs at the peak (and at w = 0 when there are real blocks). Coverage (sweep_cover.py) is
+search runs at the peak (and at w = 0 when there are real blocks). Coverage (coverage.py) is
 proven at level gamma = (1 + coverage_margin) * peak upper, refined at the Hamiltonian crossings
 and raised where mu jumps; the result says which intervals are proven, and its all-frequency peak
 bound exists only when all are.
@@ -29,8 +29,7 @@ from robust_pi.errors import BadInputError
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.bounds import MuBounds, MuOptions, mu_bounds
 from robust_pi.mu.complex_bound import ComplexBound, complex_upper_bound
-from robust_pi.mu.coverage import Interval
-from robust_pi.mu.sweep_cover import cover
+from robust_pi.mu.coverage import Interval, cover
 from robust_pi.mu.lower import LowerBound, verify_witness
 from robust_pi.mu.mixed_lower import cheap_lower_bound, mixed_lower_bound
 from robust_pi.mu.scalings import Scalings, certified_upper

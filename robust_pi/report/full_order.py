@@ -1,4 +1,4 @@
-"""report.md and plots/*.png of a full-order tune run (full_order_run.py).
+"""report.md and plots/*.png of a full-order tune run (robust_pi/fullorder/run.py).
 
 The report opens with what to put on the robot and, in plain words from the nonlinear comparison,
 what the full-order controller beats and what it risks; then the proof (certified or grid μ, each

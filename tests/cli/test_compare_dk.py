@@ -12,7 +12,7 @@ from robust_pi.cli.main import run
 from robust_pi.export.controller import controller_document
 from robust_pi.fullorder import cache
 from robust_pi.scenario import default_scenario_path, load_scenario
-from robust_pi.tuning.full_order_design import design_inputs
+from robust_pi.fullorder.design import design_inputs
 from robust_pi.validation.compare_figures import LARGE_ALL, LARGE_PAIR
 
 T = 0.005
@@ -104,7 +104,7 @@ def test_cold_compare_designs_the_full_order_controller(tmp_path, monkeypatch):
 
 def test_a_failed_design_is_listed_as_unavailable_not_replaced(tmp_path, monkeypatch):
     """A numerical failure of the D-K design (exit 3 in tune) leaves compare's other three controllers."""
-    import robust_pi.tuning.full_order_design as fod
+    import robust_pi.fullorder.design as fod
     from robust_pi.errors import NumericalFailure
 
     def fail(*args, **kwargs):

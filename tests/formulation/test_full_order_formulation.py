@@ -9,7 +9,7 @@ import pytest
 
 from robust_pi.errors import BadInputError
 from robust_pi.formulation.loader import FullOrderSpec, default_formulation_path, load_formulation
-from robust_pi.tuning.full_order_run import dk_options
+from robust_pi.fullorder.run import dk_options
 
 REPO = Path(__file__).resolve().parents[2]
 FULL = REPO / "formulations" / "full-order-dk-v1.toml"

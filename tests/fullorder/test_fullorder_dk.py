@@ -148,7 +148,7 @@ def test_full_order_controller_raises_when_no_iterate_is_stable(monkeypatch):
 
 
 def test_continuous_image_is_the_controller_whose_tustin_map_is_the_discrete_one(dev_dk, tmp_path):
-    from robust_pi.tuning.full_order_run import continuous_image
+    from robust_pi.fullorder.run import continuous_image
 
     problem, _, (A, B, C, D) = dev_dk
     T = problem.gp.period

@@ -6,7 +6,7 @@ import pytest
 import slycot
 
 from robust_pi.errors import BadInputError
-from robust_pi.mu.batch import mixed_bounds_batch
+from robust_pi.mu.bounds import mixed_bounds_batch
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.bounds import mu_bounds
 from robust_pi.mu.complex_bound import complex_upper_bound, osborne_factors

@@ -92,7 +92,7 @@ def test_smaller_full_order_run_on_the_development_loop(tmp_path):
     """Design, grid μ, controller.json, validation and report on the small development loop; the
     every-frequency certification of a high-order loop takes minutes, so it is left to the slow test
     (here ``certify=False``: the verdict must then say that no certificate was attempted)."""
-    from robust_pi.tuning.full_order_run import run_on_problem
+    from robust_pi.fullorder.run import run_on_problem
 
     path = _small_formulation(tmp_path)
     formulation = load_formulation(path)

@@ -129,7 +129,7 @@ def test_build_uncertain_plant_matches_calibration(scenario, ranges, calibration
 def test_every_shipped_scenario_identifies_and_holds_fresh_runs(name):
     from pathlib import Path
 
-    scenario = load_scenario(Path(__file__).parents[2] / "scenarios" / f"{name}.toml")
+    scenario = load_scenario(Path(__file__).parents[3] / "scenarios" / f"{name}.toml")
     ranges = identify_heading_ranges(scenario, runs=16, seed=0, corners=True)
     calibration = calibrate(ranges)
     fresh = identify_heading_ranges(scenario, runs=16, seed=1, corners=False)

@@ -1,6 +1,6 @@
 """The full-order D-K heading controller as ``robust-pi tune`` designs it, for ``robust-pi compare``.
 
-Steps 1-3 of robust_pi.tuning.full_order_run on the shipped formulation ``full-order-dk-v1``: the
+Steps 1-3 of robust_pi.fullorder.run on the shipped formulation ``full-order-dk-v1``: the
 uncertain plant and generalised plant G of the scenario (the identified plant from the disk cache,
 robust_pi.uncertain.cache), the structured PI of the first D step, the classical D-K iteration
 (robust_pi.fullorder.iteration). The controller is designed in discrete time at G's sample time,
@@ -80,10 +80,10 @@ def design_inputs(scenario, scenario_path: Path):
 
 
 def design_now(problem, form, *, scenario_sha256: str, formulation_sha256: str, seed: int):
-    """(A, B, C, D, controller@1 document) of steps 2-3 of full_order_run (PI, then D-K)."""
+    """(A, B, C, D, controller@1 document) of steps 2-3 of robust_pi.fullorder.run (PI, then D-K)."""
     from robust_pi.export.controller import controller_document
     from robust_pi.fullorder.iteration import full_order_controller
-    from robust_pi.tuning.full_order_run import continuous_image, dk_options
+    from robust_pi.fullorder.run import continuous_image, dk_options
     from robust_pi.tuning.pipeline import design_problem
 
     designed, d, _ = design_problem(problem, seed=seed)
