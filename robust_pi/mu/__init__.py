@@ -8,7 +8,7 @@ Public API:
     mu_sweep(StateSpace, structure, freqs, SweepOptions()) -> MuSweep   -- over frequency (sweep.py)
     certified_upper(M, Scalings)                        -- re-check any D, G (scalings.py)
     mixed_bounds_batch(Ms, structure) -> [(upper, Scalings)]  -- many matrices, one structure
-                                                           (bounds.py; compiled loop for 1x1/full blocks)
+                                                           (bounds.py; one batched BFGS call)
     dg_problem(structure)                               -- the DPP D-G LMI, built once (lmi.py)
 """
 

@@ -10,8 +10,9 @@ nonsmooth or smoothed-nonsmooth objectives BFGS with this line search works well
 ``gtol`` or its line search fails (no decrease found): its last accepted iterate is kept, so
 f never increases along a row.
 
-The project's other drivers (the compiled one of mu/jit/bfgs.py, the nonsmooth one of synthesis/bfgs.py)
-and why each stays: docs/architecture.md §optimisers.
+The one driver of the smoothed D and D-G bounds (the grid D/G step of D-K, the single-matrix
+bounds of ``mu_bounds`` and ``mu_sweep``, ``mixed_bounds_batch``); why the nonsmooth K step keeps
+its own (synthesis/bfgs.py): docs/architecture.md §optimisers.
 """
 
 from __future__ import annotations

@@ -12,12 +12,11 @@ mixed_lower.py), verified: det(I - M Delta) = 0 to rounding and sigma_max(Delta)
 
 Many matrices with one structure (e.g. a frequency grid): ``mixed_bounds_batch``, upper bounds only.
 
-For structures of 1x1 scalars and full blocks the whole per-matrix pipeline (Osborne balancing,
-normalisation, BFGS on the smoothed D-G objective, mapping back; jit/bfgs.py) runs in one
-compiled loop; other structures (repeated scalars) go through the Python path matrix by matrix.
-Either way every returned value is ``certified_upper`` of the returned scalings on the original
-matrix, and never worse than the certified Osborne-balanced complex D bound (G = 0), which is
-kept instead when it is better or when the optimised D_R is numerically singular.
+The whole stack goes through one batched call: the grid D/G step (grid_dstep.fast_dg_step: Osborne
+start, balancing, batched_bfgs.py on the smoothed D-G objective of smoothed_dg.py for every matrix
+at once, mapping back). Every returned value is ``certified_upper`` of the returned scalings on the
+original matrix, and never worse than the certified Osborne-balanced complex D bound (G = 0), which
+is kept instead when it is better or when the optimised D_R is numerically singular.
 """
 
 from __future__ import annotations
@@ -32,15 +31,17 @@ from robust_pi.errors import BadInputError, NumericalFailure
 from robust_pi.io.jsonio import complex_to_json
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.complex_bound import ComplexBound, complex_upper_bound
-from robust_pi.mu.jit.bound import COMPLEX_TEMPERATURES, MIXED_TEMPERATURES, compiled_batch, diagonal_layout
 from robust_pi.mu.lmi import DGProblem, LmiOptions
 from robust_pi.mu.lower import LowerBound
-from robust_pi.mu.fast_dg import fast_mixed_bound
+from robust_pi.mu.fast_dg import TEMPERATURES, fast_mixed_bound
+from robust_pi.mu.grid_dstep import fast_dg_step
 from robust_pi.mu.mixed_bound import MixedBound, mixed_upper_bound
 from robust_pi.mu.mixed_lower import mixed_lower_bound
 from robust_pi.mu.scalings import Scalings, certified_upper
 
 SCHEMA = "robust-pi/mu-result@1"
+#: BFGS iterations per temperature of ``mixed_bounds_batch``
+MAX_ITER = 100
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -137,45 +138,28 @@ def dg_problem(structure: BlockStructure, options: LmiOptions = LmiOptions()) ->
 
 
 def mixed_bounds_batch(ms: np.ndarray, structure: BlockStructure, *,
-                       temperatures: tuple[float, ...] | None = None) -> list[tuple[float, Scalings]]:
+                       temperatures: tuple[float, ...] = TEMPERATURES) -> list[tuple[float, Scalings]]:
     """(certified upper bound, scalings) for each ms[k] (shape (K,) + structure.matrix_shape).
 
-    Mixed structures get the D-G bound, complex ones the D bound. ``temperatures``: the smoothing
-    schedule of the compiled path (default MIXED_TEMPERATURES with real blocks, COMPLEX_TEMPERATURES
-    without; fewer / larger values are faster and looser, and the result stays certified)."""
+    Mixed structures get the D-G bound, complex ones the D bound (no G parameters). ``temperatures``:
+    the smoothing schedule (fast_dg.TEMPERATURES by default; t = 0 is lambda_max itself; fewer /
+    larger values are faster and looser, and the result stays certified)."""
     ms = np.asarray(ms, dtype=complex)
     if ms.ndim != 3:
         raise BadInputError(f"expected a stack of matrices (K x rows x cols), got shape {ms.shape}", key="matrices")
     if len(ms) == 0:
         return []
     ms = np.stack([structure.check_matrix(m, key=f"matrices[{k}]") for k, m in enumerate(ms)])
-    layout = diagonal_layout(structure)
-    if layout is None:
-        return [_python_bound(m, structure) for m in ms]
-    if temperatures is None:
-        temperatures = MIXED_TEMPERATURES if structure.has_real else COMPLEX_TEMPERATURES
-    ds, gs, scales = compiled_batch(ms, structure, layout, tuple(temperatures))
-    return [_certified(m, structure, layout.scalings(d, g, structure.matrix_shape), s)
-            for m, d, g, s in zip(ms, ds, gs, scales)]
+    found = fast_dg_step(ms, structure, temperatures=tuple(temperatures), max_iter=MAX_ITER)
+    return [_certified(m, structure, Scalings(d_left=dl, d_right=dr, g=g))
+            for m, dl, dr, g in zip(ms, found.d_left, found.d_right, found.g)]
 
 
-def _certified(m: np.ndarray, structure: BlockStructure, scalings: Scalings, osborne: float) -> tuple[float, Scalings]:
-    """The optimised scalings certified on M, or the certified Osborne D bound if that is better
-    (``osborne`` is the kernel's floating estimate of it, used only to skip the comparison)."""
+def _certified(m: np.ndarray, structure: BlockStructure, scalings: Scalings) -> tuple[float, Scalings]:
+    """The optimised scalings certified on M, or the certified Osborne D bound if that is better."""
     try:
         value = certified_upper(m, scalings)
     except NumericalFailure:  # D_R numerically singular: these scalings prove nothing
         value = np.inf
-    if value <= osborne:
-        return value, scalings
     fallback = complex_upper_bound(m, structure, optimise=False)
     return (value, scalings) if value <= fallback.upper else (fallback.upper, fallback.scalings)
-
-
-def _python_bound(m: np.ndarray, structure: BlockStructure) -> tuple[float, Scalings]:
-    """Reference path (repeated scalars): complex D bound, then the D-G bound with real blocks."""
-    if not structure.has_real:
-        bound = complex_upper_bound(m, structure)
-        return bound.upper, bound.scalings
-    mixed = fast_mixed_bound(m, structure, complex_upper_bound(m, structure, optimise=False))
-    return mixed.upper, mixed.scalings

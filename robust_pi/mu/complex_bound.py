@@ -6,11 +6,10 @@ full Hermitian block (Packard & Doyle, Automatica 29(1), 1993). For any such F t
 value sigma_max(F_L M F_R^{-1}) is an upper bound of mu (also of mixed mu: real blocks are a
 subset of complex ones), so the optimiser needs no care for soundness: it is re-checked.
 
-Algorithm: Osborne balancing of the block-norm matrix (start), then BFGS on the parameters of F
-(compiled in numba, jit/bound.py / jit/general.py, where it minimises
-lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) = sigma^2 over the same parameters; with
-``compiled=False`` the same objective in numpy, smoothed_dg.SmoothedDG without G at t = 0,
-minimised by batched_bfgs.py: the reference the compiled path is tested against).
+Algorithm: Osborne balancing of the block-norm matrix (start), then BFGS (batched_bfgs.py, a
+batch of one) on the parameters of F, minimising lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) =
+sigma^2 of the scaled matrix (the objective of smoothed_dg.SmoothedDG without G), smoothed by
+log-sum-exp at decreasing temperatures and then at t = 0.
 """
 
 from __future__ import annotations
@@ -22,12 +21,12 @@ import numpy as np
 from robust_pi.mu.batched_bfgs import batched_bfgs
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.osborne import block_factors
-from robust_pi.mu.jit.bound import (COMPLEX_TEMPERATURES, compiled_complex_d, compiled_general, diagonal_layout,
-                                   general_layout, osborne_d2)
-from robust_pi.mu.scalings import Scalings, certified_upper, well_conditioned
+from robust_pi.mu.scalings import Scalings, certified_upper
 from robust_pi.mu.smoothed_dg import SmoothedDG
 
 _LOG_CLIP = 30.0
+#: smoothing temperatures of the D optimisation (relative to the start's λ_max = 1; 0 is λ_max itself)
+TEMPERATURES = (1e-2, 1e-4, 1e-6, 0.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -41,50 +40,19 @@ class ComplexBound:
 
 
 def complex_upper_bound(m: np.ndarray, structure: BlockStructure, *, start: tuple[np.ndarray, ...] | None = None,
-                        max_iter: int = 200, optimise: bool = True, compiled: bool = True) -> ComplexBound:
+                        max_iter: int = 200, optimise: bool = True) -> ComplexBound:
     """Best D found by Osborne balancing then BFGS (optionally warm-started from ``start``);
     ``optimise=False`` stops after balancing (still a valid, usually looser, bound).
-    ``compiled``: the BFGS runs in numba (jit/bound.py; jit/general.py with repeated scalars);
-    False forces the numpy reference path (batched_bfgs.py). Either way ``upper`` is certified_upper on M."""
+    ``upper`` is certified_upper on M of the returned scalings."""
     layout = _Layout(structure)
-    diagonal = diagonal_layout(structure) if compiled and optimise and layout.size > 1 else None
-    if diagonal is not None:
-        start_d2 = osborne_d2(m, structure) if start is None else np.array([abs(f[0, 0]) ** 2 for f in start])
-        d = compiled_complex_d(m, diagonal, start_d2, max_iter)
-        factors = tuple(np.sqrt(v) * np.eye(1, dtype=complex) for v in d)
-        scalings = factors_to_scalings(structure, factors)
-        return ComplexBound(upper=certified_upper(m, scalings), scalings=scalings, factors=factors, optimised=True)
-    if start is None and not optimise and compiled and (diagonal := diagonal_layout(structure)) is not None:
-        d2 = osborne_d2(m, structure)  # Osborne only: its scalings directly (same values as below)
-        scalings = diagonal.scalings(d2, np.zeros(len(diagonal.g_rows)), structure.matrix_shape)
-        factors = tuple(np.sqrt(v) * np.eye(1, dtype=complex) for v in d2)
-        return ComplexBound(upper=certified_upper(m, scalings), scalings=scalings, factors=factors,
-                            optimised=layout.size <= 1)
-    x0 = layout.pack(start) if start is not None else layout.pack(osborne_factors(m, structure))
+    factors = start if start is not None else osborne_factors(m, structure)
     if layout.size > 1 and optimise:
-        x = _compiled_general(m, structure, x0, max_iter) if compiled else None
-        if x is None:
-            x = _numpy_complex_d(m, structure, x0, max_iter)
-        x = x if _sigma_max(x, m, layout) <= _sigma_max(x0, m, layout) else x0
-    else:
-        x = x0
-    factors = layout.unpack(x)
+        x0 = layout.pack(factors)
+        x = _optimised_d(m, structure, x0, max_iter)
+        factors = layout.unpack(x if _sigma_max(x, m, layout) <= _sigma_max(x0, m, layout) else x0)
     scalings = factors_to_scalings(structure, factors)
     return ComplexBound(upper=certified_upper(m, scalings), scalings=scalings, factors=factors,
                         optimised=optimise or layout.size <= 1)
-
-
-def _compiled_general(m: np.ndarray, structure: BlockStructure, x0: np.ndarray, max_iter: int) -> np.ndarray | None:
-    """Repeated scalars, compiled: BFGS on lambda_max of (M^* D_L M, D_R) = sigma^2 of the scaled
-    matrix (jit/general.py without G; same packing as _Layout), M normalised by sigma_max(M)."""
-    norm = float(np.linalg.norm(m, 2))
-    if not norm > 0.0:
-        return None
-    x = compiled_general(m / norm, general_layout(structure, with_g=False), x0, COMPLEX_TEMPERATURES, max_iter)
-    if x is None or not np.all(np.isfinite(x)):
-        return None
-    d_right = factors_to_scalings(structure, _Layout(structure).unpack(x)).d_right
-    return x if well_conditioned(d_right) else None  # D towards singular: leave it to the numpy path
 
 
 def osborne_factors(m: np.ndarray, structure: BlockStructure, sweeps: int = 20) -> tuple[np.ndarray, ...]:
@@ -132,16 +100,21 @@ class _Layout:
         return self.structure.block_diag(list(factors), side)  # F_i itself (not Hermitian in general)
 
 
-def _numpy_complex_d(m: np.ndarray, structure: BlockStructure, x0: np.ndarray, max_iter: int) -> np.ndarray:
-    """The reference path: BFGS (batched_bfgs.py, a batch of one) on λ_max of the pencil
-    (M^* D_L M, D_R) for M / sigma_max(M), the objective of smoothed_dg.SmoothedDG without G at
-    t = 0 (the same parameters and packing as _Layout)."""
-    norm = float(np.linalg.norm(m, 2))
-    if not norm > 0.0:
+def _optimised_d(m: np.ndarray, structure: BlockStructure, x0: np.ndarray, max_iter: int) -> np.ndarray:
+    """BFGS (batched_bfgs.py, a batch of one) on λ_max of the pencil (M^* D_L M, D_R), i.e. σ² of
+    the scaled matrix, for M divided by the start's σ (so λ_max = 1 at x0): the objective of
+    smoothed_dg.SmoothedDG without G (same parameters and packing as _Layout), smoothed at each
+    temperature of ``TEMPERATURES`` in turn, each stage from the last one's point. Where the optimum
+    has a multiple top eigenvalue (usual), λ_max itself stalls at once (its eigenvector gradient
+    is not a descent direction there); the smoothed stages approach it."""
+    scale = _sigma_max(x0, m, _Layout(structure))
+    if not (scale > 0.0 and np.isfinite(scale)):
         return x0
-    objective, ms = SmoothedDG(structure, with_g=False), (m / norm)[None]
-    return batched_bfgs(lambda X, rows: objective.value_and_gradient(X, ms[rows], 0.0), x0[None],
-                        max_iter=max_iter, gtol=1e-9)[0][0]
+    objective, ms, X = SmoothedDG(structure, with_g=False), (m / scale)[None], x0[None]
+    for t in TEMPERATURES:
+        X, _ = batched_bfgs(lambda x, rows: objective.value_and_gradient(x, ms[rows], t), X,
+                            max_iter=max_iter, gtol=1e-3 * t if t > 0.0 else 1e-9)
+    return X[0]
 
 
 def _sigma_max(x: np.ndarray, m: np.ndarray, layout: _Layout) -> float:

@@ -16,9 +16,9 @@ df = sum_k w_k x_k^* (dA - lambda_k dB) x_k, i.e. per block
 Parameters: D_i = exp(2 a_i) for 1x1 and full blocks, D_i = F_i^* F_i (F_i complex k x k, full
 Hermitian D) for k x k repeated scalars; G_i Hermitian k x k (full blocks for repeated reals).
 M is pre-balanced by the complex-bound factors and normalised, as in mixed_bound.py.
-The Python objective is smoothed_dg.SmoothedDG (with a batch axis; the packing is its docstring's),
-minimised by batched_bfgs.py; by default the same objective runs compiled (jit/kernels.py for 1x1
-scalars and full blocks, jit/general.py with repeated scalars) with the numba BFGS of jit/bfgs.py.
+The objective is smoothed_dg.SmoothedDG (with a batch axis; the packing is its docstring's),
+minimised by batched_bfgs.py (a batch of one here; ``bounds.mixed_bounds_batch`` hands it a whole
+stack of matrices through grid_dstep.py).
 """
 
 from __future__ import annotations
@@ -29,45 +29,33 @@ from robust_pi.errors import NumericalFailure
 from robust_pi.mu.batched_bfgs import batched_bfgs
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.complex_bound import ComplexBound
-from robust_pi.mu.jit.bound import (MIXED_TEMPERATURES, balanced_normalised, compiled_dg, compiled_general,
-                                   diagonal_layout, general_layout, mapped_back)
 from robust_pi.mu.mixed_bound import MixedBound, map_back
 from robust_pi.mu.scalings import Scalings, certified_upper, well_conditioned
 from robust_pi.mu.smoothed_dg import SmoothedDG
 
-TEMPERATURES = (1e-2, 1e-4)
+#: smoothing temperatures (relative to the normalised level 1), each stage warm-started from the
+#: last: the bound at the optimum of f_t is ~1.5 t above the D-G optimum on random 4x4..16x16
+#: cases (a cluster of eigenvalues coalesces there), so the last stage 1e-6 gives ~2e-7
+TEMPERATURES = (1e-2, 1e-4, 1e-6)
 #: relative shifts tried when the optimised D_R is ill-conditioned (fast_mixed_bound)
 REGULARISATION = (1e-10, 1e-8, 1e-6)
 
 
+def stage_gtol(t: float) -> float:
+    """Gradient-norm stop of the stage at temperature t: 1e-3 t, or 1e-10 at t = 0 (λ_max itself)."""
+    return 1e-3 * t if t > 0.0 else 1e-10
+
+
 def fast_dg_scalings(m_tilde: np.ndarray, structure: BlockStructure, *, max_iter: int = 100,
-                     temperatures: tuple[float, ...] | None = None, compiled: bool = True) -> Scalings:
-    """D, G for the (pre-balanced, normalised) matrix ``m_tilde`` found by BFGS on f_t with
-    decreasing t. Only a candidate: callers certify it with ``certified_upper``.
-    ``compiled`` (default): numba BFGS (jit/bfgs.py) on the diagonal objective (1x1 scalars and
-    full blocks, jit/kernels.py) or on the general one (repeated scalars, jit/general.py), with
-    temperatures MIXED_TEMPERATURES = (1e-2, 1e-4, 1e-6) unless given (t = 0 is lambda_max
-    itself); ``compiled=False`` (or a failure of the compiled linear algebra): the numpy BFGS
-    (batched_bfgs.py) on the objective of smoothed_dg.py, a batch of one, with TEMPERATURES (which
-    must be > 0 there)."""
-    diagonal = diagonal_layout(structure) if compiled else None
-    if diagonal is not None:
-        d, g = compiled_dg(m_tilde, diagonal, MIXED_TEMPERATURES if temperatures is None else temperatures, max_iter)
-        return diagonal.scalings(d, g, structure.matrix_shape)
+                     temperatures: tuple[float, ...] = TEMPERATURES) -> Scalings:
+    """D, G for the (pre-balanced, normalised) matrix ``m_tilde`` found by BFGS (batched_bfgs.py, a
+    batch of one) on f_t of smoothed_dg.py for each t of ``temperatures`` in turn from D = I, G = 0
+    (t = 0 is lambda_max itself). Only a candidate: callers certify it with ``certified_upper``."""
     layout = SmoothedDG(structure)
-    if compiled:  # repeated scalars: the same objective compiled (jit/general.py), same packing
-        x = compiled_general(m_tilde, general_layout(structure), layout.identity(),
-                             MIXED_TEMPERATURES if temperatures is None else temperatures, max_iter)
-        if x is not None and np.all(np.isfinite(x)):
-            scalings = layout.scalings_of(x)
-            if well_conditioned(scalings.d_right):
-                return scalings
-        # the compiled run drove D_R towards singular (D-G infimum not attained): Python path
-    temperatures = tuple(t for t in (temperatures or ()) if t > 0.0) or TEMPERATURES
     ms, X = m_tilde[None], layout.identity()[None]
     for t in temperatures:
         X, _ = batched_bfgs(lambda x, rows: layout.value_and_gradient(x, ms[rows], t), X,
-                            max_iter=max_iter, gtol=1e-3 * t)
+                            max_iter=max_iter, gtol=stage_gtol(t))
     return layout.scalings_of(X[0])
 
 
@@ -80,16 +68,10 @@ def fast_mixed_bound(m: np.ndarray, structure: BlockStructure, complex_bound: Co
     best = MixedBound(upper=scale, scalings=complex_bound.scalings, bracket_low=0.0, solves=0)
     if scale <= 0.0:
         return best
-    diagonal = diagonal_layout(structure)
-    if diagonal is not None:  # diagonal F: balance and map back elementwise
-        d0 = np.array([abs(f[0, 0]) ** 2 for f in complex_bound.factors])
-        d, g = compiled_dg(balanced_normalised(m, diagonal, d0, scale), diagonal)
-        scalings = mapped_back(diagonal, d, g, d0, scale, structure.matrix_shape)
-    else:
-        f_left = structure.block_diag(list(complex_bound.factors), "left")
-        f_right = structure.block_diag(list(complex_bound.factors), "right")
-        m_tilde = f_left @ np.linalg.solve(f_right.T, m.T).T / scale
-        scalings = map_back(fast_dg_scalings(m_tilde, structure), f_left, f_right, scale)
+    f_left = structure.block_diag(list(complex_bound.factors), "left")
+    f_right = structure.block_diag(list(complex_bound.factors), "right")
+    m_tilde = f_left @ np.linalg.solve(f_right.T, m.T).T / scale
+    scalings = map_back(fast_dg_scalings(m_tilde, structure), f_left, f_right, scale)
     for eps in (0.0, *REGULARISATION):  # the shifted candidates only while D_R is ill-conditioned
         candidate = scalings if eps == 0.0 else _regularised(scalings, eps)
         try:

@@ -18,6 +18,7 @@ import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.batched_bfgs import batched_bfgs
+from robust_pi.mu.fast_dg import stage_gtol
 from robust_pi.mu.grid import GridScalings, osborne_scalings, pick, scaled_bound
 from robust_pi.mu.smoothed_dg import SmoothedDG
 
@@ -40,9 +41,10 @@ def fast_dg_step(Ms: np.ndarray, structure: BlockStructure, warm: GridScalings |
     m_hat = f_left @ Ms[ok] @ np.linalg.inv(f_right) / b[:, None, None]
     g_hat = np.conj(np.swapaxes(np.linalg.inv(f_right), 1, 2)) @ start.g[ok] @ np.linalg.inv(f_left) / b[:, None, None]
     X = layout.start([None if not real else g_hat[:, cs, rs] for (k, real, rs, cs, *_) in layout.parts])
+    X = np.repeat(X, len(b), axis=0) if len(X) == 1 < len(b) else X   # no real block: D = I, one row per matrix
     for t in temperatures:
         X, _ = batched_bfgs(lambda x, rows: layout.value_and_gradient(x, m_hat[rows], t), X,
-                            max_iter=max_iter, gtol=1e-3 * t)
+                            max_iter=max_iter, gtol=stage_gtol(t))
     dl_h, dr_h, g_h = layout.scalings(X)
     fLH, fRH = (np.conj(np.swapaxes(f, 1, 2)) for f in (f_left, f_right))
     dl, dr, g = (np.array(start.d_left), np.array(start.d_right), np.array(start.g))

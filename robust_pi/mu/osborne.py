@@ -11,7 +11,7 @@ then normalised to geometric mean 1 (the objective is invariant under a common f
 normalisation does not change the sweeps' result, only its scale). D_i = f_i^2 is the classical
 start of the complex D-scaling bound mu(M) <= sigma_max(F_L M F_R^{-1}) (Packard & Doyle,
 Automatica 29(1), 1993). Callers: the grid D/G steps (``grid.osborne``), the complex bound
-(``complex_bound.osborne_factors``), the compiled diagonal bounds (``jit.bound``, their start d0)
+(``complex_bound.osborne_factors``)
 and the certificate's power-of-two channel scaling.
 """
 

@@ -1,10 +1,9 @@
 """The smoothed mixed D-G bound with a batch axis: many matrices at once, with its gradient (no conic solver).
 
-The one Python/numpy implementation of this objective in robust_pi: the grid D/G step
-(``grid_dstep``) evaluates a whole frequency grid per call, the single-matrix reference paths of
-``fast_dg`` and (without G, at t = 0) ``complex_bound`` evaluate a batch of one; the compiled kernels (``jit.kernels.smoothed_objective``,
-``jit.general.general_objective``) are the same objective, in the same packing, tested equal to it
-(tests/mu/test_mu_compiled.py).
+The one implementation of this objective in robust_pi: the grid D/G step (``grid_dstep``, also
+behind ``bounds.mixed_bounds_batch``) evaluates a whole stack of matrices per call, the
+single-matrix bounds of ``fast_dg`` and (without G, at t = 0) ``complex_bound`` a batch of one;
+batched_bfgs.py minimises it.
 
 For D ≻ 0 commuting with the structure and Hermitian G on the real blocks, β(D, G)² = λ_max of
 the Hermitian-definite pencil (A, D_R), A = M* D_L M + j(G M − M* G*) (Fan, Tits & Doyle, IEEE TAC

@@ -8,8 +8,8 @@ minimum-norm element of the convex hull of recent nearby gradients is below ``gt
 (a gradient-sampling stationarity test, Burke, Lewis & Overton 2005); the relative decrease
 over ``window`` iterations is below ``rtol``; ``stop_below`` reached; or ``max_iter``.
 
-Used by the tuner's K step and by ``hinfstruct``; the D-G drivers are mu/batched_bfgs.py and
-mu/jit/bfgs.py (docs/architecture.md §optimisers).
+Used by the tuner's K step and by ``hinfstruct``; the D-G driver is mu/batched_bfgs.py (why two
+line searches: docs/architecture.md §optimisers).
 """
 
 from __future__ import annotations

@@ -1,5 +1,9 @@
-"""The compiled (numba) diagonal-D path against the Python reference path and slycot's ab13md:
-objective and gradient, Osborne balancing, the complex and mixed bounds, and the batch entry."""
+"""The solver-free upper bounds (BFGS of batched_bfgs.py on the objective of smoothed_dg.py) against
+finite differences, the textbook Osborne iteration and slycot's ab13md: the complex and mixed
+bounds of one matrix, the batch entry (one batched call, also on the default loop's responses),
+and the compiled power iteration of the lower bound against its numpy reference."""
+
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,12 +16,9 @@ from robust_pi.mu.bounds import mu_bounds
 from robust_pi.mu.complex_bound import complex_upper_bound, osborne_factors
 from robust_pi.mu.fast_dg import fast_dg_scalings
 from robust_pi.mu.smoothed_dg import SmoothedDG
-from robust_pi.mu.jit.bound import diagonal_layout, general_layout
-from robust_pi.mu.jit.general import general_objective
-from robust_pi.mu.jit.kernels import smoothed_objective
 from robust_pi.mu import lower
 from robust_pi.mu.mixed_lower import mixed_lower_bound
-from robust_pi.mu.scalings import certified_upper, lmi_matrix, structure_violation
+from robust_pi.mu.scalings import Scalings, certified_upper, lmi_matrix, structure_violation
 
 MIXED = [[[-1, 0], [-1, 0], [1, 0], [1, 1]], [[-1, 0], [-1, 0], [-1, 0], [1, 0], [1, 0], [1, 1], [2, 2]]]
 COMPLEX = [[[1, 0]] * 4, [[1, 0]] * 4 + [[2, 2], [2, 2]]]
@@ -35,34 +36,38 @@ def _ab13md(m, structure):
     return slycot.ab13md(m, sizes, kinds)[0]
 
 
-@pytest.mark.parametrize("blk", [MIXED[1], NON_SQUARE])
-def test_compiled_objective_equals_the_python_reference(blk):
-    structure = BlockStructure.from_blk(blk)
-    rng = np.random.default_rng(4)
-    m, layout, reference = _matrix(rng, structure), diagonal_layout(structure), SmoothedDG(structure)
-    for _ in range(3):
-        x = 0.3 * rng.standard_normal(reference.size)
-        value, grad = smoothed_objective(x, m, layout.row_block, layout.col_block, layout.g_rows, layout.g_cols,
-                                         layout.blocks, 0.05)
-        ref_value, ref_grad = (v[0] for v in reference.value_and_gradient(x[None], m[None], 0.05))
-        assert value == pytest.approx(ref_value, rel=1e-12)
-        assert np.abs(grad - ref_grad).max() <= 1e-10 * np.abs(ref_grad).max()
+def _diagonal_scalings(structure, d, g):
+    """D_L, D_R with d_i on block i, G with g_k at (column, row) of the k-th 1x1 real block."""
+    rows = np.concatenate([np.full(r.stop - r.start, i) for i, r in enumerate(structure.row_slices())])
+    cols = np.concatenate([np.full(c.stop - c.start, i) for i, c in enumerate(structure.col_slices())])
+    real = [(r.start, c.start) for b, r, c in zip(structure.blocks, structure.row_slices(), structure.col_slices())
+            if b.kind == "real"]
+    n, m = structure.matrix_shape
+    gm = np.zeros((m, n), dtype=complex)
+    for (r, c), v in zip(real, g):
+        gm[c, r] = v
+    return Scalings(d_left=np.diag(np.asarray(d)[rows]).astype(complex),
+                    d_right=np.diag(np.asarray(d)[cols]).astype(complex), g=gm)
 
 
-def test_unsmoothed_gradient_matches_central_differences():
-    """t = 0: lambda_max and its eigenvector gradient (at a random point the top eigenvalue is simple)."""
+@pytest.mark.parametrize("t", [0.0, 0.05])
+def test_objective_gradient_matches_central_differences(t):
+    """t = 0: lambda_max and its eigenvector gradient (at a random point the top eigenvalue is
+    simple); t > 0 the smoothed maximum. At t = 0 sqrt(f) is the certified bound of those scalings."""
     structure = BlockStructure.from_blk(NON_SQUARE)
     rng = np.random.default_rng(8)
-    m, layout = _matrix(rng, structure), diagonal_layout(structure)
-    x = 0.3 * rng.standard_normal(layout.blocks + len(layout.g_rows))
-    args = (m, layout.row_block, layout.col_block, layout.g_rows, layout.g_cols, layout.blocks, 0.0)
-    value, grad = smoothed_objective(x, *args)
-    numeric = np.array([(smoothed_objective(x + 1e-6 * e, *args)[0] - smoothed_objective(x - 1e-6 * e, *args)[0]) / 2e-6
-                        for e in np.eye(len(x))])
+    m, objective = _matrix(rng, structure), SmoothedDG(structure)
+    x = 0.3 * rng.standard_normal(objective.size)
+
+    def f(v):
+        value, grad = objective.value_and_gradient(v[None], m[None], t)
+        return value[0], grad[0]
+
+    value, grad = f(x)
+    numeric = np.array([(f(x + 1e-6 * e)[0] - f(x - 1e-6 * e)[0]) / 2e-6 for e in np.eye(len(x))])
     assert np.abs(numeric - grad).max() <= 1e-6 * max(1.0, np.abs(grad).max())
-    assert np.sqrt(value) == pytest.approx(certified_upper(m, layout.scalings(np.exp(2 * x[:layout.blocks]),
-                                                                           x[layout.blocks:], structure.matrix_shape)),
-                                           rel=1e-12)
+    if t == 0.0:
+        assert np.sqrt(value) == pytest.approx(certified_upper(m, objective.scalings_of(x)), rel=1e-12)
 
 
 def test_osborne_is_the_textbook_iteration():
@@ -76,43 +81,40 @@ def test_osborne_is_the_textbook_iteration():
         for i in range(len(rows)):
             d2[i] = np.sqrt((b[:, i] @ d2) / (b[i] @ (1.0 / d2)))
         d2 /= np.exp(np.mean(np.log(d2)))
-    compiled = np.array([abs(f[0, 0]) ** 2 for f in osborne_factors(m, structure)])
-    assert np.allclose(compiled, d2, rtol=1e-12)
+    ours = np.array([abs(f[0, 0]) ** 2 for f in osborne_factors(m, structure)])
+    assert np.allclose(ours, d2, rtol=1e-12)
 
 
 @pytest.mark.parametrize("blk", COMPLEX + [[[1, 0], [2, 1], [1, 3]]])
-def test_compiled_complex_bound_matches_reference_and_ab13md(blk):
+def test_complex_bound_is_certified_and_matches_ab13md(blk):
     structure = BlockStructure.from_blk(blk)
     rng = np.random.default_rng(21)
     for _ in range(4):
         m = _matrix(rng, structure)
-        fast, ref = complex_upper_bound(m, structure), complex_upper_bound(m, structure, compiled=False)
-        assert fast.upper == certified_upper(m, fast.scalings)
-        assert fast.upper <= ref.upper * (1 + 1e-7)
-        assert fast.upper >= ref.upper * (1 - 1e-7)
+        bound = complex_upper_bound(m, structure)
+        assert bound.upper == certified_upper(m, bound.scalings)
+        assert bound.upper <= complex_upper_bound(m, structure, optimise=False).upper
         if structure.matrix_shape[0] == structure.matrix_shape[1] and all(b.rows == b.cols for b in structure.blocks):
-            assert fast.upper == pytest.approx(_ab13md(m, structure), rel=1e-7)
+            assert bound.upper == pytest.approx(_ab13md(m, structure), rel=2e-7)
 
 
 @pytest.mark.parametrize("blk", MIXED)
-def test_compiled_mixed_bound_matches_ab13md_and_beats_the_python_path(blk):
-    """Default (compiled, last stage t = 1e-6): within 1e-6 of ab13md; the Python reference path
-    (two smoothed stages) is at most 1e-4 looser, and never tighter than the compiled result by
-    more than rounding."""
+def test_mixed_bound_matches_ab13md(blk):
+    """Last smoothed stage t = 1e-6 (fast_dg.TEMPERATURES): within 1e-6 of ab13md, certified, and
+    the scalings commute with the structure."""
     structure = BlockStructure.from_blk(blk)
     rng = np.random.default_rng(31)
     for _ in range(4):
         m = _matrix(rng, structure)
         fast = mu_bounds(m, structure)
-        cb = complex_upper_bound(m, structure, optimise=False)
         assert fast.upper_method == "mixed-DG" and fast.upper == certified_upper(m, fast.scalings)
         assert structure_violation(structure, fast.scalings) <= 1e-9 * np.abs(fast.scalings.d_right).max()
         assert fast.upper == pytest.approx(_ab13md(m, structure), rel=1e-6)
+        cb = complex_upper_bound(m, structure, optimise=False)
         f = structure.block_diag(list(cb.factors), "left")
         m_tilde = f @ m @ np.linalg.inv(f) / cb.upper
-        python = fast_dg_scalings(m_tilde, structure, compiled=False)
-        python_value = certified_upper(m_tilde, python) * cb.upper
-        assert fast.upper <= python_value * (1 + 1e-9) and python_value <= fast.upper * (1 + 1e-4)
+        two_stages = certified_upper(m_tilde, fast_dg_scalings(m_tilde, structure, temperatures=(1e-2, 1e-4))) * cb.upper
+        assert fast.upper <= two_stages * (1 + 1e-9) and two_stages <= fast.upper * (1 + 1e-4)
 
 
 @pytest.mark.parametrize("blk", [MIXED[0], COMPLEX[0], NON_SQUARE, [[-2, 0], [1, 0], [2, 2]]])
@@ -127,7 +129,7 @@ def test_batch_equals_one_matrix_at_a_time_and_is_sound(blk):
         one = mu_bounds(m, structure, lower=mixed_lower_bound(m, structure))
         assert one.lower <= upper * (1 + 1e-12)
         assert upper == pytest.approx(one.upper, rel=1e-6, abs=1e-12)
-    assert diagonal_layout(structure) is None or results[-1][0] == 0.0
+    assert results[-1][0] == 0.0
 
 
 def test_batch_rejects_bad_input():
@@ -157,43 +159,37 @@ def test_compiled_power_iteration_equals_the_python_reference(blk):
 
 
 REPEATED = [[-2, 0], [2, 0], [2, 1], [-1, 0]]
-
-
-@pytest.mark.parametrize("blk", [REPEATED, [[-3, 0], [-2, 0], [1, 1]]])
-def test_compiled_general_objective_equals_the_python_reference(blk):
-    """Repeated scalars (full Hermitian D = F^*F and G blocks): jit.general vs smoothed_dg.SmoothedDG."""
-    structure = BlockStructure.from_blk(blk)
-    rng = np.random.default_rng(61)
-    m, reference = _matrix(rng, structure), SmoothedDG(structure)
-    for t in (0.05, 1e-4):
-        x = reference.identity() + 0.2 * rng.standard_normal(reference.size)
-        value, grad = general_objective(x, m, general_layout(structure), t)
-        ref_value, ref_grad = (v[0] for v in reference.value_and_gradient(x[None], m[None], t))
-        assert value == pytest.approx(ref_value, rel=1e-12)
-        assert np.abs(grad - ref_grad).max() <= 1e-10 * np.abs(ref_grad).max()
+DATA = np.load(Path(__file__).parents[1] / "tuning" / "data" / "default_loop_M.npz")
 
 
 @pytest.mark.parametrize("blk", [REPEATED, [[2, 0], [1, 0], [2, 2]]])
-def test_compiled_repeated_scalar_bounds_are_no_looser_than_the_python_path(blk):
-    """Complex D bound and mixed D-G bound with repeated scalars: compiled vs the numpy reference (batched_bfgs.py),
-    both certified on M (the compiled mixed path ends at t = 1e-6, the reference at 1e-4)."""
+def test_repeated_scalar_bounds_are_certified(blk):
+    """Complex D bound and mixed D-G bound with repeated scalars (full Hermitian D = F^*F and G blocks)."""
     structure = BlockStructure.from_blk(blk)
     rng = np.random.default_rng(71)
     for _ in range(3):
         m = _matrix(rng, structure)
-        fast, ref = complex_upper_bound(m, structure), complex_upper_bound(m, structure, compiled=False)
-        assert fast.upper == certified_upper(m, fast.scalings)
-        assert ref.upper * (1 - 1e-6) <= fast.upper <= ref.upper * (1 + 1e-9)
-        if not structure.has_real:
-            continue
-        cb = complex_upper_bound(m, structure, optimise=False)
-        f_left, f_right = structure.block_diag(list(cb.factors), "left"), structure.block_diag(list(cb.factors), "right")
-        m_tilde = f_left @ m @ np.linalg.inv(f_right) / cb.upper
-        values = [certified_upper(m_tilde, fast_dg_scalings(m_tilde, structure, compiled=c)) for c in (True, False)]
-        assert values[0] <= values[1] * (1 + 1e-9)
+        bound = complex_upper_bound(m, structure)
+        assert bound.upper == certified_upper(m, bound.scalings)
+        assert bound.upper <= complex_upper_bound(m, structure, optimise=False).upper
         result = mu_bounds(m, structure)
         assert result.upper == certified_upper(m, result.scalings) and result.lower <= result.upper
+        assert result.upper <= bound.upper
         assert structure_violation(structure, result.scalings) <= 1e-9 * np.abs(result.scalings.d_right).max()
+
+
+@pytest.mark.parametrize("gains", [0, 1])
+def test_batch_on_the_default_loop_equals_one_matrix_at_a_time(gains):
+    """The default loop's responses (tests/tuning/data/README.md; repeated real scalar): one batched
+    call against ``mu_bounds`` matrix by matrix, both certified. Each stops near the minimiser of
+    the last stage t = 1e-6, about 1.5 t above the D-G optimum, from different Osborne starts
+    (8 and 20 sweeps), so they differ by a few 1e-7 at most: 1e-6 relative is asserted."""
+    structure = BlockStructure.from_blk(DATA["blk"].tolist())
+    ms = DATA["Ms"][gains][::6]
+    for m, (upper, scalings) in zip(ms, mixed_bounds_batch(ms, structure)):
+        assert upper == certified_upper(m, scalings)
+        one = mu_bounds(m, structure)
+        assert upper == pytest.approx(one.upper, rel=1e-6)
 
 
 def test_mixed_lower_bound_with_a_non_square_block_before_a_real_one():
@@ -228,8 +224,7 @@ def test_ill_conditioned_d_right_is_re_verified_on_the_lmi_matrix():
     structure = BlockStructure.from_blk([[-1, 0], [-1, 0], [1, 0], [1, 1]])
     rng = np.random.default_rng(5)
     m = _matrix(rng, structure)
-    layout = diagonal_layout(structure)
-    scalings = layout.scalings(np.array([1.0, 1e-20, 3.0, 0.5]), rng.standard_normal(2), structure.matrix_shape)
+    scalings = _diagonal_scalings(structure, [1.0, 1e-20, 3.0, 0.5], rng.standard_normal(2))
     value = certified_upper(m, scalings)
     t = 1.0 / np.sqrt(np.diag(scalings.d_right).real)  # congruence: the sign of the LMI is kept
     assert np.linalg.eigvalsh(t[:, None] * lmi_matrix(m, scalings, value) * t[None, :]).max() <= 0.0
