@@ -5,7 +5,7 @@
 1. Per matrix (4x4, 8x8, 16x16; 1x1 real, 1x1 complex and full square blocks, which ab13md
    supports): our certified mixed upper bound / ab13md's bound, and our time / ab13md's time
    (default path: solver-free D-G quasi-Newton, robust_pi.mu.fast_dg with the BFGS of
-   robust_pi.mu.batched_bfgs; the cvxpy LMI path ``MuOptions(mixed="lmi")`` is timed next to it).
+   robust_pi.optim.batched_bfgs; the cvxpy LMI path ``MuOptions(mixed="lmi")`` is timed next to it).
    Each time is the best of ``--repeats`` runs (same for ab13md). "upper" is ``mu_bounds`` given
    a zero lower bound (so it always optimises the upper bound, which is all ab13md computes);
    "+cheap lower" also computes the cheap verified lower bound that ``mu_bounds`` uses to stop

@@ -13,7 +13,7 @@ mixed_lower.py), verified: det(I - M Delta) = 0 to rounding and sigma_max(Delta)
 Many matrices with one structure (e.g. a frequency grid): ``mixed_bounds_batch``, upper bounds only.
 
 The whole stack goes through one batched call: the grid D/G step (grid_dstep.fast_dg_step: Osborne
-start, balancing, batched_bfgs.py on the smoothed D-G objective of smoothed_dg.py for every matrix
+start, balancing, optim/batched_bfgs.py on the smoothed D-G objective of smoothed_dg.py for every matrix
 at once, mapping back). Every returned value is ``certified_upper`` of the returned scalings on the
 original matrix, and never worse than the certified Osborne-balanced complex D bound (G = 0), which
 is kept instead when it is better or when the optimised D_R is numerically singular.

@@ -6,7 +6,7 @@ full Hermitian block (Packard & Doyle, Automatica 29(1), 1993). For any such F t
 value sigma_max(F_L M F_R^{-1}) is an upper bound of mu (also of mixed mu: real blocks are a
 subset of complex ones), so the optimiser needs no care for soundness: it is re-checked.
 
-Algorithm: Osborne balancing of the block-norm matrix (start), then BFGS (batched_bfgs.py, a
+Algorithm: Osborne balancing of the block-norm matrix (start), then BFGS (optim/batched_bfgs.py, a
 batch of one) on the parameters of F, minimising lambda_max(F_R^{-*} M^* F_L^* F_L M F_R^{-1}) =
 sigma^2 of the scaled matrix (the objective of smoothed_dg.SmoothedDG without G), smoothed by
 log-sum-exp at decreasing temperatures and then at t = 0.
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robust_pi.mu.batched_bfgs import batched_bfgs
+from robust_pi.optim.batched_bfgs import batched_bfgs
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.osborne import block_factors
 from robust_pi.mu.scalings import Scalings, certified_upper
@@ -101,7 +101,7 @@ class _Layout:
 
 
 def _optimised_d(m: np.ndarray, structure: BlockStructure, x0: np.ndarray, max_iter: int) -> np.ndarray:
-    """BFGS (batched_bfgs.py, a batch of one) on λ_max of the pencil (M^* D_L M, D_R), i.e. σ² of
+    """BFGS (optim/batched_bfgs.py, a batch of one) on λ_max of the pencil (M^* D_L M, D_R), i.e. σ² of
     the scaled matrix, for M divided by the start's σ (so λ_max = 1 at x0): the objective of
     smoothed_dg.SmoothedDG without G (same parameters and packing as _Layout), smoothed at each
     temperature of ``TEMPERATURES`` in turn, each stage from the last one's point. Where the optimum

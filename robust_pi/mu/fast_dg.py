@@ -17,7 +17,7 @@ Parameters: D_i = exp(2 a_i) for 1x1 and full blocks, D_i = F_i^* F_i (F_i compl
 Hermitian D) for k x k repeated scalars; G_i Hermitian k x k (full blocks for repeated reals).
 M is pre-balanced by the complex-bound factors and normalised, as in mixed_bound.py.
 The objective is smoothed_dg.SmoothedDG (with a batch axis; the packing is its docstring's),
-minimised by batched_bfgs.py (a batch of one here; ``bounds.mixed_bounds_batch`` hands it a whole
+minimised by optim/batched_bfgs.py (a batch of one here; ``bounds.mixed_bounds_batch`` hands it a whole
 stack of matrices through grid_dstep.py).
 """
 
@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from robust_pi.errors import NumericalFailure
-from robust_pi.mu.batched_bfgs import batched_bfgs
+from robust_pi.optim.batched_bfgs import batched_bfgs
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.complex_bound import ComplexBound
 from robust_pi.mu.mixed_bound import MixedBound, map_back
@@ -48,7 +48,7 @@ def stage_gtol(t: float) -> float:
 
 def fast_dg_scalings(m_tilde: np.ndarray, structure: BlockStructure, *, max_iter: int = 100,
                      temperatures: tuple[float, ...] = TEMPERATURES) -> Scalings:
-    """D, G for the (pre-balanced, normalised) matrix ``m_tilde`` found by BFGS (batched_bfgs.py, a
+    """D, G for the (pre-balanced, normalised) matrix ``m_tilde`` found by BFGS (optim/batched_bfgs.py, a
     batch of one) on f_t of smoothed_dg.py for each t of ``temperatures`` in turn from D = I, G = 0
     (t = 0 is lambda_max itself). Only a candidate: callers certify it with ``certified_upper``."""
     layout = SmoothedDG(structure)

@@ -3,7 +3,7 @@
 The one implementation of this objective in robust_pi: the grid D/G step (``grid_dstep``, also
 behind ``bounds.mixed_bounds_batch``) evaluates a whole stack of matrices per call, the
 single-matrix bounds of ``fast_dg`` and (without G, at t = 0) ``complex_bound`` a batch of one;
-batched_bfgs.py minimises it.
+optim/batched_bfgs.py minimises it.
 
 For D ≻ 0 commuting with the structure and Hermitian G on the real blocks, β(D, G)² = λ_max of
 the Hermitian-definite pencil (A, D_R), A = M* D_L M + j(G M − M* G*) (Fan, Tits & Doyle, IEEE TAC

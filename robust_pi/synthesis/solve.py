@@ -4,7 +4,7 @@ Problem (Apkarian & Noll, IEEE TAC 51(1), 2006; HIFOO, Burke et al., IFAC 2006):
   minimise_θ  max_{soft goals g} ‖L_g T_{zw,i(g)}(θ) R_g‖∞
   subject to  every model's closed loop stable with margin: α_i(θ) ≤ -ε,
               every hard goal ‖·‖∞ ≤ 1,   θ within the block's bounds.
-Each start runs up to three phases with the BFGS of bfgs.py on the functions of evaluator.py:
+Each start runs up to three phases with the BFGS of robust_pi.optim.nonsmooth_bfgs on the functions of evaluator.py:
 (1) stabilise — minimise the worst spectral abscissa until α ≤ -(ε + stabilise_target);
 (2) hard goals — minimise the worst hard goal until ≤ 1 - hard_margin (if any);
 (3) soft goals — minimise the worst soft goal with +inf outside the feasible set.
@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robust_pi.errors import BadInputError, NumericalFailure
-from robust_pi.synthesis.bfgs import BfgsOptions, minimise
+from robust_pi.optim.nonsmooth_bfgs import BfgsOptions, minimise
 from robust_pi.synthesis.blocks import AbstractBlock
 from robust_pi.synthesis.coordinates import BoundsMap
 from robust_pi.synthesis.evaluator import Evaluator

@@ -10,7 +10,7 @@ eigenvalue has the derivative (docs/math.md §hinfstruct: dλ = v*(dH)v)
     dλ = 2 Re((D_L M v)* dM v) − 2 Im(v* G dM v),   dM = P dq,   dβ = dλ / (2β).
 
 f(θ) = max_k β_k(θ) is nonsmooth (max over k, coalescing eigenvalues); the gradient returned is
-that of the active term, a subgradient for the nonsmooth BFGS of robust_pi.synthesis.bfgs.
+that of the active term, a subgradient for the nonsmooth BFGS of robust_pi.optim.nonsmooth_bfgs.
 """
 
 from __future__ import annotations

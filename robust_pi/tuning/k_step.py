@@ -8,7 +8,7 @@ unstable loop).
 
 Default (``KStepMethod.CASADI_BFGS``): the gradient of the active term from CasADi's Jacobian of
 the loop and the eigenvector formula (``k_gradient``), minimised by the nonsmooth BFGS with weak
-Wolfe line search of robust_pi.synthesis.bfgs (Lewis & Overton, Math. Program. 141, 2013; +∞
+Wolfe line search of robust_pi.optim.nonsmooth_bfgs (Lewis & Overton, Math. Program. 141, 2013; +∞
 trial points are rejected by the line search, so every iterate is stabilising and in the box).
 Fallback (reported as ``NELDER_MEAD_FALLBACK``): if BFGS does not lower f below its start (or
 the start is not stabilising, f = +∞, where BFGS cannot begin),
@@ -25,7 +25,7 @@ from typing import Callable
 import numpy as np
 import scipy.optimize
 
-from robust_pi.synthesis.bfgs import BfgsOptions, minimise
+from robust_pi.optim.nonsmooth_bfgs import BfgsOptions, minimise
 from robust_pi.mu.grid import GridScalings, scaled_bound
 from robust_pi.tuning.freqdata import FrequencyData, closed_loop_response
 from robust_pi.tuning.k_gradient import LoopGradient

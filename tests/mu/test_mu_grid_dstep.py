@@ -11,7 +11,7 @@ import pytest
 
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.bounds import MuOptions, mu_bounds
-from robust_pi.mu.batched_bfgs import batched_bfgs
+from robust_pi.optim.batched_bfgs import batched_bfgs
 from robust_pi.mu.grid import osborne_scalings, scaled_bound
 from robust_pi.mu.grid_dstep import fast_dg_step
 from robust_pi.mu.smoothed_dg import SmoothedDG

@@ -1,4 +1,4 @@
-"""The solver-free upper bounds (BFGS of batched_bfgs.py on the objective of smoothed_dg.py) against
+"""The solver-free upper bounds (BFGS of optim/batched_bfgs.py on the objective of smoothed_dg.py) against
 finite differences, the textbook Osborne iteration and slycot's ab13md: the complex and mixed
 bounds of one matrix, the batch entry (one batched call, also on the default loop's responses),
 and the compiled power iteration of the lower bound against its numpy reference."""

@@ -8,7 +8,7 @@ minimum-norm element of the convex hull of recent nearby gradients is below ``gt
 (a gradient-sampling stationarity test, Burke, Lewis & Overton 2005); the relative decrease
 over ``window`` iterations is below ``rtol``; ``stop_below`` reached; or ``max_iter``.
 
-Used by the tuner's K step and by ``hinfstruct``; the D-G driver is mu/batched_bfgs.py (why two
+Used by the tuner's K step and by ``hinfstruct``; the D-G driver is batched_bfgs.py beside it (why two
 line searches: docs/architecture.md §optimisers).
 """
 

@@ -12,7 +12,7 @@ f never increases along a row.
 
 The one driver of the smoothed D and D-G bounds (the grid D/G step of D-K, the single-matrix
 bounds of ``mu_bounds`` and ``mu_sweep``, ``mixed_bounds_batch``); why the nonsmooth K step keeps
-its own (synthesis/bfgs.py): docs/architecture.md §optimisers.
+its own (nonsmooth_bfgs.py beside it): docs/architecture.md §optimisers.
 """
 
 from __future__ import annotations
