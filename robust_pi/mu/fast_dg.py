@@ -31,7 +31,7 @@ from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.complex_bound import ComplexBound
 from robust_pi.mu.mixed_bound import MixedBound, map_back
 from robust_pi.mu.scalings import Scalings, certified_upper, well_conditioned
-from robust_pi.mu.smoothed_dg import SmoothedDG
+from robust_pi.mu.smoothed_dg import SmoothedDG, stage_gtol
 
 #: smoothing temperatures (relative to the normalised level 1), each stage warm-started from the
 #: last: the bound at the optimum of f_t is ~1.5 t above the D-G optimum on random 4x4..16x16
@@ -39,11 +39,6 @@ from robust_pi.mu.smoothed_dg import SmoothedDG
 TEMPERATURES = (1e-2, 1e-4, 1e-6)
 #: relative shifts tried when the optimised D_R is ill-conditioned (fast_mixed_bound)
 REGULARISATION = (1e-10, 1e-8, 1e-6)
-
-
-def stage_gtol(t: float) -> float:
-    """Gradient-norm stop of the stage at temperature t: 1e-3 t, or 1e-10 at t = 0 (λ_max itself)."""
-    return 1e-3 * t if t > 0.0 else 1e-10
 
 
 def fast_dg_scalings(m_tilde: np.ndarray, structure: BlockStructure, *, max_iter: int = 100,

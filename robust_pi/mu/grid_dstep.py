@@ -18,9 +18,8 @@ import numpy as np
 
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.optim.batched_bfgs import batched_bfgs
-from robust_pi.mu.fast_dg import stage_gtol
 from robust_pi.mu.grid import GridScalings, osborne_scalings, pick, scaled_bound
-from robust_pi.mu.smoothed_dg import SmoothedDG
+from robust_pi.mu.smoothed_dg import SmoothedDG, stage_gtol
 
 TEMPERATURES = (1e-2, 1e-4)
 

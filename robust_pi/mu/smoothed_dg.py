@@ -37,6 +37,12 @@ from robust_pi.mu.scalings import Scalings
 MAX_CONDITION = 1e7
 
 
+
+def stage_gtol(t: float) -> float:
+    """Gradient-norm stop of the stage at temperature t: 1e-3 t, or 1e-10 at t = 0 (λ_max itself)."""
+    return 1e-3 * t if t > 0.0 else 1e-10
+
+
 class SmoothedDG:
     """Packing of per-matrix (D, G) into rows of a real array, and the batched objective."""
 
