@@ -1,4 +1,5 @@
-"""mu bounds of one matrix: the public entry point ``mu_bounds`` and its result ``MuBounds``.
+"""mu bounds of one matrix (the public entry point ``mu_bounds`` and its result ``MuBounds``) and
+upper bounds of many (``mixed_bounds_batch``).
 
 Upper: the complex D-scaling bound (complex_bound.py) always; for structures with real blocks
 the mixed D-G bound, by default from the solver-free quasi-Newton path (fast_dg.py; within 1e-4
@@ -8,6 +9,14 @@ and the complex bound. Every upper value is sqrt(lambda_max) of the LMI pencil f
 scalings (scalings.py), recomputed from the scalings, never the solver's objective.
 Lower: power iteration / mixed search with a destabilising perturbation (lower.py,
 mixed_lower.py), verified: det(I - M Delta) = 0 to rounding and sigma_max(Delta) = 1/lower.
+
+Many matrices with one structure (e.g. a frequency grid): ``mixed_bounds_batch``, upper bounds only.
+
+The whole stack goes through one batched call: the grid D/G step (grid_dstep.fast_dg_step: Osborne
+start, balancing, optim/batched_bfgs.py on the smoothed D-G objective of smoothed_dg.py for every matrix
+at once, mapping back). Every returned value is ``certified_upper`` of the returned scalings on the
+original matrix, and never worse than the certified Osborne-balanced complex D bound (G = 0), which
+is kept instead when it is better or when the optimised D_R is numerically singular.
 """
 
 from __future__ import annotations
@@ -18,17 +27,21 @@ from typing import Literal
 
 import numpy as np
 
+from robust_pi.errors import BadInputError, NumericalFailure
 from robust_pi.io.jsonio import complex_to_json
 from robust_pi.mu.blocks import BlockStructure
 from robust_pi.mu.complex_bound import ComplexBound, complex_upper_bound
 from robust_pi.mu.lmi import DGProblem, LmiOptions
 from robust_pi.mu.lower import LowerBound
-from robust_pi.mu.fast_dg import fast_mixed_bound
+from robust_pi.mu.fast_dg import TEMPERATURES, fast_mixed_bound
+from robust_pi.mu.grid_dstep import fast_dg_step
 from robust_pi.mu.mixed_bound import MixedBound, mixed_upper_bound
 from robust_pi.mu.mixed_lower import mixed_lower_bound
 from robust_pi.mu.scalings import Scalings, certified_upper
 
 SCHEMA = "robust-pi/mu-result@1"
+#: BFGS iterations per temperature of ``mixed_bounds_batch``
+MAX_ITER = 100
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -122,3 +135,31 @@ def _cached_problem(blk: tuple[tuple[int, int], ...], options: LmiOptions) -> DG
 def dg_problem(structure: BlockStructure, options: LmiOptions = LmiOptions()) -> DGProblem:
     """The DPP D-G problem for this structure, built once per (structure, options) and reused."""
     return _cached_problem(tuple(tuple(r) for r in structure.to_blk()), options)
+
+
+def mixed_bounds_batch(ms: np.ndarray, structure: BlockStructure, *,
+                       temperatures: tuple[float, ...] = TEMPERATURES) -> list[tuple[float, Scalings]]:
+    """(certified upper bound, scalings) for each ms[k] (shape (K,) + structure.matrix_shape).
+
+    Mixed structures get the D-G bound, complex ones the D bound (no G parameters). ``temperatures``:
+    the smoothing schedule (fast_dg.TEMPERATURES by default; t = 0 is lambda_max itself; fewer /
+    larger values are faster and looser, and the result stays certified)."""
+    ms = np.asarray(ms, dtype=complex)
+    if ms.ndim != 3:
+        raise BadInputError(f"expected a stack of matrices (K x rows x cols), got shape {ms.shape}", key="matrices")
+    if len(ms) == 0:
+        return []
+    ms = np.stack([structure.check_matrix(m, key=f"matrices[{k}]") for k, m in enumerate(ms)])
+    found = fast_dg_step(ms, structure, temperatures=tuple(temperatures), max_iter=MAX_ITER)
+    return [_certified(m, structure, Scalings(d_left=dl, d_right=dr, g=g))
+            for m, dl, dr, g in zip(ms, found.d_left, found.d_right, found.g)]
+
+
+def _certified(m: np.ndarray, structure: BlockStructure, scalings: Scalings) -> tuple[float, Scalings]:
+    """The optimised scalings certified on M, or the certified Osborne D bound if that is better."""
+    try:
+        value = certified_upper(m, scalings)
+    except NumericalFailure:  # D_R numerically singular: these scalings prove nothing
+        value = np.inf
+    fallback = complex_upper_bound(m, structure, optimise=False)
+    return (value, scalings) if value <= fallback.upper else (fallback.upper, fallback.scalings)
