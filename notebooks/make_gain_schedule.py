@@ -111,13 +111,14 @@ for ax in axes:
 axes[0].legend(fontsize=8)
 fig.tight_layout()"""),
     ("md", """Reading: the schedule keeps moderate gains where the error is small (the one node pair whose
-linear proof holds), puts much more proportional gain in the launch band and integral gain for large turns
-(where the output clamp limits what the gain can do). On these draws it is robust where the traditional PI
-oscillates, its launch peak is well below the traditional PI's and far below the best fixed robust PI's, and it
-turns as fast as the traditional PI. That is a simulation verdict with little room: the table was found by a
-search on the nonlinear plant with the seeds it is measured on in view; on 100 draws it is robust on 11 of 12
-seeds (one run of seed 11 oscillates), and moving the launch band's Kp or Ki by 10 % makes the heavy corner's
-launch oscillate (benchmarks/README.md, "Gain schedule: the searched table" and "Gain schedule: less launch-band Kp at the clamped error rate")."""),
+linear proof holds), puts much more proportional gain in the launch band while the error moves slowly (less
+once it moves at a turn's rates) and integral gain for large turns (where the output clamp limits what the gain
+can do). On these draws it is robust where the traditional PI oscillates, its launch peak is well below the
+traditional PI's and far below the best fixed robust PI's, and it turns as fast as the traditional PI. That is a
+simulation verdict: the table was chosen on design seeds 0-11 and then run once on held-out seeds 100-111 at 100
+draws each, where it meets the goals; its margin is partial: some single 10 % moves of its parameters (the launch
+band's Kp, its breakpoint, Kp of the first turn row) make one heavy-corner or +1-latency run oscillate
+(benchmarks/README.md, "Gain schedule: held-out seeds and a margin")."""),
 ]
 
 if __name__ == "__main__":

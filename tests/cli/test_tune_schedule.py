@@ -33,7 +33,8 @@ def test_tune_writes_the_schedule_and_says_what_is_proven(tmp_path):
     for node in summary["nodes"]:
         assert node["proven"] == (node["certificate"] is not None) and node["reason"]
     report = (out / "report.md").read_text()
-    assert f"{len(proven) and sum(len(n['nodes']) for n in proven)} of 15 nodes are proven" in report
+    nodes = len(s.e_breakpoints) * len(s.de_breakpoints)
+    assert f"{len(proven) and sum(len(n['nodes']) for n in proven)} of {nodes} nodes are proven" in report
     sim = tmp_path / "s"
     assert run(["simulate", "--gains", str(out / "gains.json"), "--manoeuvre", "heading-step", "--out", str(sim),
                 "--quiet"]) == 0

@@ -135,15 +135,16 @@ def test_shipped_schedule_formulation_is_byte_identical_and_has_node_tables():
 
 @pytest.mark.parametrize("edit, key, message", [
     ("drop a kp row", "schedule.kp", "expected 5 rows"),
-    ("short kp row", "schedule.kp[2]", "expected 3 numbers"),
+    ("short kp row", "schedule.kp[2]", "expected 4 numbers"),
     ("negative ki", "schedule.ki[2][1]", "must be >= 0"),
 ])
 def test_schedule_node_table_errors_name_the_key(tmp_path, edit, key, message):
     text = SCHEDULED.read_text()
-    edits = {"drop a kp row": ("kp = [[18.112, 18.112, 18.112],\n      [18.112, 18.112, 18.112],", "kp = [[18.112, 18.112, 18.112],"),
-             "short kp row": ("[93.75, 93.75, 70.3125]", "[93.75, 93.75]"),
-             "negative ki": ("ki = [[12.5, 12.5, 12.5],\n      [12.5, 12.5, 12.5],\n      [59.6045, 59.6045, 59.6045],",
-                             "ki = [[12.5, 12.5, 12.5],\n      [12.5, 12.5, 12.5],\n      [59.6045, -1.0, 59.6045],")}
+    edits = {"drop a kp row": ("kp = [[18.112, 18.112, 18.112, 18.112],\n      [18.112, 18.112, 18.112, 18.112],",
+                               "kp = [[18.112, 18.112, 18.112, 18.112],"),
+             "short kp row": ("[102.0, 102.0, 51.0, 30.6]", "[102.0, 102.0, 51.0]"),
+             "negative ki": ("ki = [[12.5, 12.5, 12.5, 12.5],\n      [12.5, 12.5, 12.5, 12.5],\n      [15.0, 15.0, 15.0, 15.0],",
+                             "ki = [[12.5, 12.5, 12.5, 12.5],\n      [12.5, 12.5, 12.5, 12.5],\n      [15.0, -1.0, 15.0, 15.0],")}
     old, new = edits[edit]
     assert old in text
     text = text.replace(old, new, 1)

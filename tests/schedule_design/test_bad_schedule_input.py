@@ -13,8 +13,8 @@ from robust_pi.cli.main import run
 REPO = Path(__file__).resolve().parents[2]
 SCHEDULED = REPO / "formulations" / "scheduled-pi-v1.toml"
 E_LINE = "e_breakpoints = [0.0, 0.01, 0.04, 0.1, 0.375]"
-DE_LINE = "de_breakpoints = [0.0, 0.005, 0.015]"
-KI_ROW = "[1862.6451, 1862.6451, 1862.6451]]"
+DE_LINE = "de_breakpoints = [0.0, 0.0025, 0.005, 0.015]"
+KI_ROW = "[1862.6451, 1862.6451, 1862.6451, 1862.6451]]"
 
 
 @pytest.mark.parametrize("old, new, key", [
@@ -22,8 +22,8 @@ KI_ROW = "[1862.6451, 1862.6451, 1862.6451]]"
     (E_LINE, "e_breakpoints = [0.0, 0.01, 0.01, 0.1, 0.375]", "schedule.e_breakpoints"),
     (DE_LINE, "de_breakpoints = []", "schedule.de_breakpoints"),
     (DE_LINE, "de_breakpoints = [0.0]", "schedule.de_breakpoints"),
-    (KI_ROW, "[1862.6451, nan, 1862.6451]]", "schedule.ki[4][1]"),
-    (KI_ROW, "[1862.6451, 1862.6451]]", "schedule.ki[4]"),
+    (KI_ROW, "[1862.6451, nan, 1862.6451, 1862.6451]]", "schedule.ki[4][1]"),
+    (KI_ROW, "[1862.6451, 1862.6451, 1862.6451]]", "schedule.ki[4]"),
 ])
 def test_bad_schedule_formulation_exit_2_names_file_and_key(tmp_path, capsys, old, new, key):
     text = SCHEDULED.read_text()

@@ -1,9 +1,9 @@
-"""The shipped schedule (scheduled-pi-v1) on the nonlinear plant, on the goal's 100 draws (slow), at seeds 0-3: issue
-11's item-4 goals -- robust where the traditional PI is not, worst split-friction-launch peak <= 0.9x the
-traditional PI's and below the best fixed robust PI's (robust-pi-maxkp-v1's design), worst heading-step IAE
-within 5 % of the traditional PI's. A simulation verdict on these runs, and not an independent one: these seeds
-were in view when the table's last node was chosen (benchmarks/README.md, "gain schedule: less launch-band Kp at
-the clamped error rate"; at seed 11 one heading-step run oscillates, at seed 10 the IAE goal is missed)."""
+"""The shipped schedule (scheduled-pi-v1) on the nonlinear plant, on the goal's 100 draws (slow), at the held-out
+seeds 100-111: issue 11's item-4 goals -- robust where the traditional PI is not, worst split-friction-launch peak
+<= 0.9x the traditional PI's and below the best fixed robust PI's (robust-pi-maxkp-v1's design), worst heading-step
+IAE within 5 % of the traditional PI's. The table was chosen on design seeds 0-3 only and these seeds were run once,
+after the choice (benchmarks/README.md, "gain schedule: held-out seeds and a margin"): a simulation verdict on these
+runs, independent of the choice, not a proof."""
 
 from __future__ import annotations
 
@@ -18,11 +18,12 @@ from robust_pi.validation.outcome import OutcomeOptions, run_outcome
 from robust_pi.validation.outcome_report import failure_text
 
 REPO = Path(__file__).resolve().parents[2]
+HELD_OUT = range(100, 112)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", [0, 1, 2, 3])
-def test_shipped_schedule_meets_the_goals_on_the_nonlinear_plant(seed):
+@pytest.mark.parametrize("seed", HELD_OUT)
+def test_shipped_schedule_meets_the_goals_on_held_out_seeds(seed):
     scenario = load_scenario(default_scenario_path())
     table = formulation_table(load_formulation(REPO / "formulations" / "scheduled-pi-v1.toml"), 0.005)
     simc = (scenario.baseline.kp.value, scenario.baseline.ki.value)
