@@ -116,8 +116,10 @@ once it moves at a turn's rates) and integral gain for large turns (where the ou
 can do). On these draws it is robust where the traditional PI oscillates, its launch peak is well below the
 traditional PI's and far below the best fixed robust PI's, and it turns as fast as the traditional PI. That is a
 simulation verdict: the table was chosen on design seeds 0-11 and then run once on held-out seeds 100-111 at 100
-draws each, where it meets the goals; its margin is partial: some single 10 % moves of its parameters (the launch
-band's Kp, its breakpoint, Kp of the first turn row) make one heavy-corner or +1-latency run oscillate
+draws each, where it meets the goals on 10 of the 12 (seed 101: heading-step IAE 1.068 x SIMC's; seed 111: one
+oscillating run, the heavy corner's heading step at one extra sample of latency); its margin is partial: some
+single 10 % moves of its parameters (the launch band's Kp, its breakpoint, Kp of the first turn row) make one
+heavy-corner or +1-latency run oscillate
 (benchmarks/README.md, "Gain schedule: held-out seeds and a margin")."""),
 ]
 
