@@ -31,14 +31,14 @@ any of these tables at any search seed counts: J = 1000 + the failing runs summe
 J <= 1 means issue 11's item-4 goals are met on those runs (the launch against the best fixed robust PI
 is logged, and printed with the confirmation). Search: coordinate descent from ``--start`` (default: the table shipped in
 formulations/scheduled-pi-v1.toml before this search), each parameter in turn multiplied by
-STEP^{±1} (breakpoints kept increasing), a strict improvement kept and the same direction tried again,
+``--step``^{±1} (default STEP; breakpoints kept increasing), a strict improvement kept and the same direction tried again,
 ``passes`` passes or until a pass improves nothing, at most ``budget`` evaluations. Deterministic (the
 outcome is seeded); a search on finitely many simulated runs, not an optimum or a proof. Every
 evaluation is printed (and appended to ``--log``); the best is then run on ``--confirm`` draws at each
 of ``--confirm-seeds`` against SIMC and the best fixed robust PI, with the goals, and its margin moves
 (each of ``--confirm-margin-keys`` × 1 ± m) there.
 
-Selection protocol (benchmarks/README.md, "gain schedule: held-out seeds and a margin"): the search and the
+Selection protocol (benchmarks/README.md, "Gain schedule: held-out seeds and a margin"): the search and the
 confirmation use design seeds only; the ``--held-out`` seeds are run once, on the chosen table, after
 everything else, and are never used to choose (a table that fails there is reported, not tuned on them).
 """

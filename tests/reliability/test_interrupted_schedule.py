@@ -17,9 +17,11 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from robust_pi.schedule_design.jobs import FOLDER, run_cells, verdict_record
+from robust_pi.formulation.loader import load_formulation
+from robust_pi.schedule_design.jobs import FOLDER, distinct_pairs, run_cells, verdict_record
 from robust_pi.certificate.check import check_certificate
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -119,7 +121,8 @@ def test_killed_schedule_tune_resumes_to_the_uninterrupted_bytes(tmp_path, sig):
     rerun = _tune(out, tmp_path / "cache")
     _, err = rerun.communicate(timeout=1800)
     assert rerun.returncode == first.returncode
-    assert f"resumed from {out / FOLDER}: {kept} of 3 gain pairs" in err
+    schedule = load_formulation(ROOT / "formulations" / "scheduled-pi-v1.toml").schedule
+    assert f"resumed from {out / FOLDER}: {kept} of {len(distinct_pairs(np.array(schedule.kp), np.array(schedule.ki)))} gain pairs" in err
     for name in written:
         assert (out / name).read_bytes() == (reference / name).read_bytes(), name
     assert not (out / FOLDER).exists() and not list(out.rglob("*.tmp"))
