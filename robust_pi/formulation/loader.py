@@ -101,7 +101,7 @@ class SolverSpec:
 #: ``[identification] pole_map`` values (IdentificationSpec).
 POLE_MAPS = ("linear", "rational")
 #: ``[identification] misfit`` values (IdentificationSpec).
-MISFITS = ("rate-additive", "relative")
+MISFITS = ("rate-additive", "relative", "relative-delay")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -118,7 +118,9 @@ class IdentificationSpec:
     robust_pi.uncertain.plant.pole_map: no controller-independent mu floor at DC).
     ``misfit``: "rate-additive" (the class misfit inside the one rate-additive weight W_d,
     robust_pi.uncertain.plant.discrete) or "relative" (the misfit as its own complex block relative to the
-    wheel loop's rate response, W_d proven for the rest: robust_pi.tuning.split_misfit).
+    wheel loop's rate response, W_d proven for the rest: robust_pi.tuning.split_misfit) or "relative-delay"
+    (the delay's error carried in the relative block too, with a frequency-dependent W_r and a high-pass W_d
+    proven together: robust_pi.tuning.relative_delay).
     """
 
     runs: int = 16

@@ -187,14 +187,37 @@ def _load(key: dict, draft):
     return weight, proof
 
 
+def relative_delay_weights(disc, *, use_cache: bool = True):
+    """(W_r, W_d, CoverProof) of robust_pi.tuning.relative_delay, the joint claim (**) as the proof's pieces."""
+    import math
+
+    from robust_pi.tuning.relative_delay import prove_pair
+    from robust_pi.uncertain.proofs.sampled_claim import region
+    from robust_pi.uncertain.weighting.cover import CoverPiece, CoverProof, CoverStatus
+    from robust_pi.uncertain.weighting.design import discrete_envelope
+
+    cover = prove_pair(disc, use_cache=use_cache)
+    status = CoverStatus.PROVEN if cover.proven else CoverStatus.UNDECIDED
+    piece = CoverPiece(lo=0.0, hi=math.pi / disc.Tc, proven=cover.proven,
+                       condition=("(1 + c)|q^{m-n} N_t - N_m| + c|N_m| < |W_d||N_ref| + |W_r||N_m| on every parameter "
+                                  f"box (arb centred forms, {cover.boxes} boxes, raises (W_r, W_d) {cover.raises})"
+                                  if cover.proven else "open after the box budget: only gridded"))
+    proof = CoverProof(status=status, method="arb branch and bound, claim (**) of robust_pi.uncertain.proofs.sampled_proof",
+                       domain=f"discrete, w in [0, pi/Tc], Tc = {disc.Tc}", envelope=discrete_envelope(disc),
+                       pieces=(piece,), margin=1.0 / cover.grid_ratio - 1.0, witness=None,
+                       sampled_data_ratio=cover.grid_ratio, sampled_data_status=status, sampled_data_pieces=(piece,),
+                       sampled_data_region=region(disc))
+    return cover.weight_r, cover.weight_d, proof
+
+
 @dataclass(frozen=True, kw_only=True)
 class SplitMisfitPlant:
     """The identified set as G_true = k G_ref (R_a (1 + W_r Delta_r) + W_d Delta_c) (module docstring).
 
     ``base``: discrete.py's plant with the rate-additive weight W_d and the CoverProof of the claim;
     ``relative``: W_r (a DiscreteWeight); ``misfit``: the identified class misfit c; ``form``:
-    "relative" (W_r = c, W_d = (1 + c) W_0; a frequency-dependent W_r proven together with W_d is what
-    robust_pi.uncertain.proofs.sampled_proof decides with ``weight_r``, not designed here yet); ``pole_map``:
+    "relative" (W_r = c, W_d = (1 + c) W_0) or "relative-delay" (a frequency-dependent W_r that carries the
+    delay's error too and a high-pass W_d, proven together: robust_pi.tuning.relative_delay); ``pole_map``:
     robust_pi.uncertain.plant.pole_map.RationalPoleMap or None (linear map).
     """
 
@@ -216,6 +239,8 @@ class SplitMisfitPlant:
         if form == "relative":
             w0, proof = misfit_free_weight(disc, use_cache=use_cache)
             w_d, w_r = w0.scaled(1.0 + c), DiscreteWeight(num=(c,), den=(), dt=disc.Tc)
+        elif form == "relative-delay":
+            w_r, w_d, proof = relative_delay_weights(disc, use_cache=use_cache)
         else:
             raise BadInputError(f"unknown misfit form {form!r}", key="identification.misfit")
         if not proof.fully_proven:
@@ -260,7 +285,9 @@ class SplitMisfitPlant:
 
         out = discrete_summary(self.base)
         claim = ("W_d = (1 + c) W_0, W_r = c; the cover is W_0's (design.py, proven for the class misfit "
-                 f"{PROOF_FLOOR}, which implies 0)")
+                 f"{PROOF_FLOOR}, which implies 0)") if self.form == "relative" else (
+                 "(1 + c)|q^{m-n} N_t - N_m| + c|N_m| < |W_d||N_ref| + |W_r||N_m| for every parameter of the ranges "
+                 "and w in [0, pi/Tc], W_r and W_d proven together (robust_pi.tuning.relative_delay)")
         out.update(model="k Tc z^-n/(z - 1) (R_a(z) (1 + W_r(z) Delta_r) + W_d(z) Delta_c), R_a = ((1 - c) z + "
                          "(c - a))/(z - a): the exact ZOH of k/(s (tau s + 1)) z^-n, a block relative to the wheel "
                          "loop's rate response R_a and a rate-additive block (robust_pi.tuning.split_misfit)",

@@ -147,7 +147,8 @@ def check_box(box, m: int, k: ModelConstants, weight, creep: float, weight_r=Non
 
 def prove_sampled_cover(weight, constants: ModelConstants, *, tau: tuple[float, float],
                         delay: tuple[float, float], tau_x_max: float, creep: float, bands: int = 64,
-                        band_boxes: int = 20_000, max_boxes: int = 200_000, weight_r=None) -> SampledProofResult:
+                        band_boxes: int = 20_000, max_boxes: int = 200_000, weight_r=None,
+                        only: tuple[int, ...] | None = None) -> SampledProofResult:
     """Decide (*) on [0, pi] x tau x delay x [0, tau_x_max] (module docstring), or (**) with ``weight_r``.
 
     [0, pi] is cut into ``bands`` equal theta-bands, each decided by depth-first bisection with at
@@ -156,12 +157,17 @@ def prove_sampled_cover(weight, constants: ModelConstants, *, tau: tuple[float, 
     A band's outcome depends on that band alone, so the bands are decided on the machine's cores
     (robust_pi.io.fork_map, in order) and their box counts summed in order afterwards: the result,
     box count included, is the one the bands decided one after the other give.
+
+    ``only``: decide just these band indices (0 = lowest theta); the result (proven, open_theta, boxes)
+    then speaks of them alone. For a caller that proved the other bands for weights pointwise no larger
+    in modulus: the right side of (*) / (**) grows with |W_d| and |W_r|, so those bands stay proven.
     """
     pieces = delay_pieces(delay[0], delay[1], constants.Tc)
-    edges = [THETA_MAX * i / bands for i in range(bands)] + [THETA_MAX]
-    jobs = [_Band(lo=lo, hi=hi, pieces=tuple(pieces), tau=tuple(tau), tau_x_max=tau_x_max, constants=constants,
-                  weight=weight, weight_r=weight_r, creep=creep, band_boxes=band_boxes)
-            for lo, hi in zip(edges[:-1], edges[1:])]
+    edges = band_edges(bands)
+    chosen = range(bands) if only is None else sorted(set(only))
+    jobs = [_Band(lo=edges[i], hi=edges[i + 1], pieces=tuple(pieces), tau=tuple(tau), tau_x_max=tau_x_max,
+                  constants=constants, weight=weight, weight_r=weight_r, creep=creep, band_boxes=band_boxes)
+            for i in chosen]
     count, open_bands = 0, []
     outcomes = ordered_map(_decide_band, jobs)
     try:
@@ -179,6 +185,11 @@ def prove_sampled_cover(weight, constants: ModelConstants, *, tau: tuple[float, 
     finally:
         outcomes.close()
     return SampledProofResult(proven=not open_bands, boxes=count, open_theta=merge_intervals(open_bands), witness=None)
+
+
+def band_edges(bands: int) -> list[float]:
+    """The theta edges of prove_sampled_cover's ``bands`` equal bands of [0, pi] (the last just above pi)."""
+    return [THETA_MAX * i / bands for i in range(bands)] + [THETA_MAX]
 
 
 @dataclass(frozen=True, kw_only=True)

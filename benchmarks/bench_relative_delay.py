@@ -1,0 +1,93 @@
+"""Verified robust-stability μ of the covering set with the delay's error carried relative too.
+
+Run: ``python benchmarks/bench_relative_delay.py [--gains KP KI ...] [--forms relative relative-delay] [--json FILE]``.
+
+On the default scenario's covering set (robust-pi-covering-maxkp-v1 / -v2: 16 draws + the box's corners, the
+rational pole map) prints the proven weight pair of ``misfit = "relative-delay"`` (robust_pi/tuning/relative_delay.py:
+|W_r| and |W_d| at a few frequencies, the joint proof's boxes, raises and time, or "cached"), then for each
+misfit form and gain pair the upper bound of μ over the uncertainty blocks on bench_pole_map.py's 36-point grid
+(10^-3, 0.1, 1 rad/s, 30 points on 2–60 rad/s, 100, 300, 600 rad/s), its peak and frequency, and the verified
+lower bound at the peak (robust_pi.mu.mixed_lower: a destabilising perturbation, re-checked).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+GAINS = [(15.06, 19.03), (17.0, 10.0), (17.3, 15.0), (20.5, 10.0), (20.5, 16.13), (22.64, 10.0)]
+FORMULATIONS = {"relative": "robust-pi-covering-maxkp-v1.toml", "relative-delay": "robust-pi-covering-maxkp-v2.toml"}
+OMEGA = np.concatenate([[1e-3, 0.1, 1.0], np.geomspace(2.0, 60.0, 30), [100.0, 300.0, 600.0]])
+
+
+def problem_of(form: str):
+    from robust_pi.formulation import load_formulation
+    from robust_pi.io.digest import sha256_file
+    from robust_pi.scenario.loader import load_scenario
+    from robust_pi.tuning.pipeline import build_problem
+
+    sp = REPO / "scenarios" / "mecanum-heading-v1.toml"
+    formulation = load_formulation(REPO / "formulations" / FORMULATIONS[form])
+    return build_problem(load_scenario(sp), formulation, seed=0, scenario_sha256=sha256_file(sp))
+
+
+def measure(problem, kp: float, ki: float) -> dict:
+    from robust_pi.mu.mixed_lower import mixed_lower_bound
+    from robust_pi.tuning.freqdata import closed_loop_response, frequency_data
+    from robust_pi.tuning.pipeline import grid_mu
+
+    gp = problem.gp
+    upper = grid_mu(replace(problem, omega=OMEGA), kp, ki, performance=False)
+    j = int(np.argmax(upper))
+    Ms = gp.uncertainty_part(closed_loop_response(frequency_data(gp.system, OMEGA[j:j + 1], gp.period), kp, ki))
+    low = mixed_lower_bound(Ms[0], gp.blocks(False), starts=3)
+    return {"peak": float(upper[j]), "at": float(OMEGA[j]), "lower": float(low.lower)}
+
+
+def describe_pair(problem) -> dict:
+    plant = problem.loop.description
+    rel, w_d = plant["relative"]["weight"], plant["weight"]
+    from robust_pi.uncertain.weighting.weights import DiscreteWeight
+
+    W_r = DiscreteWeight(num=tuple(rel["num"]), den=tuple(rel["den"]), dt=rel["dt"])
+    W_d = DiscreteWeight(num=tuple(w_d["num"]), den=tuple(w_d["den"]), dt=w_d["dt"])
+    at = np.array([1.0, 10.0, 15.0, 30.0, 100.0, 300.0, np.pi / W_r.dt])
+    return {"omega": at.tolist(), "W_r": np.abs(W_r.response(at)).tolist(), "W_d": np.abs(W_d.response(at)).tolist(),
+            "cover": plant["cover"]["pieces"][0]["condition"]}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--gains", type=float, nargs="+", help="KP KI pairs (default: six designs)")
+    ap.add_argument("--forms", nargs="+", default=list(FORMULATIONS), choices=list(FORMULATIONS))
+    ap.add_argument("--json", type=Path)
+    args = ap.parse_args()
+    gains = GAINS if not args.gains else list(zip(args.gains[::2], args.gains[1::2]))
+    rows = []
+    for form in args.forms:
+        start, cpu = time.perf_counter(), time.process_time()
+        problem = problem_of(form)
+        print(f"{form}: problem built in {time.perf_counter() - start:.1f} s wall, "
+              f"{time.process_time() - cpu:.1f} s CPU (this process)", flush=True)
+        if form == "relative-delay":
+            pair = describe_pair(problem)
+            for w, r, d in zip(pair["omega"], pair["W_r"], pair["W_d"]):
+                print(f"  w {w:8.2f} rad/s: |W_r| {r:.4g}, |W_d| {d:.3g}")
+            print(f"  cover: {pair['cover']}")
+        for kp, ki in gains:
+            r = measure(problem, kp, ki)
+            rows.append({"form": form, "kp": kp, "ki": ki, **r})
+            print(f"  ({kp:6.2f}, {ki:6.2f}): mu_RS {r['peak']:.4f} at {r['at']:6.3g} rad/s, "
+                  f"verified lower {r['lower']:.4f}", flush=True)
+    if args.json:
+        args.json.write_text(json.dumps(rows, indent=1))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,152 @@
+"""The delay's error carried relative too (robust_pi.tuning.relative_delay): design, raise loop, cache, refutation.
+
+Fast: the designed (W_r, W_d) covers the sampled-data need with the design's headroom on its grid and, at
+fresh random parameter points off that grid, covers it at all; the claim (**) refutes a pair scaled below
+the need (a rigorous witness, checked with independent numerics) and proves the designed pair on a low band;
+the raise loop raises the weight that dominates an open band and re-decides only the open bands; a proven
+pair round-trips through the disk cache, and an entry whose weights are not the designed ones is refused.
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from robust_pi.tuning import relative_delay as rd
+from robust_pi.uncertain.plant.discrete import discretise
+from robust_pi.uncertain.plant.heading import UncertainHeadingPlant
+from robust_pi.uncertain.plant.parameters import UncertainParameter
+from robust_pi.uncertain.proofs.sampled import sampled_response
+from robust_pi.uncertain.proofs.sampled_proof import SampledProofResult, band_edges
+from robust_pi.uncertain.weighting.weights import ContinuousWeight, DiscreteWeight
+
+TC = 0.005
+
+
+@pytest.fixture(scope="module")
+def disc():
+    """k in [0.7, 1.06], tau in [10, 50] ms, T in [5, 15] ms, lag 8 ms, class misfit 0.1 (docs/math.md §relative-delay)."""
+    plant = UncertainHeadingPlant(
+        k=UncertainParameter(name="k", nominal=0.95, lo=0.70, hi=1.06, unit="1"),
+        tau=UncertainParameter(name="tau", nominal=0.02, lo=0.01, hi=0.05, unit="s"),
+        delay_lo=0.005, delay_hi=0.015, neglected_lag=0.008, creep=0.1,
+        weight=ContinuousWeight(b1=0.03, b0=0.11, a1=0.012))
+    return discretise(plant, TC, weight=DiscreteWeight(num=(0.2, -0.1), den=(-0.3,), dt=TC))
+
+
+@pytest.fixture(scope="module")
+def pair(disc):
+    return rd.design_pair(disc)
+
+
+def _need_and_cover(disc, w_r, w_d, w, tau, tau_x, T):
+    """need and |W_d| + |W_r||R_a| at one point, from the matrix-exponential model (robust_pi.uncertain.proofs.sampled)."""
+    true = sampled_response(tau, tau_x, T, TC, np.array([w]))[0]
+    a, c = disc.curve(disc.delta_for_tau(tau))
+    z = np.exp(1j * w * TC)
+    model = TC * ((1 - c) * z + (c - a)) / ((z - 1) * (z - a)) * z ** (-disc.delay_samples)
+    reference = TC * z ** (-disc.delay_samples) / (z - 1)
+    creep = disc.continuous.creep
+    need = ((1 + creep) * abs(true - model) + creep * abs(model)) / abs(reference)
+    cover = abs(w_d.response(np.array([w]))[0]) + abs(w_r.response(np.array([w]))[0]) * abs(model / reference)
+    return need, cover
+
+
+def test_high_pass_is_gamma_at_nyquist_and_small_at_crossover():
+    w = rd.high_pass(0.3, 3, TC)
+    assert abs(abs(w.response(np.array([np.pi / TC]))[0]) - 0.3) < 1e-12
+    assert abs(w.response(np.array([0.0]))[0]) < 1e-15
+    omega = np.array([15.0])
+    assert abs(abs(w.response(omega)[0]) - 0.3 * np.sin(0.5 * 15.0 * TC) ** 3) < 1e-15
+
+
+def test_designed_pair_covers_the_need_on_its_grid_and_off_it(disc, pair):
+    w_r, w_d, chosen = pair
+    grid = rd.design_grid(disc)
+    assert rd.grid_ratio(disc, grid, w_r, w_d) <= 1.0 / rd.HEADROOM + 1e-9
+    assert abs(w_r.response(np.array([0.0]))[0]) > disc.continuous.creep      # the DC need is c
+    rng = np.random.default_rng(7)
+    worst = 0.0
+    for _ in range(300):
+        w = float(np.exp(rng.uniform(np.log(0.5), np.log(np.pi / TC))))
+        tau, tau_x, T = rng.uniform(0.01, 0.05), rng.uniform(0.0, 0.008), rng.uniform(0.005, 0.015)
+        need, cover = _need_and_cover(disc, w_r, w_d, w, tau, tau_x, T)
+        worst = max(worst, need / cover)
+    assert worst < 1.0
+    assert chosen["order"] in rd.ORDERS and chosen["gamma"] > 0.0
+
+
+def test_the_high_pass_is_needed_near_nyquist(disc, pair):
+    """W_r alone (W_d -> 0) leaves the need uncovered on the grid: the relative weight cannot cover at Nyquist."""
+    w_r, w_d, _ = pair
+    grid = rd.design_grid(disc)
+    assert rd.grid_ratio(disc, grid, w_r, w_d.scaled(1e-6)) > 1.0
+
+
+def test_a_pair_below_the_need_is_refuted_with_a_true_witness(disc, pair):
+    w_r, w_d, _ = pair
+    grid = rd.design_grid(disc)
+    need, rel, add = rd.need_and_terms(disc, grid, w_r, w_d)
+    j = int(np.argmax((need / (rel + add)).max(axis=0)))          # the grid's tightest frequency
+    band = min(int(grid[0][j] * TC / np.pi * rd.BANDS), rd.BANDS - 1)
+    small_r, small_d = w_r.scaled(0.6), w_d.scaled(0.6)
+    result = rd._prove(disc, small_r, small_d, only=(band,))
+    assert result.witness is not None and not result.proven
+    w, tau, tau_x, T = result.witness
+    need_w, cover_w = _need_and_cover(disc, small_r, small_d, w, tau, tau_x, T)
+    assert need_w > cover_w
+
+
+def test_the_designed_pair_is_proven_on_a_low_band(disc, pair):
+    w_r, w_d, _ = pair
+    result = rd._prove(disc, w_r, w_d, only=(1,))
+    assert result.proven and result.witness is None and result.boxes > 0
+
+
+def test_raise_loop_raises_the_dominant_weight_and_redecides_open_bands(disc, pair, monkeypatch, tmp_path):
+    monkeypatch.setenv("ROBUST_PI_CACHE", str(tmp_path))
+    w_r0, w_d0, _ = pair
+    edges = band_edges(rd.BANDS)
+    calls = []
+
+    def fake(disc_, w_r, w_d, only=None):
+        calls.append((w_r, w_d, only))
+        if len(calls) == 1:      # round 1: the last band (near Nyquist) and a crossover band left open
+            return SampledProofResult(proven=False, boxes=100, witness=None,
+                                      open_theta=((edges[1], edges[2]), (edges[-2], edges[-1])))
+        return SampledProofResult(proven=True, boxes=10, witness=None, open_theta=())
+
+    monkeypatch.setattr(rd, "_prove", fake)
+    cover = rd.prove_pair(disc)
+    assert cover.proven and cover.boxes == 110 and len(calls) == 2
+    assert calls[0][2] is None and calls[1][2] == (1, rd.BANDS - 1)
+    assert cover.raises == (1, 1)          # W_r dominates at low frequency, W_d at Nyquist
+    assert np.allclose(cover.weight_r.num, w_r0.scaled(rd.RAISE_STEP).num)
+    assert np.allclose(cover.weight_d.num, w_d0.scaled(rd.RAISE_STEP).num)
+    # the proven pair comes back from disk without a proof
+    monkeypatch.setattr(rd, "_prove", lambda *a, **k: pytest.fail("the cache was not used"))
+    hit = rd.prove_pair(disc)
+    assert hit.cached and hit.weight_r == cover.weight_r and hit.weight_d == cover.weight_d and hit.raises == (1, 1)
+    # an entry whose weights are not the designed pair raised by its counts is refused
+    key = rd._key(disc, w_r0, w_d0)
+    rd._store(key, dataclasses.replace(cover, weight_d=w_d0.scaled(0.5)))
+    assert rd._load(key, disc, rd.design_grid(disc), w_r0, w_d0) is None
+
+
+def test_an_unproven_pair_is_not_cached(disc, monkeypatch, tmp_path):
+    monkeypatch.setenv("ROBUST_PI_CACHE", str(tmp_path))
+    edges = band_edges(rd.BANDS)
+    monkeypatch.setattr(rd, "_prove", lambda *a, **k: SampledProofResult(
+        proven=False, boxes=1, witness=None, open_theta=((edges[-2], edges[-1]),)))
+    cover = rd.prove_pair(disc)
+    assert not cover.proven and cover.raises == (0, rd.RAISES) and not list(tmp_path.iterdir())
+
+
+def test_only_decides_just_the_chosen_bands(disc, pair):
+    """prove_sampled_cover(only=...): the bands' outcomes are independent, so two bands together use the boxes
+    of each alone; open_bands maps merged theta-ranges back to band indices."""
+    w_r, w_d, _ = pair
+    both, first, second = (rd._prove(disc, w_r, w_d, only=o) for o in ((0, 1), (0,), (1,)))
+    assert both.proven and both.boxes == first.boxes + second.boxes
+    edges = band_edges(rd.BANDS)
+    assert rd.open_bands(((edges[3], edges[5]),)) == [3, 4]
