@@ -7,7 +7,8 @@ rational pole map) prints the proven weight pair of ``misfit = "relative-delay"`
 |W_r| and |W_d| at a few frequencies, the joint proof's boxes, raises and time, or "cached"), then for each
 misfit form and gain pair the upper bound of μ over the uncertainty blocks on bench_pole_map.py's 36-point grid
 (10^-3, 0.1, 1 rad/s, 30 points on 2–60 rad/s, 100, 300, 600 rad/s), its peak and frequency, and the verified
-lower bound at the peak (robust_pi.mu.mixed_lower: a destabilising perturbation, re-checked).
+lower bound at the peak (robust_pi.mu.mixed_lower: a destabilising perturbation, re-checked), after refining the
+peak on REFINE points within a factor 1.5 of its grid frequency (on this set the peak is sharp at high Kp).
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ REPO = Path(__file__).resolve().parents[1]
 GAINS = [(15.06, 19.03), (17.0, 10.0), (17.3, 15.0), (20.5, 10.0), (20.5, 16.13), (22.64, 10.0)]
 FORMULATIONS = {"relative": "robust-pi-covering-maxkp-v1.toml", "relative-delay": "robust-pi-covering-maxkp-v2.toml"}
 OMEGA = np.concatenate([[1e-3, 0.1, 1.0], np.geomspace(2.0, 60.0, 30), [100.0, 300.0, 600.0]])
+REFINE = 41
 
 
 def problem_of(form: str):
@@ -45,9 +47,13 @@ def measure(problem, kp: float, ki: float) -> dict:
     gp = problem.gp
     upper = grid_mu(replace(problem, omega=OMEGA), kp, ki, performance=False)
     j = int(np.argmax(upper))
-    Ms = gp.uncertainty_part(closed_loop_response(frequency_data(gp.system, OMEGA[j:j + 1], gp.period), kp, ki))
+    fine = np.geomspace(OMEGA[j] / 1.5, OMEGA[j] * 1.5, REFINE)       # the peak is sharp: refine around it
+    fine_upper = grid_mu(replace(problem, omega=fine), kp, ki, performance=False)
+    k = int(np.argmax(fine_upper))
+    Ms = gp.uncertainty_part(closed_loop_response(frequency_data(gp.system, fine[k:k + 1], gp.period), kp, ki))
     low = mixed_lower_bound(Ms[0], gp.blocks(False), starts=3)
-    return {"peak": float(upper[j]), "at": float(OMEGA[j]), "lower": float(low.lower)}
+    return {"grid_peak": float(upper[j]), "grid_at": float(OMEGA[j]), "peak": float(max(fine_upper[k], upper[j])),
+            "at": float(fine[k]), "lower": float(low.lower)}
 
 
 def describe_pair(problem) -> dict:
@@ -83,8 +89,8 @@ def main() -> None:
         for kp, ki in gains:
             r = measure(problem, kp, ki)
             rows.append({"form": form, "kp": kp, "ki": ki, **r})
-            print(f"  ({kp:6.2f}, {ki:6.2f}): mu_RS {r['peak']:.4f} at {r['at']:6.3g} rad/s, "
-                  f"verified lower {r['lower']:.4f}", flush=True)
+            print(f"  ({kp:6.2f}, {ki:6.2f}): mu_RS {r['grid_peak']:.4f} at {r['grid_at']:6.3g} rad/s on the grid, "
+                  f"{r['peak']:.4f} at {r['at']:6.3g} rad/s refined, verified lower {r['lower']:.4f} there", flush=True)
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1))
 
