@@ -1,6 +1,7 @@
 """Verified robust-stability μ of the covering set with the delay's error carried relative too.
 
-Run: ``python benchmarks/bench_relative_delay.py [--gains KP KI ...] [--forms relative relative-delay] [--json FILE]``.
+Run: ``python benchmarks/bench_relative_delay.py [--gains KP KI ...] [--forms relative relative-delay] [--json FILE]``,
+or ``python benchmarks/bench_relative_delay.py --outcome GAINS.json [--runs 100] [--seeds 2 3]``.
 
 On the default scenario's covering set (robust-pi-covering-maxkp-v1 / -v2: 16 draws + the box's corners, the
 rational pole map) prints the proven weight pair of ``misfit = "relative-delay"`` (robust_pi/tuning/relative_delay.py:
@@ -9,6 +10,10 @@ misfit form and gain pair the upper bound of μ over the uncertainty blocks on b
 (10^-3, 0.1, 1 rad/s, 30 points on 2–60 rad/s, 100, 300, 600 rad/s), its peak and frequency, and the verified
 lower bound at the peak (robust_pi.mu.mixed_lower: a destabilising perturbation, re-checked), after refining the
 peak on REFINE points within a factor 1.5 of its grid frequency (on this set the peak is sharp at high Kp).
+
+``--outcome``: the nonlinear outcome (robust_pi.validation.outcome.run_outcome, N draws per seed) of a tuned
+robust-pi/gains@1 file beside the brute-force robust best (20.5, 16.13) of benchmarks/README.md "outcome on the
+plant with the gyro low-pass and the ranged latency" (8.80° at 100 draws, seed 2), with the launch-peak ratios.
 """
 
 from __future__ import annotations
@@ -68,12 +73,42 @@ def describe_pair(problem) -> dict:
             "cover": plant["cover"]["pieces"][0]["condition"]}
 
 
+BRUTE_FORCE_BEST, BRUTE_FORCE_PEAK = (20.5, 16.13), 8.80
+
+
+def outcome(gains_path: Path, runs: int, seeds) -> None:
+    from robust_pi.scenario import default_scenario_path, load_scenario
+    from robust_pi.validation.outcome import OutcomeOptions, run_outcome
+    from robust_pi.validation.outcome_report import failure_text
+
+    g = json.loads(gains_path.read_text())
+    kp, ki = float(g["kp"]), float(g["ki"])
+    scenario = load_scenario(default_scenario_path())
+    for seed in seeds:
+        start = time.perf_counter()
+        o = run_outcome(scenario, {"tuned": (kp, ki), "brute-force best": BRUTE_FORCE_BEST},
+                        OutcomeOptions(runs=runs, seed=seed))
+        print(f"seed {seed}, {runs} draws ({time.perf_counter() - start:.0f} s wall)")
+        for c in o.controllers:
+            print(f"  {c.name:18s} launch {c.launch_peak_deg:.2f} deg, heading-step IAE {c.heading_step_iae_deg_s:.1f} "
+                  f"deg s, robust {'yes' if c.robust else 'NO: ' + failure_text(c)[:120]}")
+        tuned, best = o.controller("tuned"), o.controller("brute-force best")
+        print(f"  launch ratio tuned / {BRUTE_FORCE_PEAK} = {tuned.launch_peak_deg / BRUTE_FORCE_PEAK:.3f}, "
+              f"tuned / brute-force best on these draws = {tuned.launch_peak_deg / best.launch_peak_deg:.3f}", flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--gains", type=float, nargs="+", help="KP KI pairs (default: six designs)")
     ap.add_argument("--forms", nargs="+", default=list(FORMULATIONS), choices=list(FORMULATIONS))
     ap.add_argument("--json", type=Path)
+    ap.add_argument("--outcome", type=Path, help="a robust-pi/gains@1 file: run the nonlinear outcome instead")
+    ap.add_argument("--runs", type=int, default=100)
+    ap.add_argument("--seeds", type=int, nargs="+", default=[2, 3])
     args = ap.parse_args()
+    if args.outcome:
+        outcome(args.outcome, args.runs, args.seeds)
+        return
     gains = GAINS if not args.gains else list(zip(args.gains[::2], args.gains[1::2]))
     rows = []
     for form in args.forms:
