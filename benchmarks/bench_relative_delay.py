@@ -1,7 +1,8 @@
 """Verified robust-stability μ of the covering set with the delay's error carried relative too.
 
 Run: ``python benchmarks/bench_relative_delay.py [--gains KP KI ...] [--forms relative relative-delay] [--json FILE]``,
-or ``python benchmarks/bench_relative_delay.py --outcome GAINS.json [--runs 100] [--seeds 2 3]``.
+or ``python benchmarks/bench_relative_delay.py --outcome GAINS.json [--runs 100] [--seeds 2 3]``,
+or ``python benchmarks/bench_relative_delay.py --membership``.
 
 On the default scenario's covering set (robust-pi-covering-maxkp-v1 / -v2: 16 draws + the box's corners, the
 rational pole map) prints the proven weight pair of ``misfit = "relative-delay"`` (robust_pi/tuning/relative_delay.py:
@@ -14,6 +15,10 @@ peak on REFINE points within a factor 1.5 of its grid frequency (on this set the
 ``--outcome``: the nonlinear outcome (robust_pi.validation.outcome.run_outcome, N draws per seed) of a tuned
 robust-pi/gains@1 file beside the brute-force robust best (20.5, 16.13) of benchmarks/README.md "outcome on the
 plant with the gyro low-pass and the ranged latency" (8.80° at 100 draws, seed 2), with the launch-peak ratios.
+
+``--membership``: the covering identification's plants (its measured frequency responses, outliers left out) in
+each misfit form's set: rho per plant (robust_pi.tuning.split_misfit.membership_ratios; rho <= 1: a member at
+the measured frequencies), the largest rho and the plant it belongs to.
 """
 
 from __future__ import annotations
@@ -97,6 +102,38 @@ def outcome(gains_path: Path, runs: int, seeds) -> None:
               f"tuned / brute-force best on these draws = {tuned.launch_peak_deg / best.launch_peak_deg:.3f}", flush=True)
 
 
+def membership(forms) -> None:
+    from robust_pi.scenario.loader import load_scenario
+    from robust_pi.tuning.split_misfit import membership_ratios
+    from robust_pi.uncertain.identification.identify import identify_heading_ranges, inlier_rows
+
+    start = time.perf_counter()
+    ranges = identify_heading_ranges(load_scenario(REPO / "scenarios" / "mecanum-heading-v1.toml"), runs=16, seed=0,
+                                     corners=True)
+    rows = inlier_rows(ranges)
+    labels = ranges.data.labels or [str(i) for i in range(len(ranges.fits))]
+    print(f"identification: {len(rows)} plants in the set ({time.perf_counter() - start:.0f} s wall)")
+    measured = (ranges.frequency.omega, ranges.frequency.G[rows])
+    for form in forms:
+        split = _split_of(form, measured if form == "relative-delay" else None)
+        rho = membership_ratios(split, ranges.frequency.omega, ranges.frequency.G[rows])
+        worst = int(np.argmax(rho))
+        print(f"  {form}: class misfit c = {split.misfit}, max rho {rho.max():.4f} ({labels[rows[worst]]}), "
+              f"members {int(np.sum(rho <= 1.0))} of {rho.size}")
+
+
+def _split_of(form: str, measured=None):
+    from robust_pi.io.digest import sha256_file
+    from robust_pi.scenario.loader import load_scenario
+    from robust_pi.tuning.split_misfit import SplitMisfitPlant
+    from robust_pi.uncertain.cache import identified_discrete_plant
+
+    sp = REPO / "scenarios" / "mecanum-heading-v1.toml"
+    disc, _, _ = identified_discrete_plant(load_scenario(sp), scenario_sha256=sha256_file(sp), runs=16, seed=0,
+                                           corners=True)
+    return SplitMisfitPlant.of(disc, rational=True, form=form, measured=measured)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--gains", type=float, nargs="+", help="KP KI pairs (default: six designs)")
@@ -105,7 +142,11 @@ def main() -> None:
     ap.add_argument("--outcome", type=Path, help="a robust-pi/gains@1 file: run the nonlinear outcome instead")
     ap.add_argument("--runs", type=int, default=100)
     ap.add_argument("--seeds", type=int, nargs="+", default=[2, 3])
+    ap.add_argument("--membership", action="store_true", help="the identified plants' membership in each form's set")
     args = ap.parse_args()
+    if args.membership:
+        membership(args.forms)
+        return
     if args.outcome:
         outcome(args.outcome, args.runs, args.seeds)
         return

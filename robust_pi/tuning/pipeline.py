@@ -90,8 +90,11 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
     if formulation.identification.misfit != "rate-additive":
         from robust_pi.tuning.split_misfit import SplitMisfitPlant
 
+        measured = None
+        if formulation.identification.misfit == "relative-delay" and plant is None:
+            measured = identified_responses(scenario, runs=runs, seed=seed, corners=corners)
         disc = SplitMisfitPlant.of(disc, rational=formulation.identification.pole_map == "rational",
-                                   form=formulation.identification.misfit)
+                                   form=formulation.identification.misfit, measured=measured)
     elif formulation.identification.pole_map == "rational":
         from robust_pi.uncertain.plant.pole_map import FloorFreeHeadingPlant
 
@@ -106,6 +109,15 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
                        omega=design_grid(f.lo, f.hi, f.points, period),
                        baseline=(float(scenario.baseline.kp.value), float(scenario.baseline.ki.value)),
                        plant_cache=use)
+
+
+def identified_responses(scenario, *, runs: int, seed: int, corners: bool):
+    """(omega, G rows) of the identification's runs, outliers left out (the measured frequency responses the
+    plant cache does not store; robust_pi.uncertain.identification.identify)."""
+    from robust_pi.uncertain.identification.identify import identify_heading_ranges, inlier_rows
+
+    ranges = identify_heading_ranges(scenario, runs=runs, seed=seed, corners=corners)
+    return ranges.frequency.omega, ranges.frequency.G[inlier_rows(ranges)]
 
 
 def design(problem: TuneProblem, *, seed: int, starts: list[tuple[float, float]] | None = None) -> Design:

@@ -35,10 +35,17 @@ decided again: scaling a weight by a factor >= 1 raises the right side of (**) p
 already proven stay proven (sampled_proof.prove_sampled_cover, ``only``). A witness re-decides every band.
 The proven pair is cached on disk (key: the ranges, the designed pair, the raise rule and the code of
 robust_pi.uncertain, which holds the proof).
+
+The class misfit c is calibrated for this set. The identification's c (identify.calibrate) is the smallest
+candidate for which the *rate-additive* set holds every identified run, and that set charges a slow wheel loop
+about twice its misfit; here each run is allowed only |W_d| + |W_r| |R_a| of its own response, so c is raised
+through identify.CREEPS until every run's membership ratio (split_misfit.membership_ratios) is <= 1/MEMBERSHIP_HEADROOM,
+the identification's headroom (``calibrated_creep``; grid design only, then the chosen pair is proven).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import json
 import math
@@ -65,6 +72,8 @@ CROSSOVER = (5.0, 10.0, 15.0, 20.0, 30.0)
 #: the joint proof's theta-bands and box budget per band
 BANDS = 64
 BAND_BOXES = 20_000
+#: membership headroom of the identified runs (identify.calibrate's): rho <= 1/1.1
+MEMBERSHIP_HEADROOM = 1.1
 #: raise of the dominant weight of a band left open (or refuted), and how many raises
 RAISE_STEP = 1.1
 RAISES = 6
@@ -258,6 +267,40 @@ def prove_pair(disc, *, use_cache: bool = True, log=None) -> JointCover:
     return JointCover(weight_r=w_r, weight_d=w_d, proven=False, boxes=boxes, raises=tried,
                       rounds=tuple(rounds), grid_ratio=grid_ratio(disc, grid, w_r, w_d),
                       seconds=time.perf_counter() - start, design=chosen)
+
+
+def with_creep(disc, creep: float):
+    """The same discrete plant with the class misfit ``creep`` (its ranges, pole curve and model unchanged)."""
+    return dataclasses.replace(disc, continuous=dataclasses.replace(disc.continuous, creep=float(creep)))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Calibration:
+    """The class misfit for the relative-delay set: ``creep``, the runs' membership ratios with its designed pair,
+    and the candidates tried (c, max rho)."""
+
+    creep: float
+    ratios: np.ndarray
+    tried: tuple
+
+
+def calibrated_creep(disc, omega, G, *, headroom: float = MEMBERSHIP_HEADROOM) -> Calibration:
+    """The smallest c of identify.CREEPS, at least the identified one, whose designed pair holds every run of G
+    (rows: measured responses at omega) with rho <= 1/headroom (module docstring)."""
+    from robust_pi.tuning.split_misfit import SplitMisfitPlant, membership_ratios
+    from robust_pi.uncertain.identification.identify import CREEPS
+
+    tried = []
+    for c in sorted(x for x in set(CREEPS) | {float(disc.continuous.creep)} if x >= disc.continuous.creep and x > 0):
+        d = with_creep(disc, c)
+        w_r, w_d, _ = design_pair(d)
+        split = SplitMisfitPlant(base=dataclasses.replace(d, weight=w_d), relative=w_r, misfit=c, form="relative-delay")
+        ratios = membership_ratios(split, omega, G)
+        tried.append((c, float(ratios.max())))
+        if np.all(ratios <= 1.0 / headroom):
+            return Calibration(creep=c, ratios=ratios, tried=tuple(tried))
+    raise NumericalFailure("relative-delay class misfit", f"no class misfit up to {max(CREEPS)} holds every run "
+                           f"(largest membership ratio {tried[-1][1]:.3g})", "use misfit = \"rate-additive\"")
 
 
 def _weight_doc(w: DiscreteWeight) -> dict:

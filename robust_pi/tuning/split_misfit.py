@@ -226,13 +226,19 @@ class SplitMisfitPlant:
     misfit: float
     form: str
     pole_map: object = None
+    calibration: object = None    # relative_delay.Calibration of the class misfit, or None (the identified c)
 
     @classmethod
-    def of(cls, disc, *, rational: bool, form: str = "relative", use_cache: bool = True) -> "SplitMisfitPlant":
-        """From the calibrated discrete plant (its creep c, ranges); the weights designed and proven here."""
+    def of(cls, disc, *, rational: bool, form: str = "relative", use_cache: bool = True,
+           measured=None) -> "SplitMisfitPlant":
+        """From the calibrated discrete plant (its creep c, ranges); the weights designed and proven here.
+
+        ``measured`` = (omega, G rows) of the identified runs: for "relative-delay" the class misfit is then
+        calibrated for this set (relative_delay.calibrated_creep), else the identified c is used.
+        """
         from robust_pi.uncertain.weighting.weights import DiscreteWeight
 
-        c = float(disc.continuous.creep)
+        c, calibration = float(disc.continuous.creep), None
         if not c > 0.0:
             raise BadInputError("the identified plant has no class misfit (creep 0): nothing to split",
                                 key="identification.misfit")
@@ -240,6 +246,11 @@ class SplitMisfitPlant:
             w0, proof = misfit_free_weight(disc, use_cache=use_cache)
             w_d, w_r = w0.scaled(1.0 + c), DiscreteWeight(num=(c,), den=(), dt=disc.Tc)
         elif form == "relative-delay":
+            from robust_pi.tuning.relative_delay import calibrated_creep, with_creep
+
+            if measured is not None:
+                calibration = calibrated_creep(disc, *measured)
+                disc, c = with_creep(disc, calibration.creep), calibration.creep
             w_r, w_d, proof = relative_delay_weights(disc, use_cache=use_cache)
         else:
             raise BadInputError(f"unknown misfit form {form!r}", key="identification.misfit")
@@ -252,10 +263,10 @@ class SplitMisfitPlant:
             from robust_pi.uncertain.plant.pole_map import RationalPoleMap
 
             pole_map = RationalPoleMap.of(disc.pole)
-        return cls(base=base, relative=w_r, misfit=c, form=form, pole_map=pole_map)
+        return cls(base=base, relative=w_r, misfit=c, form=form, pole_map=pole_map, calibration=calibration)
 
     def __getattr__(self, name):
-        if name in ("base", "relative", "misfit", "form", "pole_map"):
+        if name in ("base", "relative", "misfit", "form", "pole_map", "calibration"):
             raise AttributeError(name)
         return getattr(self.base, name)
 
@@ -294,6 +305,11 @@ class SplitMisfitPlant:
                    parameters=[out["parameters"][0], {**out["parameters"][1], "block": self.pole.block}],
                    blocks=self.blocks,
                    relative={"form": self.form, "creep": self.misfit, "claim": claim,
+                             **({} if self.calibration is None else {"creep_calibration": {
+                                 "what": "the smallest class misfit whose set holds every identified run with rho <= "
+                                         "1/1.1 (robust_pi.tuning.relative_delay.calibrated_creep)",
+                                 "tried": [list(t) for t in self.calibration.tried],
+                                 "membership_ratios": [float(r) for r in self.calibration.ratios]}}),
                              "weight": {"form": "sum num_i z^-i / (1 + sum den_i z^-i)",
                                         "num": list(self.relative.num), "den": list(self.relative.den),
                                         "dt": self.relative.dt}})

@@ -42,8 +42,9 @@ def test_covering_maxkp_v2_tunes_and_its_certificate_checks(tmp_path):
 
 @pytest.mark.slow
 def test_held_out_corners_are_members_of_the_relative_delay_set():
-    """The heavy corner and random vertices of the scenario's box, fitted on the nonlinear plant: every one the
-    first-order class describes is inside the set the formulation certifies (rho <= 1 at every measured frequency)."""
+    """Every identified run is in the set (rho <= 1/1.1, the class misfit calibrated for it), and so are the heavy
+    corner and random vertices of the scenario's box, fitted on the nonlinear plant: every one the first-order
+    class describes (rho <= 1 at every measured frequency)."""
     from robust_pi.io.digest import sha256_file
     from robust_pi.scenario import default_scenario_path, load_scenario, nominal_draw
     from robust_pi.scenario.sampling import ParameterDraw
@@ -55,7 +56,11 @@ def test_held_out_corners_are_members_of_the_relative_delay_set():
     path = default_scenario_path()
     scenario = load_scenario(path)
     disc, _, _ = identified_discrete_plant(scenario, scenario_sha256=sha256_file(path), runs=16, seed=0, corners=True)
-    split = SplitMisfitPlant.of(disc, rational=True, form="relative-delay")
+    from robust_pi.tuning.pipeline import identified_responses
+
+    measured = identified_responses(scenario, runs=16, seed=0, corners=True)
+    split = SplitMisfitPlant.of(disc, rational=True, form="relative-delay", measured=measured)
+    assert np.all(membership_ratios(split, *measured) <= 1.0 / 1.1)        # every identified run, with headroom
     rng = np.random.default_rng(11)
     params = scenario.parameters()
     base = nominal_draw(scenario)

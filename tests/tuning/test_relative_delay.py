@@ -150,3 +150,22 @@ def test_only_decides_just_the_chosen_bands(disc, pair):
     assert both.proven and both.boxes == first.boxes + second.boxes
     edges = band_edges(rd.BANDS)
     assert rd.open_bands(((edges[3], edges[5]),)) == [3, 4]
+
+
+def test_class_misfit_is_raised_until_the_set_holds_every_run(disc):
+    """A run 25 % off a member's model in phase is not in the set with c = 0.1 (rho > 1/1.1), so
+    calibrated_creep raises c, and with the raised c's designed pair the run is a member."""
+    from robust_pi.tuning.split_misfit import SplitMisfitPlant, membership_ratios
+
+    omega = np.array([1.5, 3.0, 6.3, 12.6, 25.1])
+    z = np.exp(1j * omega * TC)
+    a, c = disc.curve(0.3)
+    model = disc.k.nominal * TC * ((1 - c) * z + (c - a)) / ((z - 1) * (z - a)) * z ** (-disc.delay_samples)
+    G = np.vstack([model, model * (1 + 0.25j)])          # a phase error: the k range cannot absorb it
+    w_r, w_d, _ = rd.design_pair(disc)
+    at_c = SplitMisfitPlant(base=dataclasses.replace(disc, weight=w_d), relative=w_r, misfit=0.1, form="relative-delay")
+    assert membership_ratios(at_c, omega, G)[1] > 1.0 / rd.MEMBERSHIP_HEADROOM
+    calibration = rd.calibrated_creep(disc, omega, G)
+    assert calibration.creep > 0.1 and calibration.tried[0][0] == 0.1
+    assert np.all(calibration.ratios <= 1.0 / rd.MEMBERSHIP_HEADROOM)
+    assert rd.calibrated_creep(disc, omega, G[:1]).creep == 0.1          # the model itself needs no raise
