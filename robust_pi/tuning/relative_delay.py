@@ -38,9 +38,14 @@ robust_pi.uncertain, which holds the proof).
 
 The class misfit c is calibrated for this set. The identification's c (identify.calibrate) is the smallest
 candidate for which the *rate-additive* set holds every identified run, and that set charges a slow wheel loop
-about twice its misfit; here each run is allowed only |W_d| + |W_r| |R_a| of its own response, so c is raised
-through identify.CREEPS until every run's membership ratio (split_misfit.membership_ratios) is <= 1/MEMBERSHIP_HEADROOM,
-the identification's headroom (``calibrated_creep``; grid design only, then the chosen pair is proven).
+about twice its misfit; here each run is allowed only |W_d| + |W_r| |R_a| of its own response, so c may have to
+grow until every run's membership ratio (split_misfit.membership_ratios) is <= 1/MEMBERSHIP_HEADROOM, the
+identification's headroom. No new proof is needed for a larger c' >= c: with lambda = (1 + c')/(1 + c),
+
+    (1 + c') |diff| + c' |N_m| = lambda ((1 + c) |diff| + c |N_m|) + (c' - lambda c) |N_m|,   c' - lambda c >= 0,
+
+so (**) proven for (W_r, W_d, c) gives (**) for c' with W_d' = lambda W_d and W_r' = (lambda + (c' - lambda c)/m) W_r,
+m a lower bound of |W_r| on the unit circle (``lift``; ``calibrated_creep`` bisects the smallest such c').
 """
 
 from __future__ import annotations
@@ -274,33 +279,86 @@ def with_creep(disc, creep: float):
     return dataclasses.replace(disc, continuous=dataclasses.replace(disc.continuous, creep=float(creep)))
 
 
+def modulus_lower_bound(weight: DiscreteWeight) -> float:
+    """A rigorous lower bound of |W| on the unit circle for a first-order W = (n0 + n1 q)/(1 + d1 q).
+
+    |W(e^{j theta})|^2 = (n0^2 + n1^2 + 2 n0 n1 x)/(1 + d1^2 + 2 d1 x), x = cos theta: a Moebius function of x on
+    [-1, 1] (denominator > 0 for |d1| < 1), hence monotone, so its minimum is at theta = 0 or pi (ball arithmetic).
+    """
+    from flint import arb
+
+    if weight.order != 1:
+        raise NumericalFailure("relative-delay lift", f"a first-order W_r is needed, got order {weight.order}",
+                               "use misfit = \"relative\"")
+    n0, n1, d1 = (arb(v) for v in (weight.num[0], weight.num[1], weight.den[0]))
+    ends = [abs((n0 + n1 * x) / (1 + d1 * x)) for x in (arb(1), arb(-1))]
+    return float(min(e.lower() for e in ends))
+
+
+def lift(weight_r: DiscreteWeight, weight_d: DiscreteWeight, creep: float, to: float):
+    """(W_r', W_d') proven for the class misfit ``to`` >= ``creep`` from a pair proven for ``creep`` (module
+    docstring); the factors are rounded up (a larger pair is still a cover)."""
+    if to <= creep:
+        return weight_r, weight_d
+    lam = (1.0 + to) / (1.0 + creep)
+    lam_up = math.nextafter(lam, math.inf) * (1.0 + 1e-12)
+    factor_r = (lam_up + (to - creep * lam) / modulus_lower_bound(weight_r)) * (1.0 + 1e-12)
+    return weight_r.scaled(factor_r), weight_d.scaled(lam_up)
+
+
 @dataclass(frozen=True, kw_only=True)
 class Calibration:
-    """The class misfit for the relative-delay set: ``creep``, the runs' membership ratios with its designed pair,
-    and the candidates tried (c, max rho)."""
+    """The class misfit for the relative-delay set: ``creep`` (>= the identified ``identified``), the lifted pair,
+    the runs' membership ratios with it, and the candidates tried (c', max rho)."""
 
     creep: float
+    identified: float
+    weight_r: DiscreteWeight
+    weight_d: DiscreteWeight
     ratios: np.ndarray
     tried: tuple
 
 
-def calibrated_creep(disc, omega, G, *, headroom: float = MEMBERSHIP_HEADROOM) -> Calibration:
-    """The smallest c of identify.CREEPS, at least the identified one, whose designed pair holds every run of G
-    (rows: measured responses at omega) with rho <= 1/headroom (module docstring)."""
-    from robust_pi.tuning.split_misfit import SplitMisfitPlant, membership_ratios
-    from robust_pi.uncertain.identification.identify import CREEPS
+#: bisection steps of calibrated_creep, and the largest class misfit it tries (identify.CREEPS' largest)
+CREEP_STEPS = 20
+CREEP_MAX = 0.5
 
+
+def calibrated_creep(disc, weight_r, weight_d, omega, G, *, headroom: float = MEMBERSHIP_HEADROOM) -> Calibration:
+    """The smallest c' in [c, CREEP_MAX] (bisection) whose lifted pair holds every run of G (rows: measured
+    responses at omega) with rho <= 1/headroom; (W_r, W_d) is the pair proven for the identified c."""
+    from robust_pi.tuning.split_misfit import SplitMisfitPlant, membership_ratios
+
+    c = float(disc.continuous.creep)
     tried = []
-    for c in sorted(x for x in set(CREEPS) | {float(disc.continuous.creep)} if x >= disc.continuous.creep and x > 0):
-        d = with_creep(disc, c)
-        w_r, w_d, _ = design_pair(d)
-        split = SplitMisfitPlant(base=dataclasses.replace(d, weight=w_d), relative=w_r, misfit=c, form="relative-delay")
-        ratios = membership_ratios(split, omega, G)
-        tried.append((c, float(ratios.max())))
-        if np.all(ratios <= 1.0 / headroom):
-            return Calibration(creep=c, ratios=ratios, tried=tuple(tried))
-    raise NumericalFailure("relative-delay class misfit", f"no class misfit up to {max(CREEPS)} holds every run "
-                           f"(largest membership ratio {tried[-1][1]:.3g})", "use misfit = \"rate-additive\"")
+
+    def ratios_at(to):
+        w_r, w_d = lift(weight_r, weight_d, c, to)
+        split = SplitMisfitPlant(base=dataclasses.replace(with_creep(disc, to), weight=w_d), relative=w_r, misfit=to,
+                                 form="relative-delay")
+        rho = membership_ratios(split, omega, G)
+        tried.append((to, float(rho.max())))
+        return rho, w_r, w_d
+
+    def holds(rho):
+        return bool(np.all(rho <= 1.0 / headroom))
+
+    rho, w_r, w_d = ratios_at(c)
+    if holds(rho):
+        return Calibration(creep=c, identified=c, weight_r=w_r, weight_d=w_d, ratios=rho, tried=tuple(tried))
+    lo, hi = c, CREEP_MAX
+    best = ratios_at(hi)
+    if not holds(best[0]):
+        raise NumericalFailure("relative-delay class misfit", f"no class misfit up to {CREEP_MAX} holds every run "
+                               f"(largest membership ratio {tried[-1][1]:.3g})", "use misfit = \"rate-additive\"")
+    for _ in range(CREEP_STEPS):
+        mid = 0.5 * (lo + hi)
+        got = ratios_at(mid)
+        if holds(got[0]):
+            hi, best = mid, got
+        else:
+            lo = mid
+    return Calibration(creep=hi, identified=c, weight_r=best[1], weight_d=best[2], ratios=best[0], tried=tuple(tried))
 
 
 def _weight_doc(w: DiscreteWeight) -> dict:

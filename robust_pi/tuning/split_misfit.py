@@ -210,6 +210,21 @@ def relative_delay_weights(disc, *, use_cache: bool = True):
     return cover.weight_r, cover.weight_d, proof
 
 
+def lifted_proof(proof, calibration):
+    """The CoverProof of a pair lifted to a larger class misfit (relative_delay.lift): the same proof, its pieces
+    saying what was lifted."""
+    from robust_pi.uncertain.weighting.cover import CoverPiece
+
+    def piece(p):
+        return CoverPiece(lo=p.lo, hi=p.hi, proven=p.proven, condition=(
+            f"{p.condition}; proven for the class misfit {calibration.identified!r}, lifted to "
+            f"{calibration.creep!r}: W_d x (1 + c')/(1 + c), W_r x ((1 + c')/(1 + c) + (c' - (1 + c') c/(1 + c))/min|W_r|) "
+            "(robust_pi.tuning.relative_delay.lift)"))
+
+    return dataclasses.replace(proof, pieces=tuple(piece(p) for p in proof.pieces),
+                               sampled_data_pieces=tuple(piece(p) for p in proof.sampled_data_pieces))
+
+
 @dataclass(frozen=True, kw_only=True)
 class SplitMisfitPlant:
     """The identified set as G_true = k G_ref (R_a (1 + W_r Delta_r) + W_d Delta_c) (module docstring).
@@ -248,10 +263,15 @@ class SplitMisfitPlant:
         elif form == "relative-delay":
             from robust_pi.tuning.relative_delay import calibrated_creep, with_creep
 
-            if measured is not None:
-                calibration = calibrated_creep(disc, *measured)
-                disc, c = with_creep(disc, calibration.creep), calibration.creep
             w_r, w_d, proof = relative_delay_weights(disc, use_cache=use_cache)
+            if measured is not None and proof.fully_proven:
+                calibration = calibrated_creep(disc, w_r, w_d, *measured)
+                if calibration.creep > c:
+                    w_r, w_d = calibration.weight_r, calibration.weight_d
+                    disc, c = with_creep(disc, calibration.creep), calibration.creep
+                    from robust_pi.uncertain.proofs.sampled_claim import region
+
+                    proof = dataclasses.replace(lifted_proof(proof, calibration), sampled_data_region=region(disc))
         else:
             raise BadInputError(f"unknown misfit form {form!r}", key="identification.misfit")
         if not proof.fully_proven:
@@ -307,7 +327,9 @@ class SplitMisfitPlant:
                    relative={"form": self.form, "creep": self.misfit, "claim": claim,
                              **({} if self.calibration is None else {"creep_calibration": {
                                  "what": "the smallest class misfit whose set holds every identified run with rho <= "
-                                         "1/1.1 (robust_pi.tuning.relative_delay.calibrated_creep)",
+                                         "1/1.1 (robust_pi.tuning.relative_delay.calibrated_creep: the pair proven for "
+                                         "the identified c, lifted)",
+                                 "identified": self.calibration.identified,
                                  "tried": [list(t) for t in self.calibration.tried],
                                  "membership_ratios": [float(r) for r in self.calibration.ratios]}}),
                              "weight": {"form": "sum num_i z^-i / (1 + sum den_i z^-i)",

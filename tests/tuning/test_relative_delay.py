@@ -152,9 +152,9 @@ def test_only_decides_just_the_chosen_bands(disc, pair):
     assert rd.open_bands(((edges[3], edges[5]),)) == [3, 4]
 
 
-def test_class_misfit_is_raised_until_the_set_holds_every_run(disc):
+def test_class_misfit_is_raised_until_the_set_holds_every_run(disc, pair):
     """A run 25 % off a member's model in phase is not in the set with c = 0.1 (rho > 1/1.1), so
-    calibrated_creep raises c, and with the raised c's designed pair the run is a member."""
+    calibrated_creep raises c (the proven pair lifted), and with the lifted pair the run is a member."""
     from robust_pi.tuning.split_misfit import SplitMisfitPlant, membership_ratios
 
     omega = np.array([1.5, 3.0, 6.3, 12.6, 25.1])
@@ -162,10 +162,31 @@ def test_class_misfit_is_raised_until_the_set_holds_every_run(disc):
     a, c = disc.curve(0.3)
     model = disc.k.nominal * TC * ((1 - c) * z + (c - a)) / ((z - 1) * (z - a)) * z ** (-disc.delay_samples)
     G = np.vstack([model, model * (1 + 0.25j)])          # a phase error: the k range cannot absorb it
-    w_r, w_d, _ = rd.design_pair(disc)
+    w_r, w_d, _ = pair
     at_c = SplitMisfitPlant(base=dataclasses.replace(disc, weight=w_d), relative=w_r, misfit=0.1, form="relative-delay")
     assert membership_ratios(at_c, omega, G)[1] > 1.0 / rd.MEMBERSHIP_HEADROOM
-    calibration = rd.calibrated_creep(disc, omega, G)
-    assert calibration.creep > 0.1 and calibration.tried[0][0] == 0.1
+    calibration = rd.calibrated_creep(disc, w_r, w_d, omega, G)
+    assert calibration.creep > 0.1 and calibration.identified == 0.1 and calibration.tried[0][0] == 0.1
     assert np.all(calibration.ratios <= 1.0 / rd.MEMBERSHIP_HEADROOM)
-    assert rd.calibrated_creep(disc, omega, G[:1]).creep == 0.1          # the model itself needs no raise
+    assert rd.calibrated_creep(disc, w_r, w_d, omega, G[:1]).creep == 0.1          # the model itself needs no raise
+
+
+def test_lifted_pair_covers_the_larger_misfit(disc, pair):
+    """lift: the pair for c = 0.1 scaled for c' = 0.25 covers the c' need at random points (independent numerics)
+    although the unlifted pair does not; the modulus bound is below |W_r| on a dense grid."""
+    w_r, w_d, _ = pair
+    theta = np.linspace(0.0, np.pi, 20001)
+    m = rd.modulus_lower_bound(w_r)
+    assert m <= np.abs(w_r.response(theta / TC)).min() <= m * (1 + 1e-9)
+    big = rd.with_creep(disc, 0.25)
+    l_r, l_d = rd.lift(w_r, w_d, 0.1, 0.25)
+    rng = np.random.default_rng(9)
+    worst_lifted, worst_plain = 0.0, 0.0
+    for _ in range(300):
+        w = float(np.exp(rng.uniform(np.log(0.5), np.log(np.pi / TC))))
+        tau, tau_x, T = rng.uniform(0.01, 0.05), rng.uniform(0.0, 0.008), rng.uniform(0.005, 0.015)
+        need, cover = _need_and_cover(big, l_r, l_d, w, tau, tau_x, T)
+        worst_lifted = max(worst_lifted, need / cover)
+        need, cover = _need_and_cover(big, w_r, w_d, w, tau, tau_x, T)
+        worst_plain = max(worst_plain, need / cover)
+    assert worst_lifted < 1.0 < worst_plain
