@@ -145,7 +145,7 @@ def test_an_unproven_pair_is_not_cached(disc, monkeypatch, tmp_path):
 def test_only_decides_just_the_chosen_bands(disc, pair):
     """prove_sampled_cover(only=...): the bands' outcomes are independent, so two bands together use the boxes
     of each alone; open_bands maps merged theta-ranges back to band indices."""
-    w_r, w_d, _ = pair
+    w_r, w_d = (w.scaled(3.0) for w in pair[:2])          # a loose pair: few boxes per band
     both, first, second = (rd._prove(disc, w_r, w_d, only=o) for o in ((0, 1), (0,), (1,)))
     assert both.proven and both.boxes == first.boxes + second.boxes
     edges = band_edges(rd.BANDS)
