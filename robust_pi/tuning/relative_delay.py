@@ -324,19 +324,20 @@ CREEP_STEPS = 20
 CREEP_MAX = 0.5
 
 
-def calibrated_creep(disc, weight_r, weight_d, omega, G, *, headroom: float = MEMBERSHIP_HEADROOM) -> Calibration:
+def calibrated_creep(disc, weight_r, weight_d, omega, G, membership, *,
+                     headroom: float = MEMBERSHIP_HEADROOM) -> Calibration:
     """The smallest c' in [c, CREEP_MAX] (bisection) whose lifted pair holds every run of G (rows: measured
-    responses at omega) with rho <= 1/headroom; (W_r, W_d) is the pair proven for the identified c."""
-    from robust_pi.tuning.split_misfit import SplitMisfitPlant, membership_ratios
+    responses at omega) with rho <= 1/headroom; (W_r, W_d) is the pair proven for the identified c.
 
+    ``membership(disc, W_r, W_d, omega, G)``: the runs' ratios rho for the set of ``disc`` with that pair
+    (split_misfit.pair_membership, passed in so that this module does not import split_misfit).
+    """
     c = float(disc.continuous.creep)
     tried = []
 
     def ratios_at(to):
         w_r, w_d = lift(weight_r, weight_d, c, to)
-        split = SplitMisfitPlant(base=dataclasses.replace(with_creep(disc, to), weight=w_d), relative=w_r, misfit=to,
-                                 form="relative-delay")
-        rho = membership_ratios(split, omega, G)
+        rho = membership(with_creep(disc, to), w_r, w_d, omega, G)
         tried.append((to, float(rho.max())))
         return rho, w_r, w_d
 

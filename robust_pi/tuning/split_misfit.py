@@ -265,7 +265,7 @@ class SplitMisfitPlant:
 
             w_r, w_d, proof = relative_delay_weights(disc, use_cache=use_cache)
             if measured is not None and proof.fully_proven:
-                calibration = calibrated_creep(disc, w_r, w_d, *measured)
+                calibration = calibrated_creep(disc, w_r, w_d, *measured, pair_membership)
                 if calibration.creep > c:
                     w_r, w_d = calibration.weight_r, calibration.weight_d
                     disc, c = with_creep(disc, calibration.creep), calibration.creep
@@ -363,3 +363,10 @@ def membership_ratios(plant: SplitMisfitPlant, omega: np.ndarray, G: np.ndarray,
     model = ks[None, None, :, None] * family[None, :, None, :]
     ratio = np.abs(G[:, None, None, :] - model) / (ks[None, None, :, None] * allowed[None, :, None, :])
     return ratio.max(axis=3).min(axis=(1, 2))
+
+
+def pair_membership(disc, weight_r, weight_d, omega: np.ndarray, G: np.ndarray) -> np.ndarray:
+    """membership_ratios of the split set of ``disc`` with W_r = ``weight_r`` and W_d = ``weight_d``."""
+    split = SplitMisfitPlant(base=dataclasses.replace(disc, weight=weight_d), relative=weight_r,
+                             misfit=float(disc.continuous.creep), form="relative-delay")
+    return membership_ratios(split, omega, G)

@@ -155,7 +155,7 @@ def test_only_decides_just_the_chosen_bands(disc, pair):
 def test_class_misfit_is_raised_until_the_set_holds_every_run(disc, pair):
     """A run 25 % off a member's model in phase is not in the set with c = 0.1 (rho > 1/1.1), so
     calibrated_creep raises c (the proven pair lifted), and with the lifted pair the run is a member."""
-    from robust_pi.tuning.split_misfit import SplitMisfitPlant, membership_ratios
+    from robust_pi.tuning.split_misfit import SplitMisfitPlant, membership_ratios, pair_membership
 
     omega = np.array([1.5, 3.0, 6.3, 12.6, 25.1])
     z = np.exp(1j * omega * TC)
@@ -165,10 +165,10 @@ def test_class_misfit_is_raised_until_the_set_holds_every_run(disc, pair):
     w_r, w_d, _ = pair
     at_c = SplitMisfitPlant(base=dataclasses.replace(disc, weight=w_d), relative=w_r, misfit=0.1, form="relative-delay")
     assert membership_ratios(at_c, omega, G)[1] > 1.0 / rd.MEMBERSHIP_HEADROOM
-    calibration = rd.calibrated_creep(disc, w_r, w_d, omega, G)
+    calibration = rd.calibrated_creep(disc, w_r, w_d, omega, G, pair_membership)
     assert calibration.creep > 0.1 and calibration.identified == 0.1 and calibration.tried[0][0] == 0.1
     assert np.all(calibration.ratios <= 1.0 / rd.MEMBERSHIP_HEADROOM)
-    assert rd.calibrated_creep(disc, w_r, w_d, omega, G[:1]).creep == 0.1          # the model itself needs no raise
+    assert rd.calibrated_creep(disc, w_r, w_d, omega, G[:1], pair_membership).creep == 0.1          # the model itself needs no raise
 
 
 def test_lifted_pair_covers_the_larger_misfit(disc, pair):
