@@ -187,14 +187,52 @@ def _load(key: dict, draft):
     return weight, proof
 
 
+def relative_delay_weights(disc, *, use_cache: bool = True):
+    """(W_r, W_d, CoverProof) of robust_pi.tuning.relative_delay, the joint claim (**) as the proof's pieces."""
+    import math
+
+    from robust_pi.tuning.relative_delay import prove_pair
+    from robust_pi.uncertain.proofs.sampled_claim import region
+    from robust_pi.uncertain.weighting.cover import CoverPiece, CoverProof, CoverStatus
+    from robust_pi.uncertain.weighting.design import discrete_envelope
+
+    cover = prove_pair(disc, use_cache=use_cache)
+    status = CoverStatus.PROVEN if cover.proven else CoverStatus.UNDECIDED
+    piece = CoverPiece(lo=0.0, hi=math.pi / disc.Tc, proven=cover.proven,
+                       condition=("(1 + c)|q^{m-n} N_t - N_m| + c|N_m| < |W_d||N_ref| + |W_r||N_m| on every parameter "
+                                  f"box (arb centred forms, {cover.boxes} boxes, raises (W_r, W_d) {cover.raises})"
+                                  if cover.proven else "open after the box budget: only gridded"))
+    proof = CoverProof(status=status, method="arb branch and bound, claim (**) of robust_pi.uncertain.proofs.sampled_proof",
+                       domain=f"discrete, w in [0, pi/Tc], Tc = {disc.Tc}", envelope=discrete_envelope(disc),
+                       pieces=(piece,), margin=1.0 / cover.grid_ratio - 1.0, witness=None,
+                       sampled_data_ratio=cover.grid_ratio, sampled_data_status=status, sampled_data_pieces=(piece,),
+                       sampled_data_region=region(disc))
+    return cover.weight_r, cover.weight_d, proof
+
+
+def lifted_proof(proof, calibration):
+    """The CoverProof of a pair lifted to a larger class misfit (relative_delay.lift): the same proof, its pieces
+    saying what was lifted."""
+    from robust_pi.uncertain.weighting.cover import CoverPiece
+
+    def piece(p):
+        return CoverPiece(lo=p.lo, hi=p.hi, proven=p.proven, condition=(
+            f"{p.condition}; proven for the class misfit {calibration.identified!r}, lifted to "
+            f"{calibration.creep!r}: W_d x (1 + c')/(1 + c), W_r x ((1 + c')/(1 + c) + (c' - (1 + c') c/(1 + c))/min|W_r|) "
+            "(robust_pi.tuning.relative_delay.lift)"))
+
+    return dataclasses.replace(proof, pieces=tuple(piece(p) for p in proof.pieces),
+                               sampled_data_pieces=tuple(piece(p) for p in proof.sampled_data_pieces))
+
+
 @dataclass(frozen=True, kw_only=True)
 class SplitMisfitPlant:
     """The identified set as G_true = k G_ref (R_a (1 + W_r Delta_r) + W_d Delta_c) (module docstring).
 
     ``base``: discrete.py's plant with the rate-additive weight W_d and the CoverProof of the claim;
     ``relative``: W_r (a DiscreteWeight); ``misfit``: the identified class misfit c; ``form``:
-    "relative" (W_r = c, W_d = (1 + c) W_0; a frequency-dependent W_r proven together with W_d is what
-    robust_pi.uncertain.proofs.sampled_proof decides with ``weight_r``, not designed here yet); ``pole_map``:
+    "relative" (W_r = c, W_d = (1 + c) W_0) or "relative-delay" (a frequency-dependent W_r that carries the
+    delay's error too and a high-pass W_d, proven together: robust_pi.tuning.relative_delay); ``pole_map``:
     robust_pi.uncertain.plant.pole_map.RationalPoleMap or None (linear map).
     """
 
@@ -203,19 +241,37 @@ class SplitMisfitPlant:
     misfit: float
     form: str
     pole_map: object = None
+    calibration: object = None    # relative_delay.Calibration of the class misfit, or None (the identified c)
 
     @classmethod
-    def of(cls, disc, *, rational: bool, form: str = "relative", use_cache: bool = True) -> "SplitMisfitPlant":
-        """From the calibrated discrete plant (its creep c, ranges); the weights designed and proven here."""
+    def of(cls, disc, *, rational: bool, form: str = "relative", use_cache: bool = True,
+           measured=None) -> "SplitMisfitPlant":
+        """From the calibrated discrete plant (its creep c, ranges); the weights designed and proven here.
+
+        ``measured`` = (omega, G rows) of the identified runs: for "relative-delay" the class misfit is then
+        calibrated for this set (relative_delay.calibrated_creep), else the identified c is used.
+        """
         from robust_pi.uncertain.weighting.weights import DiscreteWeight
 
-        c = float(disc.continuous.creep)
+        c, calibration = float(disc.continuous.creep), None
         if not c > 0.0:
             raise BadInputError("the identified plant has no class misfit (creep 0): nothing to split",
                                 key="identification.misfit")
         if form == "relative":
             w0, proof = misfit_free_weight(disc, use_cache=use_cache)
             w_d, w_r = w0.scaled(1.0 + c), DiscreteWeight(num=(c,), den=(), dt=disc.Tc)
+        elif form == "relative-delay":
+            from robust_pi.tuning.relative_delay import calibrated_creep, with_creep
+
+            w_r, w_d, proof = relative_delay_weights(disc, use_cache=use_cache)
+            if measured is not None and proof.fully_proven:
+                calibration = calibrated_creep(disc, w_r, w_d, *measured, pair_membership)
+                if calibration.creep > c:
+                    w_r, w_d = calibration.weight_r, calibration.weight_d
+                    disc, c = with_creep(disc, calibration.creep), calibration.creep
+                    from robust_pi.uncertain.proofs.sampled_claim import region
+
+                    proof = dataclasses.replace(lifted_proof(proof, calibration), sampled_data_region=region(disc))
         else:
             raise BadInputError(f"unknown misfit form {form!r}", key="identification.misfit")
         if not proof.fully_proven:
@@ -227,10 +283,10 @@ class SplitMisfitPlant:
             from robust_pi.uncertain.plant.pole_map import RationalPoleMap
 
             pole_map = RationalPoleMap.of(disc.pole)
-        return cls(base=base, relative=w_r, misfit=c, form=form, pole_map=pole_map)
+        return cls(base=base, relative=w_r, misfit=c, form=form, pole_map=pole_map, calibration=calibration)
 
     def __getattr__(self, name):
-        if name in ("base", "relative", "misfit", "form", "pole_map"):
+        if name in ("base", "relative", "misfit", "form", "pole_map", "calibration"):
             raise AttributeError(name)
         return getattr(self.base, name)
 
@@ -260,13 +316,22 @@ class SplitMisfitPlant:
 
         out = discrete_summary(self.base)
         claim = ("W_d = (1 + c) W_0, W_r = c; the cover is W_0's (design.py, proven for the class misfit "
-                 f"{PROOF_FLOOR}, which implies 0)")
+                 f"{PROOF_FLOOR}, which implies 0)") if self.form == "relative" else (
+                 "(1 + c)|q^{m-n} N_t - N_m| + c|N_m| < |W_d||N_ref| + |W_r||N_m| for every parameter of the ranges "
+                 "and w in [0, pi/Tc], W_r and W_d proven together (robust_pi.tuning.relative_delay)")
         out.update(model="k Tc z^-n/(z - 1) (R_a(z) (1 + W_r(z) Delta_r) + W_d(z) Delta_c), R_a = ((1 - c) z + "
                          "(c - a))/(z - a): the exact ZOH of k/(s (tau s + 1)) z^-n, a block relative to the wheel "
                          "loop's rate response R_a and a rate-additive block (robust_pi.tuning.split_misfit)",
                    parameters=[out["parameters"][0], {**out["parameters"][1], "block": self.pole.block}],
                    blocks=self.blocks,
                    relative={"form": self.form, "creep": self.misfit, "claim": claim,
+                             **({} if self.calibration is None else {"creep_calibration": {
+                                 "what": "the smallest class misfit whose set holds every identified run with rho <= "
+                                         "1/1.1 (robust_pi.tuning.relative_delay.calibrated_creep: the pair proven for "
+                                         "the identified c, lifted)",
+                                 "identified": self.calibration.identified,
+                                 "tried": [list(t) for t in self.calibration.tried],
+                                 "membership_ratios": [float(r) for r in self.calibration.ratios]}}),
                              "weight": {"form": "sum num_i z^-i / (1 + sum den_i z^-i)",
                                         "num": list(self.relative.num), "den": list(self.relative.den),
                                         "dt": self.relative.dt}})
@@ -298,3 +363,10 @@ def membership_ratios(plant: SplitMisfitPlant, omega: np.ndarray, G: np.ndarray,
     model = ks[None, None, :, None] * family[None, :, None, :]
     ratio = np.abs(G[:, None, None, :] - model) / (ks[None, None, :, None] * allowed[None, :, None, :])
     return ratio.max(axis=3).min(axis=(1, 2))
+
+
+def pair_membership(disc, weight_r, weight_d, omega: np.ndarray, G: np.ndarray) -> np.ndarray:
+    """membership_ratios of the split set of ``disc`` with W_r = ``weight_r`` and W_d = ``weight_d``."""
+    split = SplitMisfitPlant(base=dataclasses.replace(disc, weight=weight_d), relative=weight_r,
+                             misfit=float(disc.continuous.creep), form="relative-delay")
+    return membership_ratios(split, omega, G)
