@@ -91,7 +91,7 @@ def build_problem(scenario, formulation: Formulation, *, seed: int,
         from robust_pi.tuning.split_misfit import SplitMisfitPlant
 
         measured = None
-        if formulation.identification.misfit == "relative-delay" and plant is None:
+        if plant is None:           # the class misfit calibrated so that the set holds every identified run
             measured = identified_responses(scenario, runs=runs, seed=seed, corners=corners)
         disc = SplitMisfitPlant.of(disc, rational=formulation.identification.pole_map == "rational",
                                    form=formulation.identification.misfit, measured=measured)

@@ -280,13 +280,15 @@ def with_creep(disc, creep: float):
 
 
 def modulus_lower_bound(weight: DiscreteWeight) -> float:
-    """A rigorous lower bound of |W| on the unit circle for a first-order W = (n0 + n1 q)/(1 + d1 q).
+    """A rigorous lower bound of |W| on the unit circle for a constant W or a first-order W = (n0 + n1 q)/(1 + d1 q).
 
     |W(e^{j theta})|^2 = (n0^2 + n1^2 + 2 n0 n1 x)/(1 + d1^2 + 2 d1 x), x = cos theta: a Moebius function of x on
     [-1, 1] (denominator > 0 for |d1| < 1), hence monotone, so its minimum is at theta = 0 or pi (ball arithmetic).
     """
     from flint import arb
 
+    if weight.order == 0:                       # a constant W_r = c (misfit = "relative")
+        return float(abs(arb(weight.num[0])).lower())
     if weight.order != 1:
         raise NumericalFailure("relative-delay lift", f"a first-order W_r is needed, got order {weight.order}",
                                "use misfit = \"relative\"")

@@ -248,8 +248,10 @@ class SplitMisfitPlant:
            measured=None) -> "SplitMisfitPlant":
         """From the calibrated discrete plant (its creep c, ranges); the weights designed and proven here.
 
-        ``measured`` = (omega, G rows) of the identified runs: for "relative-delay" the class misfit is then
-        calibrated for this set (relative_delay.calibrated_creep), else the identified c is used.
+        ``measured`` = (omega, G rows) of the identified runs: the class misfit is then calibrated for this set
+        (relative_delay.calibrated_creep: the smallest c' >= c whose set holds every run with rho <= 1/1.1; for
+        "relative" the lift gives exactly W_r = c', W_d = (1 + c') W_0, W_0 being proven for no misfit at all),
+        else the identified c is used.
         """
         from robust_pi.uncertain.weighting.weights import DiscreteWeight
 
@@ -257,23 +259,23 @@ class SplitMisfitPlant:
         if not c > 0.0:
             raise BadInputError("the identified plant has no class misfit (creep 0): nothing to split",
                                 key="identification.misfit")
+        from robust_pi.tuning.relative_delay import calibrated_creep, with_creep
+
         if form == "relative":
             w0, proof = misfit_free_weight(disc, use_cache=use_cache)
             w_d, w_r = w0.scaled(1.0 + c), DiscreteWeight(num=(c,), den=(), dt=disc.Tc)
         elif form == "relative-delay":
-            from robust_pi.tuning.relative_delay import calibrated_creep, with_creep
-
             w_r, w_d, proof = relative_delay_weights(disc, use_cache=use_cache)
-            if measured is not None and proof.fully_proven:
-                calibration = calibrated_creep(disc, w_r, w_d, *measured, pair_membership)
-                if calibration.creep > c:
-                    w_r, w_d = calibration.weight_r, calibration.weight_d
-                    disc, c = with_creep(disc, calibration.creep), calibration.creep
-                    from robust_pi.uncertain.proofs.sampled_claim import region
-
-                    proof = dataclasses.replace(lifted_proof(proof, calibration), sampled_data_region=region(disc))
         else:
             raise BadInputError(f"unknown misfit form {form!r}", key="identification.misfit")
+        if measured is not None and proof.fully_proven:
+            calibration = calibrated_creep(disc, w_r, w_d, *measured, pair_membership)
+            if calibration.creep > c:
+                w_r, w_d = calibration.weight_r, calibration.weight_d
+                disc, c = with_creep(disc, calibration.creep), calibration.creep
+                from robust_pi.uncertain.proofs.sampled_claim import region
+
+                proof = dataclasses.replace(lifted_proof(proof, calibration), sampled_data_region=region(disc))
         if not proof.fully_proven:
             raise NumericalFailure("split uncertainty weights", "their cover is not proven on all of [0, pi/Tc]",
                                    "use the rate-additive form")

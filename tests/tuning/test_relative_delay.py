@@ -190,3 +190,28 @@ def test_lifted_pair_covers_the_larger_misfit(disc, pair):
         need, cover = _need_and_cover(big, w_r, w_d, w, tau, tau_x, T)
         worst_plain = max(worst_plain, need / cover)
     assert worst_lifted < 1.0 < worst_plain
+
+
+def test_relative_form_is_lifted_exactly_and_calibrated_too(disc, pair):
+    """misfit = "relative" (W_r = c, W_d = (1 + c) W_0): the lift of c to c' gives W_r = c' and W_d = (1 + c') W_0
+    to rounding (the split G_true - G_a = (G_d - G_a)(1 + eps) + G_a eps with |eps| <= c'), and the same
+    calibration raises c until the phase-shifted run of the test above is a member of that set."""
+    from robust_pi.tuning.split_misfit import pair_membership
+
+    _, w0, _ = pair                                    # any proven misfit-free weight stands for W_0 here
+    w_r, w_d = DiscreteWeight(num=(0.1,), den=(), dt=TC), w0.scaled(1.1)
+    assert rd.modulus_lower_bound(w_r) == pytest.approx(0.1, rel=1e-15) and rd.modulus_lower_bound(w_r) <= 0.1
+    l_r, l_d = rd.lift(w_r, w_d, 0.1, 0.3)
+    omega = np.linspace(0.5, np.pi / TC, 400)
+    assert np.allclose(np.abs(l_r.response(omega)), 0.3, rtol=1e-11) and np.all(np.abs(l_r.response(omega)) >= 0.3)
+    assert np.allclose(np.abs(l_d.response(omega)), 1.3 * np.abs(w0.response(omega)), rtol=1e-11)
+    factor = np.array(l_d.num) / np.array(w0.num)            # the coefficients scaled by one factor, rounded up
+    assert np.allclose(factor, factor[0], rtol=1e-15) and factor[0] >= 1.3
+    omega = np.array([1.5, 3.0, 6.3, 12.6, 25.1])
+    z = np.exp(1j * omega * TC)
+    a, c = disc.curve(0.3)
+    model = disc.k.nominal * TC * ((1 - c) * z + (c - a)) / ((z - 1) * (z - a)) * z ** (-disc.delay_samples)
+    G = np.vstack([model, model * (1 + 0.25j)])
+    calibration = rd.calibrated_creep(disc, w_r, w_d, omega, G, pair_membership)
+    assert calibration.creep > 0.1 and np.all(calibration.ratios <= 1.0 / rd.MEMBERSHIP_HEADROOM)
+    assert calibration.weight_r.order == 0 and calibration.weight_r.num[0] >= calibration.creep
