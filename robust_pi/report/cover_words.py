@@ -12,10 +12,26 @@ one sentence, so the report never implies more than both proofs together give.
 from __future__ import annotations
 
 
-def cover_sentence(cover) -> str:
-    """One sentence on the cover proof of a discrete plant's weight (``CoverProof`` or None)."""
+#: the proven claim of each form of the set (robust_pi.tuning.split_misfit; docs/math.md §relative-misfit, §relative-delay)
+SPLIT_CLAIMS = {
+    "relative": ("The uncertainty set is G = k G_ref (R_a (1 + c Δ_r) + (1 + c) W_0 Δ_c), the class misfit c relative to "
+                 "the wheel loop's rate response R_a and calibrated so that the set holds every identified run; W_0 "
+                 "provably covers the sampled heading plant's delay range and neglected lag without misfit at every "
+                 "frequency in [0, π/T_c] (interval sampled-data proof), so the set contains every plant of the ranges "
+                 "whose first-order class misfit is at most c."),
+    "relative-delay": ("The uncertainty set is G = k G_ref (R_a (1 + W_r Δ_r) + W_d Δ_c): the pair (W_r, W_d) provably "
+                       "covers the sampled heading plant's delay range, neglected lag and class misfit c (calibrated so "
+                       "that the set holds every identified run) at every frequency in [0, π/T_c] (interval branch and "
+                       "bound of the joint claim)."),
+}
+
+
+def cover_sentence(cover, *, form: str = "rate-additive") -> str:
+    """One sentence on the cover proof of a discrete plant's weight (``CoverProof`` or None) for the set's ``form``."""
     if cover is None:
         return "The weight W_d's cover of the sampled heading plant was not proven (no proof attached)."
+    if getattr(cover, "fully_proven", False) and form in SPLIT_CLAIMS:
+        return SPLIT_CLAIMS[form]
     if getattr(cover, "fully_proven", False):
         return ("The unmodelled-dynamics weight W_d (rate-additive: G = k G_ref (R_a + W_d Δ)) provably covers the "
                 "sampled heading plant's delay range, neglected lag and class misfit at every frequency in [0, π/T_c] "

@@ -59,7 +59,7 @@ def report_markdown(o: TuneOutcome) -> str:
         report += f"\n{k_step_sentence(o.k_steps)}\n"
         report += "\nD-K runs (start Kp, Ki → verified grid peak; the lowest is kept): " + "; ".join(
             f"({kp:.4g}, {ki:.4g}) → {mu:.4g}" for (kp, ki), mu in o.dk_runs) + "\n"
-    return report + f"\n{cover_sentence(o.cover)}\n"
+    return report + f"\n{cover_sentence(o.cover, form=o.cover_form)}\n"
 
 
 def margins_table(margins) -> str:

@@ -31,6 +31,7 @@ class TuneOutcome:
     certificate: str | None                # certificate file name, None if nothing was certified
     validation: object | None = None       # robust_pi.validation.outcome.Outcome of both PIs, or None
     front: object | None = None            # robust_pi.tuning.front.MarginFront (launch peak vs margin), or None
+    cover_form: str = "rate-additive"      # the set's form: "rate-additive", "relative" or "relative-delay" (split_misfit)
 
     @property
     def goal_met(self) -> bool:

@@ -134,7 +134,7 @@ def run_tune(scenario, formulation, *, scenario_path: Path, formulation_path: Pa
         margins=margins, k_steps=tuple(d.musyn.k_steps) if d.musyn is not None else None,
         dk_runs=tuple(d.musyn.runs) if d.musyn is not None else None, cover=problem.loop.cover,
         certificate=CERTIFICATE_NAME if certified.document is not None else None, validation=validation,
-        front=front)
+        front=front, cover_form=((problem.loop.description or {}).get("relative") or {}).get("form", "rate-additive"))
     files = {"gains.json": dumps_json(gains).encode(), "gains.csv": gains_csv(gains).encode(),
              "report.md": report_markdown(result).encode()}
     if certified.document is not None:

@@ -27,3 +27,11 @@ def test_open_pieces_are_named_as_not_proven():
 def test_missing_proof_is_not_called_proven():
     assert "not proven" in cover_sentence(None)
     assert "not fully proven" in cover_sentence(FakeCover(fully_proven=False))
+
+
+def test_split_forms_state_their_own_set():
+    """A proven cover of a split set names that set, not the rate-additive one it is not."""
+    for form, words in (("relative", "(1 + c) W_0"), ("relative-delay", "(W_r, W_d)")):
+        text = cover_sentence(FakeCover(fully_proven=True), form=form)
+        assert words in text and "rate-additive" not in text and "every identified run" in text
+    assert "rate-additive" in cover_sentence(FakeCover(fully_proven=True))

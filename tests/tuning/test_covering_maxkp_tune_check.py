@@ -53,7 +53,11 @@ def test_held_out_corners_are_members_of_the_split_set():
     path = default_scenario_path()
     scenario = load_scenario(path)
     disc, _, _ = identified_discrete_plant(scenario, scenario_sha256=sha256_file(path), runs=16, seed=0, corners=True)
-    split = SplitMisfitPlant.of(disc, rational=True)
+    from robust_pi.tuning.pipeline import identified_responses
+
+    measured = identified_responses(scenario, runs=16, seed=0, corners=True)      # the set as tune builds it
+    split = SplitMisfitPlant.of(disc, rational=True, measured=measured)
+    assert split.misfit > 0.15                     # calibrated: c = 0.15 leaves the identified run "draw 6" out
     rng = np.random.default_rng(11)
     params = scenario.parameters()
     base = nominal_draw(scenario)
