@@ -3,7 +3,8 @@
 * Every ``docs/<file>.md`` cited anywhere in robust_pi/, tests/, benchmarks/, notebooks/,
   scenarios/, formulations/ or README.md exists, and a cited ``§anchor`` is an anchor of that file
   (``<a id="anchor">``).
-* The links between the documents of docs/ (``[text](NAME.md#anchor)``, NAME a document of docs/) resolve.
+* The relative links between the documents of docs/ (a Markdown link to another docs/ document, with or
+  without an anchor) resolve.
 * Every repository path (``robust_pi/...``, ``tests/...``, ...) and every ``robust_pi.x.y`` module
   (with the name after it) that docs/ names exists.
 * Nothing cites a document the repository does not have: the project's former background notes
