@@ -16,9 +16,9 @@ from robust_pi.tuning import relative_delay as rd
 from robust_pi.uncertain.plant.discrete import discretise
 from robust_pi.uncertain.plant.heading import UncertainHeadingPlant
 from robust_pi.uncertain.plant.parameters import UncertainParameter
-from robust_pi.uncertain.proofs.sampled import sampled_response
 from robust_pi.uncertain.proofs.sampled_proof import SampledProofResult, band_edges
 from robust_pi.uncertain.weighting.weights import ContinuousWeight, DiscreteWeight
+from sampled_need import need_and_cover
 
 TC = 0.005
 
@@ -39,19 +39,6 @@ def pair(disc):
     return rd.design_pair(disc)
 
 
-def _need_and_cover(disc, w_r, w_d, w, tau, tau_x, T):
-    """need and |W_d| + |W_r||R_a| at one point, from the matrix-exponential model (robust_pi.uncertain.proofs.sampled)."""
-    true = sampled_response(tau, tau_x, T, TC, np.array([w]))[0]
-    a, c = disc.curve(disc.delta_for_tau(tau))
-    z = np.exp(1j * w * TC)
-    model = TC * ((1 - c) * z + (c - a)) / ((z - 1) * (z - a)) * z ** (-disc.delay_samples)
-    reference = TC * z ** (-disc.delay_samples) / (z - 1)
-    creep = disc.continuous.creep
-    need = ((1 + creep) * abs(true - model) + creep * abs(model)) / abs(reference)
-    cover = abs(w_d.response(np.array([w]))[0]) + abs(w_r.response(np.array([w]))[0]) * abs(model / reference)
-    return need, cover
-
-
 def test_high_pass_is_gamma_at_nyquist_and_small_at_crossover():
     w = rd.high_pass(0.3, 3, TC)
     assert abs(abs(w.response(np.array([np.pi / TC]))[0]) - 0.3) < 1e-12
@@ -70,7 +57,7 @@ def test_designed_pair_covers_the_need_on_its_grid_and_off_it(disc, pair):
     for _ in range(300):
         w = float(np.exp(rng.uniform(np.log(0.5), np.log(np.pi / TC))))
         tau, tau_x, T = rng.uniform(0.01, 0.05), rng.uniform(0.0, 0.008), rng.uniform(0.005, 0.015)
-        need, cover = _need_and_cover(disc, w_r, w_d, w, tau, tau_x, T)
+        need, cover = need_and_cover(disc, w_r, w_d, w, tau, tau_x, T)
         worst = max(worst, need / cover)
     assert worst < 1.0
     assert chosen["order"] in rd.ORDERS and chosen["gamma"] > 0.0
@@ -93,7 +80,7 @@ def test_a_pair_below_the_need_is_refuted_with_a_true_witness(disc, pair):
     result = rd._prove(disc, small_r, small_d, only=(band,))
     assert result.witness is not None and not result.proven
     w, tau, tau_x, T = result.witness
-    need_w, cover_w = _need_and_cover(disc, small_r, small_d, w, tau, tau_x, T)
+    need_w, cover_w = need_and_cover(disc, small_r, small_d, w, tau, tau_x, T)
     assert need_w > cover_w
 
 
@@ -185,9 +172,9 @@ def test_lifted_pair_covers_the_larger_misfit(disc, pair):
     for _ in range(300):
         w = float(np.exp(rng.uniform(np.log(0.5), np.log(np.pi / TC))))
         tau, tau_x, T = rng.uniform(0.01, 0.05), rng.uniform(0.0, 0.008), rng.uniform(0.005, 0.015)
-        need, cover = _need_and_cover(big, l_r, l_d, w, tau, tau_x, T)
+        need, cover = need_and_cover(big, l_r, l_d, w, tau, tau_x, T)
         worst_lifted = max(worst_lifted, need / cover)
-        need, cover = _need_and_cover(big, w_r, w_d, w, tau, tau_x, T)
+        need, cover = need_and_cover(big, w_r, w_d, w, tau, tau_x, T)
         worst_plain = max(worst_plain, need / cover)
     assert worst_lifted < 1.0 < worst_plain
 

@@ -15,10 +15,10 @@ from robust_pi.uncertain.plant.discrete import discretise
 from robust_pi.uncertain.plant.heading import UncertainHeadingPlant
 from robust_pi.uncertain.plant.parameters import UncertainParameter
 from robust_pi.uncertain.plant.pole_map import RationalPoleMap
-from robust_pi.uncertain.proofs.sampled import sampled_response
 from robust_pi.uncertain.proofs.sampled_claim import constants_of
 from robust_pi.uncertain.proofs.sampled_proof import check_box
 from robust_pi.uncertain.weighting.weights import ContinuousWeight, DiscreteWeight
+from sampled_need import need_and_cover
 
 TC = 0.005
 
@@ -86,18 +86,6 @@ def test_rational_map_substitutes_the_pole_after_the_relative_channel(disc):
     assert split.summary()["blocks"] == split.blocks and split.summary()["relative"]["creep"] == c
 
 
-def _need_and_cover(disc, w_d, w_r, w, tau, tau_x, T):
-    true = sampled_response(tau, tau_x, T, TC, np.array([w]))[0]
-    a, c = disc.curve(disc.delta_for_tau(tau))
-    z = np.exp(1j * w * TC)
-    model = TC * ((1 - c) * z + (c - a)) / ((z - 1) * (z - a)) * z ** (-disc.delay_samples)
-    reference = TC * z ** (-disc.delay_samples) / (z - 1)
-    creep = disc.continuous.creep
-    need = ((1 + creep) * abs(true - model) + creep * abs(model)) / abs(reference)
-    cover = abs(w_d.response(np.array([w]))[0]) + abs(w_r.response(np.array([w]))[0]) * abs(model / reference)
-    return need, cover
-
-
 def test_joint_box_test_without_relative_weight_is_the_rate_additive_one(disc):
     k, rng = constants_of(disc), np.random.default_rng(3)
     zero = DiscreteWeight(num=(0.0,), den=(), dt=TC)
@@ -128,7 +116,7 @@ def test_joint_box_verdicts_agree_with_independent_numerics(disc):
             points = [[0.5 * (lo + hi) for lo, hi in box]]
             points[0][3] = 0.0 if box[3][0] == 0.0 else points[0][3]
         for th, ta, gg, tx in points:
-            need, cover = _need_and_cover(disc, w_d, w_r, th / TC, ta, tx, (m + 1) * TC - gg)
+            need, cover = need_and_cover(disc, w_r, w_d, th / TC, ta, tx, (m + 1) * TC - gg)
             if verdict == "proven":
                 assert need < cover
             elif verdict == "refuted":
