@@ -19,13 +19,12 @@ error. A cached controller is a design, not a proof: the certificate is ``robust
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from robust_pi.io.atomic import atomic_write_text, dumps_json
+from robust_pi.io import keyed_cache
 from robust_pi.io.digest import sha256_bytes, sources_sha256
 
 SCHEMA = "robust-pi/dk-cache@1"
@@ -64,19 +63,18 @@ def cache_dir() -> Path:
     return plant_cache_dir()
 
 
+#: the entries' file-name prefix in the cache folder (robust_pi.io.keyed_cache)
+PREFIX = "dk"
+
+
 def entry_path(key: dict) -> Path:
     """``dk-<first 32 hex digits of sha256(key JSON)>.json`` in the cache folder."""
-    return cache_dir() / f"dk-{sha256_bytes(dumps_json(key).encode())[:32]}.json"
+    return keyed_cache.entry_path(cache_dir(), PREFIX, key)
 
 
 def store(key: dict, controller: dict) -> Path | None:
     """Write the entry atomically; None (nothing cached, nothing raised) when the folder is not writable."""
-    path = entry_path(key)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        return atomic_write_text(path, dumps_json({"schema": SCHEMA, "key": key, "controller": controller}))
-    except OSError:
-        return None
+    return keyed_cache.store(cache_dir(), PREFIX, key, {"schema": SCHEMA, "controller": controller})
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -91,14 +89,11 @@ class CachedController:
 
 def load(key: dict, problem) -> CachedController | None:
     """The entry of ``key`` if it exists and passes the checks of the module docstring, else None."""
-    path = entry_path(key)
-    if not path.is_file():
+    entry = keyed_cache.load(cache_dir(), PREFIX, key)
+    if entry is None or entry.get("schema") != SCHEMA:
         return None
     try:
-        entry = json.loads(path.read_text())
-        if entry.get("schema") != SCHEMA or entry.get("key") != key:
-            return None
-        return _validated(entry["controller"], path, problem)
+        return _validated(entry["controller"], entry_path(key), problem)
     except Exception:  # noqa: BLE001 -- any failure to validate means recompute (module docstring)
         return None
 

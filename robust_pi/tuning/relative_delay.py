@@ -52,7 +52,6 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
-import json
 import math
 import time
 from dataclasses import dataclass, field
@@ -379,36 +378,28 @@ def _key(disc, w_r0, w_d0) -> dict:
             "raise": [RAISE_STEP, RAISES], "bands": [BANDS, BAND_BOXES], "code": sources_sha256(("uncertain",))}
 
 
-def _path(key: dict):
-    from robust_pi.io.atomic import dumps_json
-    from robust_pi.io.digest import sha256_bytes
-    from robust_pi.uncertain.cache import cache_dir
-
-    return cache_dir() / f"relative-delay-cover-{sha256_bytes(dumps_json(key).encode())[:32]}.json"
+#: the proven pairs' file-name prefix in the plant cache's folder (robust_pi.io.keyed_cache)
+PREFIX = "relative-delay-cover"
 
 
 def _store(key: dict, cover: JointCover) -> None:
-    from robust_pi.io.atomic import atomic_write_text, dumps_json
+    from robust_pi.io import keyed_cache
+    from robust_pi.uncertain.cache import cache_dir
 
-    doc = {"key": key, "weight_r": _weight_doc(cover.weight_r), "weight_d": _weight_doc(cover.weight_d),
-           "proven": cover.proven, "boxes": cover.boxes, "raises": list(cover.raises), "rounds": list(cover.rounds),
-           "seconds": cover.seconds, "design": cover.design}
-    try:
-        path = _path(key)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(path, dumps_json(doc))
-    except OSError:
-        pass
+    keyed_cache.store(cache_dir(), PREFIX, key, {
+        "weight_r": _weight_doc(cover.weight_r), "weight_d": _weight_doc(cover.weight_d), "proven": cover.proven,
+        "boxes": cover.boxes, "raises": list(cover.raises), "rounds": list(cover.rounds), "seconds": cover.seconds,
+        "design": cover.design})
 
 
 def _load(key: dict, disc, grid, w_r0, w_d0) -> JointCover | None:
     """The stored pair if its key matches, it was proven, each weight is the designed one raised by the stored
     counts, and it covers the design grid (a cheap re-check; the proof is the stored one, deterministic)."""
-    try:
-        doc = json.loads(_path(key).read_text())
-    except (OSError, ValueError):
-        return None
-    if doc.get("key") != key or doc.get("proven") is not True:
+    from robust_pi.io import keyed_cache
+    from robust_pi.uncertain.cache import cache_dir
+
+    doc = keyed_cache.load(cache_dir(), PREFIX, key)
+    if doc is None or doc.get("proven") is not True:
         return None
     Tc = disc.Tc
     w_r = DiscreteWeight(num=tuple(doc["weight_r"]["num"]), den=tuple(doc["weight_r"]["den"]), dt=Tc)

@@ -38,7 +38,6 @@ With the rational pole map (pole_map.py) the pole channels are substituted after
 from __future__ import annotations
 
 import dataclasses
-import json
 from dataclasses import dataclass
 
 import control
@@ -142,25 +141,17 @@ def _key(draft) -> dict:
             "module": sha256_bytes(Path(__file__).read_bytes())}
 
 
-def _path(key: dict):
-    from robust_pi.io.atomic import dumps_json
-    from robust_pi.io.digest import sha256_bytes
-    from robust_pi.uncertain.cache import cache_dir
-
-    return cache_dir() / f"misfit-free-weight-{sha256_bytes(dumps_json(key).encode())[:32]}.json"
+#: the proven weights' file-name prefix in the plant cache's folder (robust_pi.io.keyed_cache)
+PREFIX = "misfit-free-weight"
 
 
 def _store(key: dict, weight, proof) -> None:
-    from robust_pi.io.atomic import atomic_write_text, dumps_json
+    from robust_pi.io import keyed_cache
+    from robust_pi.uncertain.cache import cache_dir
     from robust_pi.uncertain.summary import cover_summary
 
-    doc = {"key": key, "weight": {"num": list(weight.num), "den": list(weight.den)}, "cover": cover_summary(proof)}
-    try:
-        path = _path(key)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(path, dumps_json(doc))
-    except OSError:
-        pass
+    keyed_cache.store(cache_dir(), PREFIX, key, {"weight": {"num": list(weight.num), "den": list(weight.den)},
+                                                 "cover": cover_summary(proof)})
 
 
 def _load(key: dict, draft):
@@ -168,12 +159,11 @@ def _load(key: dict, draft):
     from robust_pi.uncertain.weighting.design import SAMPLED_HEADROOM, discrete_envelope, prove_discrete_cover, sampled_errors
     from robust_pi.uncertain.weighting.weights import DiscreteWeight
 
-    path = _path(key)
-    try:
-        doc = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
-    if doc.get("key") != key:
+    from robust_pi.io import keyed_cache
+    from robust_pi.uncertain.cache import cache_dir
+
+    doc = keyed_cache.load(cache_dir(), PREFIX, key)
+    if doc is None:
         return None
     weight = DiscreteWeight(num=tuple(doc["weight"]["num"]), den=tuple(doc["weight"]["den"]), dt=draft.Tc)
     proof = prove_discrete_cover(weight, discrete_envelope(draft), sampled_errors(draft))
